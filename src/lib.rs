@@ -1,0 +1,40 @@
+//! # compound
+//!
+//! Kinematics, dynamics and control of redundant non-serial ("compound")
+//! manipulators — the closed-loop, cylinder-driven machines of earth moving,
+//! material handling and construction — after E. J. Haug and V. De Sapio,
+//! *Extended Operational Space Kinematics, Dynamics, and Control of Redundant
+//! Non-Serial Compound Robotic Manipulators* (2025).
+//!
+//! A model is described in YAML ([`spec`], `docs/format.md`), compiled into an
+//! immutable [`Model`] ([`compile`]), and evaluated into a preallocated [`Data`]:
+//! constraints Φ(q), inputs y = r(q), outputs z = s(q), their Jacobians and second
+//! directional derivatives, all from one generic implementation ([`kinematics`])
+//! differentiated with dual numbers.
+//!
+//! ```
+//! use compound::{load_model, Data};
+//! let model = load_model(concat!(env!("CARGO_MANIFEST_DIR"), "/models/material_loader.yaml")).unwrap();
+//! assert_eq!((model.nq(), model.ny(), model.nz(), model.nv()), (7, 5, 3, 2));
+//! let mut data = Data::new(&model);
+//! data.update_jacobians(&model, &model.q_guess);
+//! assert!(data.phi.norm() < 1e-12);
+//! ```
+#![warn(missing_docs)]
+
+pub mod check;
+pub mod compile;
+pub mod data;
+pub mod error;
+pub mod expr;
+pub mod kinematics;
+pub mod math;
+pub mod model;
+pub mod metrics;
+pub mod spec;
+pub mod trajectory;
+
+pub use compile::{compile, compile_str, load_model, parse_model};
+pub use data::Data;
+pub use error::{Error, Result};
+pub use model::Model;

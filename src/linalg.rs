@@ -1,0 +1,1363 @@
+//! Allocation-free dense linear algebra for the small systems solved every time step.
+//!
+//! Everything here works on [`nalgebra::DMatrix<f64>`] and plain `f64` slices and is
+//! aimed at small dense systems (dimension up to a few dozen):
+//!
+//! * [`LuWorkspace`] — LU factorisation with partial pivoting, solves with `A` and `Aᵀ`,
+//!   inverse and determinant.
+//! * [`CholeskyWorkspace`] — Cholesky factorisation of symmetric positive definite
+//!   matrices (e.g. mass matrices, operational space inertia).
+//! * Product helpers ([`mat_mul_into`], [`mat_tr_mul_into`], [`mat_mul_tr_into`],
+//!   [`mat_vec_into`], [`mat_tr_vec_into`], [`quad_form`]) that write into a caller-owned
+//!   output.
+//! * SVD based diagnostics ([`singular_values`], [`min_singular_value`],
+//!   [`null_space`], [`null_space_basis`]) — these allocate and are meant for set-up and
+//!   diagnostics, not for the per-step hot path.
+//!
+//! # Allocation
+//!
+//! The workspaces allocate their storage once in `new`; `factor`, the solves, the
+//! inverse, the determinant and all product helpers never touch the heap. The product
+//! helpers are written as plain loops on purpose: nalgebra's `gemm` hands matrices
+//! larger than 5×5 to `matrixmultiply`, which allocates packing buffers on every call.
+//!
+//! # Errors instead of panics
+//!
+//! Every dimension mismatch is reported as [`LinalgError::Dimension`] (checked in
+//! release builds too — the checks are O(1)); non-finite input is reported as
+//! [`LinalgError::NonFinite`] instead of silently producing NaN.
+
+use nalgebra::DMatrix;
+use thiserror::Error;
+
+/// Default relative pivot threshold of [`LuWorkspace`] and [`CholeskyWorkspace`].
+pub const DEFAULT_PIVOT_TOLERANCE: f64 = 1e-13;
+
+/// Default relative symmetry tolerance of [`CholeskyWorkspace`].
+pub const DEFAULT_SYMMETRY_TOLERANCE: f64 = 1e-10;
+
+/// Errors of the linear algebra routines.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LinalgError {
+    /// An operand has the wrong shape. Vectors are reported as `(len, 1)`.
+    #[error("dimension mismatch in {op}: {operand} should be {expected:?} (rows, cols) but is {found:?}")]
+    Dimension {
+        /// The operation that was called.
+        op: &'static str,
+        /// Which operand has the wrong shape.
+        operand: &'static str,
+        /// Expected shape `(rows, cols)`.
+        expected: (usize, usize),
+        /// Actual shape `(rows, cols)`.
+        found: (usize, usize),
+    },
+    /// LU factorisation met a pivot that is zero or negligible relative to the largest
+    /// absolute entry of the matrix.
+    #[error("matrix is singular to working precision: |pivot| = {pivot:e} at elimination step {pivot_index} is below the threshold {threshold:e} (relative tolerance x max|A|)")]
+    Singular {
+        /// Elimination step (0-based column) at which the pivot was too small.
+        pivot_index: usize,
+        /// The (largest available) pivot value at that step.
+        pivot: f64,
+        /// The absolute threshold the pivot was compared with.
+        threshold: f64,
+    },
+    /// Cholesky factorisation met a non-positive (or negligible) diagonal element.
+    #[error("matrix is not positive definite: reduced diagonal element {index} is {value:e} (threshold {threshold:e})")]
+    NotPositiveDefinite {
+        /// Index of the offending diagonal element (0-based).
+        index: usize,
+        /// The reduced diagonal value `a_jj - Σ l_jk²`.
+        value: f64,
+        /// The absolute threshold the value was compared with.
+        threshold: f64,
+    },
+    /// A matrix handed to the Cholesky factorisation is not symmetric.
+    #[error("matrix is not symmetric: |a[{row},{col}] - a[{col},{row}]| = {asymmetry:e} exceeds {threshold:e}")]
+    NotSymmetric {
+        /// Row of the offending entry.
+        row: usize,
+        /// Column of the offending entry.
+        col: usize,
+        /// Absolute difference between the entry and its transpose partner.
+        asymmetry: f64,
+        /// The absolute threshold used.
+        threshold: f64,
+    },
+    /// An input contains NaN or an infinity.
+    #[error("non-finite value {value} in {op} input {operand} at ({row}, {col})")]
+    NonFinite {
+        /// The operation that was called.
+        op: &'static str,
+        /// Which operand is non-finite.
+        operand: &'static str,
+        /// Row of the first non-finite entry.
+        row: usize,
+        /// Column of the first non-finite entry (0 for vectors).
+        col: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A solve was requested before a successful factorisation.
+    #[error("{op} called on a workspace without a valid factorisation (call factor first; the last factor call failed or none was made)")]
+    NotFactored {
+        /// The operation that was called.
+        op: &'static str,
+    },
+    /// The requested null-space dimension exceeds the number of columns.
+    #[error("null space of dimension {dim} requested for a matrix with only {cols} columns")]
+    NullSpaceDimension {
+        /// Requested dimension.
+        dim: usize,
+        /// Number of columns of the matrix.
+        cols: usize,
+    },
+    /// An SVD of an empty matrix was requested.
+    #[error("{op} of an empty {rows}x{cols} matrix")]
+    Empty {
+        /// The operation that was called.
+        op: &'static str,
+        /// Rows of the matrix.
+        rows: usize,
+        /// Columns of the matrix.
+        cols: usize,
+    },
+    /// The iterative SVD did not converge.
+    #[error("SVD of a {rows}x{cols} matrix did not converge")]
+    SvdNoConvergence {
+        /// Rows of the matrix.
+        rows: usize,
+        /// Columns of the matrix.
+        cols: usize,
+    },
+    /// A tolerance parameter is negative or not finite.
+    #[error("invalid tolerance {name} = {value}: must be finite and non-negative")]
+    InvalidTolerance {
+        /// Name of the parameter.
+        name: &'static str,
+        /// Offending value.
+        value: f64,
+    },
+}
+
+fn check_shape(
+    op: &'static str,
+    operand: &'static str,
+    m: &DMatrix<f64>,
+    expected: (usize, usize),
+) -> Result<(), LinalgError> {
+    if m.shape() != expected {
+        return Err(LinalgError::Dimension {
+            op,
+            operand,
+            expected,
+            found: m.shape(),
+        });
+    }
+    Ok(())
+}
+
+fn check_len(
+    op: &'static str,
+    operand: &'static str,
+    v: &[f64],
+    expected: usize,
+) -> Result<(), LinalgError> {
+    if v.len() != expected {
+        return Err(LinalgError::Dimension {
+            op,
+            operand,
+            expected: (expected, 1),
+            found: (v.len(), 1),
+        });
+    }
+    Ok(())
+}
+
+/// Returns the first non-finite entry of a column-major `rows`-row slice as an error.
+fn check_finite(
+    op: &'static str,
+    operand: &'static str,
+    data: &[f64],
+    rows: usize,
+) -> Result<(), LinalgError> {
+    if let Some((i, &value)) = data.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        let rows = rows.max(1);
+        return Err(LinalgError::NonFinite {
+            op,
+            operand,
+            row: i % rows,
+            col: i / rows,
+            value,
+        });
+    }
+    Ok(())
+}
+
+fn check_tolerance(name: &'static str, value: f64) -> Result<f64, LinalgError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(LinalgError::InvalidTolerance { name, value })
+    }
+}
+
+// ---------------------------------------------------------------------------
+// LU
+// ---------------------------------------------------------------------------
+
+/// Preallocated LU factorisation `P A = L U` with partial (row) pivoting for an `n × n`
+/// matrix.
+///
+/// Create it once with [`LuWorkspace::new`], then call [`factor`](Self::factor) and the
+/// solves every step; none of them allocates.
+///
+/// ```ignore
+/// let mut lu = LuWorkspace::new(3);
+/// lu.factor(&a)?;
+/// lu.solve_in_place(&mut b)?; // b now holds A⁻¹ b
+/// ```
+#[derive(Debug, Clone)]
+pub struct LuWorkspace {
+    n: usize,
+    /// Packed factors, column-major `n × n`: strict lower part is `L` (unit diagonal
+    /// implied), upper part including the diagonal is `U`.
+    lu: Vec<f64>,
+    /// `piv[k]` is the row swapped with row `k` at elimination step `k` (LAPACK style).
+    piv: Vec<usize>,
+    /// `+1` or `-1`: sign of the row permutation.
+    perm_sign: f64,
+    rel_tol: f64,
+    factored: bool,
+}
+
+impl LuWorkspace {
+    /// Allocates a workspace for `n × n` matrices with the default relative pivot
+    /// threshold [`DEFAULT_PIVOT_TOLERANCE`].
+    pub fn new(n: usize) -> Self {
+        Self {
+            n,
+            lu: vec![0.0; n * n],
+            piv: vec![0; n],
+            perm_sign: 1.0,
+            rel_tol: DEFAULT_PIVOT_TOLERANCE,
+            factored: false,
+        }
+    }
+
+    /// Allocates a workspace with a custom relative pivot threshold: a pivot is rejected
+    /// when `|pivot| <= rel_tol * max_ij |a_ij|`.
+    pub fn with_tolerance(n: usize, rel_tol: f64) -> Result<Self, LinalgError> {
+        let mut ws = Self::new(n);
+        ws.set_tolerance(rel_tol)?;
+        Ok(ws)
+    }
+
+    /// Changes the relative pivot threshold (see [`with_tolerance`](Self::with_tolerance)).
+    pub fn set_tolerance(&mut self, rel_tol: f64) -> Result<(), LinalgError> {
+        self.rel_tol = check_tolerance("rel_tol", rel_tol)?;
+        Ok(())
+    }
+
+    /// The relative pivot threshold in use.
+    pub fn tolerance(&self) -> f64 {
+        self.rel_tol
+    }
+
+    /// The matrix dimension `n` this workspace was created for.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the last call to [`factor`](Self::factor) succeeded.
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
+
+    /// Factors `a` (copied into the workspace; `a` is not modified).
+    ///
+    /// # Errors
+    /// * [`LinalgError::Dimension`] if `a` is not `n × n`,
+    /// * [`LinalgError::NonFinite`] if `a` contains NaN or ±∞,
+    /// * [`LinalgError::Singular`] if a pivot satisfies `|pivot| <= rel_tol · max|a_ij|`
+    ///   (also for the zero matrix).
+    ///
+    /// After an error the workspace holds no valid factorisation.
+    pub fn factor(&mut self, a: &DMatrix<f64>) -> Result<(), LinalgError> {
+        const OP: &str = "LuWorkspace::factor";
+        self.factored = false;
+        let n = self.n;
+        check_shape(OP, "a", a, (n, n))?;
+        check_finite(OP, "a", a.as_slice(), n)?;
+        self.lu.copy_from_slice(a.as_slice());
+        let max_abs = self.lu.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let threshold = self.rel_tol * max_abs;
+        let lu = &mut self.lu;
+        let mut sign = 1.0;
+        for k in 0..n {
+            // Pivot search in column k, rows k..n.
+            let col_k = k * n;
+            let mut p = k;
+            let mut pmax = lu[col_k + k].abs();
+            for i in (k + 1)..n {
+                let v = lu[col_k + i].abs();
+                if v > pmax {
+                    pmax = v;
+                    p = i;
+                }
+            }
+            if pmax <= threshold || pmax == 0.0 {
+                return Err(LinalgError::Singular {
+                    pivot_index: k,
+                    pivot: lu[col_k + p],
+                    threshold,
+                });
+            }
+            self.piv[k] = p;
+            if p != k {
+                sign = -sign;
+                for j in 0..n {
+                    lu.swap(j * n + k, j * n + p);
+                }
+            }
+            let inv_pivot = 1.0 / lu[col_k + k];
+            for i in (k + 1)..n {
+                lu[col_k + i] *= inv_pivot;
+            }
+            // Rank-1 update of the trailing block, column by column.
+            for j in (k + 1)..n {
+                let col_j = j * n;
+                let u_kj = lu[col_j + k];
+                if u_kj != 0.0 {
+                    for i in (k + 1)..n {
+                        lu[col_j + i] -= lu[col_k + i] * u_kj;
+                    }
+                }
+            }
+        }
+        self.perm_sign = sign;
+        self.factored = true;
+        Ok(())
+    }
+
+    fn ensure_factored(&self, op: &'static str) -> Result<(), LinalgError> {
+        if self.factored {
+            Ok(())
+        } else {
+            Err(LinalgError::NotFactored { op })
+        }
+    }
+
+    /// Solves `A x = b` for one right-hand side, overwriting `b` with `x`.
+    fn solve_slice(&self, b: &mut [f64]) {
+        let n = self.n;
+        let lu = &self.lu;
+        for k in 0..n {
+            let p = self.piv[k];
+            if p != k {
+                b.swap(k, p);
+            }
+        }
+        // Forward substitution with unit lower triangular L (column oriented).
+        for k in 0..n {
+            let bk = b[k];
+            if bk != 0.0 {
+                let col = &lu[k * n..(k + 1) * n];
+                for i in (k + 1)..n {
+                    b[i] -= col[i] * bk;
+                }
+            }
+        }
+        // Back substitution with U (column oriented).
+        for k in (0..n).rev() {
+            let col = &lu[k * n..(k + 1) * n];
+            b[k] /= col[k];
+            let bk = b[k];
+            if bk != 0.0 {
+                for i in 0..k {
+                    b[i] -= col[i] * bk;
+                }
+            }
+        }
+    }
+
+    /// Solves `A x = b`, overwriting `b` (length `n`) with `x`.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`] without a successful factorisation,
+    /// [`LinalgError::Dimension`] if `b.len() != n`.
+    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError> {
+        const OP: &str = "LuWorkspace::solve_in_place";
+        self.ensure_factored(OP)?;
+        check_len(OP, "b", b, self.n)?;
+        self.solve_slice(b);
+        Ok(())
+    }
+
+    /// Solves `A X = B` for every column of `B` (`n × m`), overwriting `B` with `X`.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `B` does not have
+    /// `n` rows.
+    pub fn solve_matrix_in_place(&self, b: &mut DMatrix<f64>) -> Result<(), LinalgError> {
+        const OP: &str = "LuWorkspace::solve_matrix_in_place";
+        self.ensure_factored(OP)?;
+        if b.nrows() != self.n {
+            return Err(LinalgError::Dimension {
+                op: OP,
+                operand: "b",
+                expected: (self.n, b.ncols()),
+                found: b.shape(),
+            });
+        }
+        if self.n == 0 {
+            return Ok(());
+        }
+        for col in b.as_mut_slice().chunks_exact_mut(self.n) {
+            self.solve_slice(col);
+        }
+        Ok(())
+    }
+
+    /// Solves `Aᵀ x = b`, overwriting `b` (length `n`) with `x`.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `b.len() != n`.
+    pub fn solve_transpose_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError> {
+        const OP: &str = "LuWorkspace::solve_transpose_in_place";
+        self.ensure_factored(OP)?;
+        check_len(OP, "b", b, self.n)?;
+        let n = self.n;
+        let lu = &self.lu;
+        // Aᵀ = Uᵀ Lᵀ P: solve Uᵀ y = b (forward), Lᵀ z = y (backward), x = Pᵀ z.
+        for k in 0..n {
+            let col = &lu[k * n..(k + 1) * n];
+            let mut s = b[k];
+            for i in 0..k {
+                s -= col[i] * b[i];
+            }
+            b[k] = s / col[k];
+        }
+        for k in (0..n).rev() {
+            let col = &lu[k * n..(k + 1) * n];
+            let mut s = b[k];
+            for i in (k + 1)..n {
+                s -= col[i] * b[i];
+            }
+            b[k] = s;
+        }
+        for k in (0..n).rev() {
+            let p = self.piv[k];
+            if p != k {
+                b.swap(k, p);
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes `A⁻¹` into `out` (`n × n`).
+    ///
+    /// Prefer the solves when only `A⁻¹ b` is needed.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `out` is not `n × n`.
+    pub fn inverse_into(&self, out: &mut DMatrix<f64>) -> Result<(), LinalgError> {
+        const OP: &str = "LuWorkspace::inverse_into";
+        self.ensure_factored(OP)?;
+        check_shape(OP, "out", out, (self.n, self.n))?;
+        out.fill_with_identity();
+        self.solve_matrix_in_place(out)
+    }
+
+    /// Determinant of the factored matrix.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`] without a successful factorisation (a matrix rejected
+    /// as singular has determinant ≈ 0, but no value is reported for it).
+    pub fn determinant(&self) -> Result<f64, LinalgError> {
+        self.ensure_factored("LuWorkspace::determinant")?;
+        let n = self.n;
+        Ok((0..n).fold(self.perm_sign, |d, k| d * self.lu[k * n + k]))
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Cholesky
+// ---------------------------------------------------------------------------
+
+/// Preallocated Cholesky factorisation `A = L Lᵀ` of a symmetric positive definite
+/// `n × n` matrix.
+///
+/// [`factor`](Self::factor) checks symmetry (relative tolerance
+/// [`DEFAULT_SYMMETRY_TOLERANCE`] of `max|a_ij|`, configurable; 0 disables the check)
+/// and then reads only the lower triangle.
+#[derive(Debug, Clone)]
+pub struct CholeskyWorkspace {
+    n: usize,
+    /// Column-major `n × n`; the lower triangle including the diagonal holds `L`.
+    l: Vec<f64>,
+    rel_tol: f64,
+    sym_tol: f64,
+    factored: bool,
+}
+
+impl CholeskyWorkspace {
+    /// Allocates a workspace for `n × n` matrices with the default thresholds.
+    pub fn new(n: usize) -> Self {
+        Self {
+            n,
+            l: vec![0.0; n * n],
+            rel_tol: DEFAULT_PIVOT_TOLERANCE,
+            sym_tol: DEFAULT_SYMMETRY_TOLERANCE,
+            factored: false,
+        }
+    }
+
+    /// Sets the relative positivity threshold: a reduced diagonal element `d` is
+    /// rejected when `d <= rel_tol · max_i a_ii`.
+    pub fn set_tolerance(&mut self, rel_tol: f64) -> Result<(), LinalgError> {
+        self.rel_tol = check_tolerance("rel_tol", rel_tol)?;
+        Ok(())
+    }
+
+    /// Sets the relative symmetry tolerance (`0` disables the symmetry check).
+    pub fn set_symmetry_tolerance(&mut self, sym_tol: f64) -> Result<(), LinalgError> {
+        self.sym_tol = check_tolerance("sym_tol", sym_tol)?;
+        Ok(())
+    }
+
+    /// The matrix dimension `n` this workspace was created for.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the last call to [`factor`](Self::factor) succeeded.
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
+
+    /// Factors the symmetric positive definite matrix `a`.
+    ///
+    /// # Errors
+    /// * [`LinalgError::Dimension`] if `a` is not `n × n`,
+    /// * [`LinalgError::NonFinite`] for NaN/∞ entries,
+    /// * [`LinalgError::NotSymmetric`] if `|a_ij − a_ji| > sym_tol · max|a|`,
+    /// * [`LinalgError::NotPositiveDefinite`] if a reduced diagonal element is
+    ///   `<= rel_tol · max_i a_ii` (in particular `<= 0`).
+    pub fn factor(&mut self, a: &DMatrix<f64>) -> Result<(), LinalgError> {
+        const OP: &str = "CholeskyWorkspace::factor";
+        self.factored = false;
+        let n = self.n;
+        check_shape(OP, "a", a, (n, n))?;
+        let src = a.as_slice();
+        check_finite(OP, "a", src, n)?;
+        if self.sym_tol > 0.0 {
+            let max_abs = src.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let threshold = self.sym_tol * max_abs;
+            for j in 0..n {
+                for i in (j + 1)..n {
+                    let asym = (src[j * n + i] - src[i * n + j]).abs();
+                    if asym > threshold {
+                        return Err(LinalgError::NotSymmetric {
+                            row: i,
+                            col: j,
+                            asymmetry: asym,
+                            threshold,
+                        });
+                    }
+                }
+            }
+        }
+        let max_diag = (0..n).fold(0.0_f64, |m, i| m.max(src[i * n + i]));
+        let threshold = self.rel_tol * max_diag;
+        let l = &mut self.l;
+        l.copy_from_slice(src);
+        // Left-looking column Cholesky on the lower triangle.
+        for j in 0..n {
+            let (left, right) = l.split_at_mut(j * n);
+            let col_j = &mut right[..n];
+            for k in 0..j {
+                let col_k = &left[k * n..(k + 1) * n];
+                let l_jk = col_k[j];
+                if l_jk != 0.0 {
+                    for i in j..n {
+                        col_j[i] -= col_k[i] * l_jk;
+                    }
+                }
+            }
+            let d = col_j[j];
+            if d <= threshold || d <= 0.0 || !d.is_finite() {
+                return Err(LinalgError::NotPositiveDefinite {
+                    index: j,
+                    value: d,
+                    threshold,
+                });
+            }
+            let s = d.sqrt();
+            col_j[j] = s;
+            let inv = 1.0 / s;
+            for v in &mut col_j[(j + 1)..n] {
+                *v *= inv;
+            }
+        }
+        self.factored = true;
+        Ok(())
+    }
+
+    fn solve_slice(&self, b: &mut [f64]) {
+        let n = self.n;
+        let l = &self.l;
+        // L y = b (column oriented forward substitution).
+        for k in 0..n {
+            let col = &l[k * n..(k + 1) * n];
+            b[k] /= col[k];
+            let bk = b[k];
+            if bk != 0.0 {
+                for i in (k + 1)..n {
+                    b[i] -= col[i] * bk;
+                }
+            }
+        }
+        // Lᵀ x = y (dot-product oriented back substitution).
+        for k in (0..n).rev() {
+            let col = &l[k * n..(k + 1) * n];
+            let mut s = b[k];
+            for i in (k + 1)..n {
+                s -= col[i] * b[i];
+            }
+            b[k] = s / col[k];
+        }
+    }
+
+    fn ensure_factored(&self, op: &'static str) -> Result<(), LinalgError> {
+        if self.factored {
+            Ok(())
+        } else {
+            Err(LinalgError::NotFactored { op })
+        }
+    }
+
+    /// Solves `A x = b`, overwriting `b` (length `n`) with `x`.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `b.len() != n`.
+    pub fn solve_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError> {
+        const OP: &str = "CholeskyWorkspace::solve_in_place";
+        self.ensure_factored(OP)?;
+        check_len(OP, "b", b, self.n)?;
+        self.solve_slice(b);
+        Ok(())
+    }
+
+    /// Solves `A X = B` column by column, overwriting `B` (`n × m`) with `X`.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `B` does not have
+    /// `n` rows.
+    pub fn solve_matrix_in_place(&self, b: &mut DMatrix<f64>) -> Result<(), LinalgError> {
+        const OP: &str = "CholeskyWorkspace::solve_matrix_in_place";
+        self.ensure_factored(OP)?;
+        if b.nrows() != self.n {
+            return Err(LinalgError::Dimension {
+                op: OP,
+                operand: "b",
+                expected: (self.n, b.ncols()),
+                found: b.shape(),
+            });
+        }
+        if self.n == 0 {
+            return Ok(());
+        }
+        for col in b.as_mut_slice().chunks_exact_mut(self.n) {
+            self.solve_slice(col);
+        }
+        Ok(())
+    }
+
+    /// Writes `A⁻¹` into `out` (`n × n`).
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `out` is not `n × n`.
+    pub fn inverse_into(&self, out: &mut DMatrix<f64>) -> Result<(), LinalgError> {
+        const OP: &str = "CholeskyWorkspace::inverse_into";
+        self.ensure_factored(OP)?;
+        check_shape(OP, "out", out, (self.n, self.n))?;
+        out.fill_with_identity();
+        self.solve_matrix_in_place(out)
+    }
+
+    /// Determinant of the factored matrix, `Π l_ii²`.
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`] without a successful factorisation.
+    pub fn determinant(&self) -> Result<f64, LinalgError> {
+        self.ensure_factored("CholeskyWorkspace::determinant")?;
+        let n = self.n;
+        Ok((0..n).fold(1.0, |d, k| {
+            let v = self.l[k * n + k];
+            d * v * v
+        }))
+    }
+
+    /// The Cholesky factor `L` written into `out` (`n × n`, upper triangle zeroed).
+    ///
+    /// # Errors
+    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `out` is not `n × n`.
+    pub fn l_into(&self, out: &mut DMatrix<f64>) -> Result<(), LinalgError> {
+        const OP: &str = "CholeskyWorkspace::l_into";
+        self.ensure_factored(OP)?;
+        check_shape(OP, "out", out, (self.n, self.n))?;
+        let n = self.n;
+        for j in 0..n {
+            for i in 0..n {
+                out[(i, j)] = if i >= j { self.l[j * n + i] } else { 0.0 };
+            }
+        }
+        Ok(())
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Products
+// ---------------------------------------------------------------------------
+
+/// `out = a · b` for `a: m × k`, `b: k × n`, `out: m × n`. Allocation-free.
+///
+/// # Errors
+/// [`LinalgError::Dimension`] on incompatible shapes (`out` is then untouched).
+pub fn mat_mul_into(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+) -> Result<(), LinalgError> {
+    const OP: &str = "mat_mul_into";
+    let (m, k) = a.shape();
+    check_shape(OP, "b", b, (k, b.ncols()))?;
+    let n = b.ncols();
+    check_shape(OP, "out", out, (m, n))?;
+    let (ad, bd) = (a.as_slice(), b.as_slice());
+    let od = out.as_mut_slice();
+    for j in 0..n {
+        let out_col = &mut od[j * m..(j + 1) * m];
+        out_col.fill(0.0);
+        for p in 0..k {
+            let b_pj = bd[j * k + p];
+            if b_pj != 0.0 {
+                let a_col = &ad[p * m..(p + 1) * m];
+                for (o, &av) in out_col.iter_mut().zip(a_col) {
+                    *o += av * b_pj;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+/// `out = aᵀ · b` for `a: k × m`, `b: k × n`, `out: m × n`. Allocation-free.
+///
+/// # Errors
+/// [`LinalgError::Dimension`] on incompatible shapes.
+pub fn mat_tr_mul_into(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+) -> Result<(), LinalgError> {
+    const OP: &str = "mat_tr_mul_into";
+    let (k, m) = a.shape();
+    check_shape(OP, "b", b, (k, b.ncols()))?;
+    let n = b.ncols();
+    check_shape(OP, "out", out, (m, n))?;
+    let (ad, bd) = (a.as_slice(), b.as_slice());
+    for j in 0..n {
+        let b_col = &bd[j * k..(j + 1) * k];
+        for i in 0..m {
+            out[(i, j)] = dot(&ad[i * k..(i + 1) * k], b_col);
+        }
+    }
+    Ok(())
+}
+
+/// `out = a · bᵀ` for `a: m × k`, `b: n × k`, `out: m × n`. Allocation-free.
+///
+/// # Errors
+/// [`LinalgError::Dimension`] on incompatible shapes.
+pub fn mat_mul_tr_into(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+) -> Result<(), LinalgError> {
+    const OP: &str = "mat_mul_tr_into";
+    let (m, k) = a.shape();
+    check_shape(OP, "b", b, (b.nrows(), k))?;
+    let n = b.nrows();
+    check_shape(OP, "out", out, (m, n))?;
+    let (ad, bd) = (a.as_slice(), b.as_slice());
+    let od = out.as_mut_slice();
+    od.fill(0.0);
+    for p in 0..k {
+        let a_col = &ad[p * m..(p + 1) * m];
+        let b_col = &bd[p * n..(p + 1) * n];
+        for (j, &b_jp) in b_col.iter().enumerate() {
+            if b_jp != 0.0 {
+                let out_col = &mut od[j * m..(j + 1) * m];
+                for (o, &av) in out_col.iter_mut().zip(a_col) {
+                    *o += av * b_jp;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `y = a · x` for `a: m × n`, `x: n`, `y: m`. Allocation-free.
+///
+/// # Errors
+/// [`LinalgError::Dimension`] on incompatible lengths.
+pub fn mat_vec_into(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) -> Result<(), LinalgError> {
+    const OP: &str = "mat_vec_into";
+    let (m, n) = a.shape();
+    check_len(OP, "x", x, n)?;
+    check_len(OP, "y", y, m)?;
+    let ad = a.as_slice();
+    y.fill(0.0);
+    for (j, &xj) in x.iter().enumerate() {
+        if xj != 0.0 {
+            for (yi, &av) in y.iter_mut().zip(&ad[j * m..(j + 1) * m]) {
+                *yi += av * xj;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `y = aᵀ · x` for `a: m × n`, `x: m`, `y: n`. Allocation-free.
+///
+/// # Errors
+/// [`LinalgError::Dimension`] on incompatible lengths.
+pub fn mat_tr_vec_into(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) -> Result<(), LinalgError> {
+    const OP: &str = "mat_tr_vec_into";
+    let (m, n) = a.shape();
+    check_len(OP, "x", x, m)?;
+    check_len(OP, "y", y, n)?;
+    let ad = a.as_slice();
+    for (j, yj) in y.iter_mut().enumerate() {
+        *yj = dot(&ad[j * m..(j + 1) * m], x);
+    }
+    Ok(())
+}
+
+/// Quadratic form `xᵀ a x` for a square `a: n × n` and `x: n`. Allocation-free.
+///
+/// # Errors
+/// [`LinalgError::Dimension`] if `a` is not square or `x.len() != n`.
+pub fn quad_form(a: &DMatrix<f64>, x: &[f64]) -> Result<f64, LinalgError> {
+    const OP: &str = "quad_form";
+    let n = a.nrows();
+    check_shape(OP, "a", a, (n, n))?;
+    check_len(OP, "x", x, n)?;
+    let ad = a.as_slice();
+    Ok(x
+        .iter()
+        .enumerate()
+        .map(|(j, &xj)| xj * dot(&ad[j * n..(j + 1) * n], x))
+        .sum())
+}
+
+// ---------------------------------------------------------------------------
+// SVD based diagnostics (allocating)
+// ---------------------------------------------------------------------------
+
+fn svd_checked(
+    op: &'static str,
+    a: &DMatrix<f64>,
+    compute_v: bool,
+) -> Result<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, LinalgError> {
+    let (r, c) = a.shape();
+    if r == 0 || c == 0 {
+        return Err(LinalgError::Empty {
+            op,
+            rows: r,
+            cols: c,
+        });
+    }
+    check_finite(op, "a", a.as_slice(), r)?;
+    let max_niter = 1000 + 200 * (r + c);
+    nalgebra::SVD::try_new_unordered(a.clone(), false, compute_v, f64::EPSILON * 5.0, max_niter)
+        .ok_or(LinalgError::SvdNoConvergence { rows: r, cols: c })
+}
+
+/// Singular values of `a` (`min(rows, cols)` of them), in descending order.
+///
+/// Allocates; not meant for the per-step hot path.
+///
+/// # Errors
+/// [`LinalgError::Empty`] for an empty matrix, [`LinalgError::NonFinite`] for NaN/∞
+/// entries, [`LinalgError::SvdNoConvergence`] if the iteration does not converge.
+pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>, LinalgError> {
+    let svd = svd_checked("singular_values", a, false)?;
+    let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
+    s.sort_by(|x, y| y.total_cmp(x));
+    Ok(s)
+}
+
+/// Smallest of the `min(rows, cols)` singular values of `a`.
+///
+/// For a wide `r × k` Jacobian (`r < k`) this is the distance to rank deficiency of its
+/// rows, i.e. the usual singularity measure of a constraint Jacobian. Allocates.
+///
+/// # Errors
+/// As [`singular_values`].
+pub fn min_singular_value(a: &DMatrix<f64>) -> Result<f64, LinalgError> {
+    let svd = svd_checked("min_singular_value", a, false)?;
+    Ok(svd
+        .singular_values
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min))
+}
+
+/// A null-space basis together with the singular values it was selected from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NullSpace {
+    /// `k × dim` matrix with orthonormal columns spanning the (numerical) null space.
+    pub basis: DMatrix<f64>,
+    /// All `k` singular values of `a` padded with zero rows to at least `k × k`,
+    /// descending. The basis corresponds to the last `dim` of them.
+    pub singular_values: Vec<f64>,
+}
+
+impl NullSpace {
+    /// Largest singular value whose right singular vector went into the basis
+    /// (`0.0` if `dim == 0`). Should be ≈ 0 for a genuine null space.
+    pub fn largest_discarded(&self) -> f64 {
+        let k = self.singular_values.len();
+        let dim = self.basis.ncols();
+        if dim == 0 {
+            0.0
+        } else {
+            self.singular_values[k - dim]
+        }
+    }
+
+    /// Smallest singular value kept out of the basis (`+∞` if the basis is the whole
+    /// space). This is the smallest non-zero singular value when the rank is `k − dim`.
+    pub fn smallest_retained(&self) -> f64 {
+        let k = self.singular_values.len();
+        let dim = self.basis.ncols();
+        if dim == k {
+            f64::INFINITY
+        } else {
+            self.singular_values[k - dim - 1]
+        }
+    }
+
+    /// `largest_discarded / smallest_retained`: ≪ 1 when `a` really has rank `k − dim`.
+    pub fn rank_gap_ratio(&self) -> f64 {
+        let retained = self.smallest_retained();
+        if retained == 0.0 {
+            f64::INFINITY
+        } else {
+            self.largest_discarded() / retained
+        }
+    }
+}
+
+/// Orthonormal basis of the null space of the `r × k` matrix `a` assumed to have rank
+/// `k − dim`, with the singular values to check the rank gap.
+///
+/// Uses the full SVD: when `r < k`, `a` is padded with zero rows so that `V` is `k × k`.
+/// The basis columns are the right singular vectors of the `dim` smallest singular
+/// values, ordered from the largest of those to the smallest. Their signs are whatever
+/// the SVD produced (not normalised). Allocates; not for the per-step hot path.
+///
+/// # Errors
+/// [`LinalgError::NullSpaceDimension`] if `dim > k`, [`LinalgError::Empty`] if `a` has no
+/// columns, plus the errors of [`singular_values`].
+pub fn null_space(a: &DMatrix<f64>, dim: usize) -> Result<NullSpace, LinalgError> {
+    const OP: &str = "null_space";
+    let (r, k) = a.shape();
+    if dim > k {
+        return Err(LinalgError::NullSpaceDimension { dim, cols: k });
+    }
+    if k == 0 {
+        return Err(LinalgError::Empty {
+            op: OP,
+            rows: r,
+            cols: k,
+        });
+    }
+    let padded;
+    let m = if r < k {
+        let mut p = DMatrix::zeros(k, k);
+        p.rows_mut(0, r).copy_from(a);
+        padded = p;
+        &padded
+    } else {
+        a
+    };
+    let svd = svd_checked(OP, m, true)?;
+    let v_t = svd.v_t.as_ref().ok_or(LinalgError::SvdNoConvergence {
+        rows: r,
+        cols: k,
+    })?;
+    let mut order: Vec<usize> = (0..k).collect();
+    order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
+    let singular_values: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+    let mut basis = DMatrix::zeros(k, dim);
+    for (c, &idx) in order[k - dim..].iter().enumerate() {
+        for row in 0..k {
+            basis[(row, c)] = v_t[(idx, row)];
+        }
+    }
+    Ok(NullSpace {
+        basis,
+        singular_values,
+    })
+}
+
+/// Orthonormal `k × dim` null-space basis of `a`; see [`null_space`], which also returns
+/// the singular values for checking the rank gap.
+///
+/// # Errors
+/// As [`null_space`].
+pub fn null_space_basis(a: &DMatrix<f64>, dim: usize) -> Result<DMatrix<f64>, LinalgError> {
+    null_space(a, dim).map(|ns| ns.basis)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// Deterministic LCG (Knuth MMIX constants) producing values in [-1, 1).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+        fn matrix(&mut self, r: usize, c: usize) -> DMatrix<f64> {
+            DMatrix::from_fn(r, c, |_, _| self.next())
+        }
+        /// Random matrix with a dominant diagonal: well conditioned.
+        fn well_conditioned(&mut self, n: usize) -> DMatrix<f64> {
+            let mut a = self.matrix(n, n);
+            for i in 0..n {
+                a[(i, i)] += if i % 2 == 0 { n as f64 } else { -(n as f64) };
+            }
+            a
+        }
+        fn spd(&mut self, n: usize) -> DMatrix<f64> {
+            let b = self.matrix(n, n);
+            &b * b.transpose() + DMatrix::identity(n, n) * (n as f64)
+        }
+    }
+
+    fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).fold(0.0, |m, (x, y)| f64::max(m, (x - y).abs()))
+    }
+
+    #[test]
+    fn lu_matches_nalgebra() {
+        let mut rng = Lcg(1);
+        let mut lu = LuWorkspace::new(0);
+        for n in [1usize, 2, 3, 5, 8, 13, 30] {
+            if lu.dim() != n {
+                lu = LuWorkspace::new(n);
+            }
+            for _ in 0..5 {
+                let a = rng.well_conditioned(n);
+                let b = rng.matrix(n, 1);
+                lu.factor(&a).unwrap();
+                let reference = a.clone().lu();
+                let x_ref = reference.solve(&b).unwrap();
+                let mut x = b.as_slice().to_vec();
+                lu.solve_in_place(&mut x).unwrap();
+                assert!(max_abs_diff(&x, x_ref.as_slice()) < 1e-12, "n = {n}");
+
+                let xt_ref = a.transpose().lu().solve(&b).unwrap();
+                let mut xt = b.as_slice().to_vec();
+                lu.solve_transpose_in_place(&mut xt).unwrap();
+                assert!(max_abs_diff(&xt, xt_ref.as_slice()) < 1e-12, "n = {n}");
+
+                let bm = rng.matrix(n, 3);
+                let mut xm = bm.clone();
+                lu.solve_matrix_in_place(&mut xm).unwrap();
+                let xm_ref = reference.solve(&bm).unwrap();
+                assert!(max_abs_diff(xm.as_slice(), xm_ref.as_slice()) < 1e-12);
+
+                let mut inv = DMatrix::zeros(n, n);
+                lu.inverse_into(&mut inv).unwrap();
+                let inv_ref = reference.try_inverse().unwrap();
+                assert!(max_abs_diff(inv.as_slice(), inv_ref.as_slice()) < 1e-12);
+
+                let det = lu.determinant().unwrap();
+                let det_ref = a.determinant();
+                assert_relative_eq!(det, det_ref, max_relative = 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn lu_needs_pivoting() {
+        // Zero leading entry: fails without row interchanges.
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0]);
+        let mut lu = LuWorkspace::new(3);
+        lu.factor(&a).unwrap();
+        let mut x = vec![3.0, 2.0, 4.0]; // A·[1,1,1]
+        lu.solve_in_place(&mut x).unwrap();
+        assert!(max_abs_diff(&x, &[1.0, 1.0, 1.0]) < 1e-14);
+        assert_relative_eq!(lu.determinant().unwrap(), a.determinant(), epsilon = 1e-14);
+    }
+
+    #[test]
+    fn lu_detects_singular() {
+        let mut lu = LuWorkspace::new(3);
+        // Third row = first + second.
+        let a = DMatrix::from_row_slice(3, 3, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 5.0, 7.0, 9.0]);
+        match lu.factor(&a) {
+            Err(LinalgError::Singular { pivot_index, .. }) => assert_eq!(pivot_index, 2),
+            other => panic!("expected Singular, got {other:?}"),
+        }
+        assert!(!lu.is_factored());
+        let mut b = vec![1.0; 3];
+        assert!(matches!(
+            lu.solve_in_place(&mut b),
+            Err(LinalgError::NotFactored { .. })
+        ));
+        assert!(matches!(
+            lu.factor(&DMatrix::zeros(3, 3)),
+            Err(LinalgError::Singular { pivot_index: 0, .. })
+        ));
+        // Nearly singular but above a loosened threshold passes, below a tightened fails.
+        let mut b = DMatrix::identity(3, 3);
+        b[(2, 2)] = 1e-11;
+        lu.factor(&b).unwrap();
+        lu.set_tolerance(1e-10).unwrap();
+        assert!(matches!(lu.factor(&b), Err(LinalgError::Singular { .. })));
+        assert!(lu.set_tolerance(-1.0).is_err());
+        assert!(lu.set_tolerance(f64::NAN).is_err());
+        // Scale invariance: the threshold is relative.
+        let mut lu = LuWorkspace::new(3);
+        lu.factor(&(DMatrix::identity(3, 3) * 1e-200)).unwrap();
+    }
+
+    #[test]
+    fn lu_rejects_bad_input() {
+        let mut lu = LuWorkspace::new(2);
+        assert!(matches!(
+            lu.factor(&DMatrix::identity(3, 3)),
+            Err(LinalgError::Dimension { .. })
+        ));
+        let mut a = DMatrix::identity(2, 2);
+        a[(1, 0)] = f64::NAN;
+        match lu.factor(&a) {
+            Err(LinalgError::NonFinite { row, col, .. }) => assert_eq!((row, col), (1, 0)),
+            other => panic!("{other:?}"),
+        }
+        lu.factor(&DMatrix::identity(2, 2)).unwrap();
+        assert!(lu.solve_in_place(&mut [1.0; 3]).is_err());
+        assert!(lu.solve_transpose_in_place(&mut [1.0; 1]).is_err());
+        assert!(lu.solve_matrix_in_place(&mut DMatrix::zeros(3, 2)).is_err());
+        assert!(lu.inverse_into(&mut DMatrix::zeros(2, 3)).is_err());
+        let msg = lu.solve_in_place(&mut [1.0; 3]).unwrap_err().to_string();
+        assert!(msg.contains("solve_in_place") && msg.contains("(2, 1)"), "{msg}");
+        // Empty system is fine.
+        let mut lu0 = LuWorkspace::new(0);
+        lu0.factor(&DMatrix::zeros(0, 0)).unwrap();
+        assert_eq!(lu0.determinant().unwrap(), 1.0);
+        lu0.solve_matrix_in_place(&mut DMatrix::zeros(0, 2)).unwrap();
+    }
+
+    #[test]
+    fn cholesky_matches_nalgebra() {
+        let mut rng = Lcg(7);
+        for n in [1usize, 2, 4, 9, 16, 30] {
+            let mut ch = CholeskyWorkspace::new(n);
+            for _ in 0..5 {
+                let a = rng.spd(n);
+                ch.factor(&a).unwrap();
+                let reference = a.clone().cholesky().unwrap();
+                let b = rng.matrix(n, 1);
+                let mut x = b.as_slice().to_vec();
+                ch.solve_in_place(&mut x).unwrap();
+                let x_ref = reference.solve(&b);
+                assert!(max_abs_diff(&x, x_ref.as_slice()) < 1e-12);
+
+                let bm = rng.matrix(n, 4);
+                let mut xm = bm.clone();
+                ch.solve_matrix_in_place(&mut xm).unwrap();
+                let xm_ref = reference.solve(&bm);
+                assert!(max_abs_diff(xm.as_slice(), xm_ref.as_slice()) < 1e-12);
+
+                let mut l = DMatrix::zeros(n, n);
+                ch.l_into(&mut l).unwrap();
+                assert!(max_abs_diff(l.as_slice(), reference.l().as_slice()) < 1e-12);
+
+                let mut inv = DMatrix::zeros(n, n);
+                ch.inverse_into(&mut inv).unwrap();
+                assert!(max_abs_diff(inv.as_slice(), reference.inverse().as_slice()) < 1e-12);
+                assert_relative_eq!(
+                    ch.determinant().unwrap(),
+                    a.determinant(),
+                    max_relative = 1e-11
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cholesky_detects_indefinite_and_asymmetric() {
+        let mut ch = CholeskyWorkspace::new(2);
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]); // eigenvalues 3, -1
+        match ch.factor(&a) {
+            Err(LinalgError::NotPositiveDefinite { index, value, .. }) => {
+                assert_eq!(index, 1);
+                assert_relative_eq!(value, -3.0, epsilon = 1e-14);
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(ch.solve_in_place(&mut [0.0; 2]).is_err());
+        let a = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, 1.0]);
+        assert!(matches!(
+            ch.factor(&a),
+            Err(LinalgError::NotPositiveDefinite { index: 0, .. })
+        ));
+        let a = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 0.5, 2.0]);
+        assert!(matches!(
+            ch.factor(&a),
+            Err(LinalgError::NotSymmetric { row: 1, col: 0, .. })
+        ));
+        ch.set_symmetry_tolerance(0.0).unwrap();
+        ch.factor(&a).unwrap(); // lower triangle only
+        let mut semi = DMatrix::from_element(2, 2, 1.0);
+        semi[(1, 1)] = 1.0;
+        assert!(ch.factor(&semi).is_err());
+        assert!(ch.factor(&DMatrix::identity(3, 3)).is_err());
+    }
+
+    #[test]
+    fn products_match_nalgebra() {
+        let mut rng = Lcg(3);
+        let a = rng.matrix(7, 4);
+        let b = rng.matrix(4, 9);
+        let c = rng.matrix(7, 9);
+        let d = rng.matrix(9, 4);
+        let mut out = DMatrix::zeros(7, 9);
+        mat_mul_into(&a, &b, &mut out).unwrap();
+        assert!(max_abs_diff(out.as_slice(), (&a * &b).as_slice()) < 1e-14);
+        let mut out = DMatrix::zeros(4, 9);
+        mat_tr_mul_into(&a, &c, &mut out).unwrap();
+        assert!(max_abs_diff(out.as_slice(), (a.transpose() * &c).as_slice()) < 1e-14);
+        let mut out = DMatrix::from_element(7, 9, f64::NAN); // output is overwritten
+        mat_mul_tr_into(&a, &d, &mut out).unwrap();
+        assert!(max_abs_diff(out.as_slice(), (&a * d.transpose()).as_slice()) < 1e-14);
+
+        let x = rng.matrix(4, 1);
+        let mut y = vec![f64::NAN; 7];
+        mat_vec_into(&a, x.as_slice(), &mut y).unwrap();
+        assert!(max_abs_diff(&y, (&a * &x).as_slice()) < 1e-14);
+        let z = rng.matrix(7, 1);
+        let mut w = vec![0.0; 4];
+        mat_tr_vec_into(&a, z.as_slice(), &mut w).unwrap();
+        assert!(max_abs_diff(&w, (a.transpose() * &z).as_slice()) < 1e-14);
+
+        let s = rng.matrix(5, 5);
+        let v = rng.matrix(5, 1);
+        let q = quad_form(&s, v.as_slice()).unwrap();
+        assert_relative_eq!(q, (v.transpose() * &s * &v)[(0, 0)], epsilon = 1e-14);
+
+        // Dimension errors.
+        let mut bad = DMatrix::zeros(7, 8);
+        assert!(matches!(
+            mat_mul_into(&a, &b, &mut bad),
+            Err(LinalgError::Dimension {
+                operand: "out",
+                ..
+            })
+        ));
+        assert!(mat_mul_into(&a, &a, &mut bad).is_err());
+        assert!(mat_tr_mul_into(&a, &b, &mut bad).is_err());
+        assert!(mat_mul_tr_into(&a, &b, &mut bad).is_err());
+        assert!(mat_vec_into(&a, &[0.0; 3], &mut y).is_err());
+        assert!(mat_vec_into(&a, x.as_slice(), &mut [0.0; 6]).is_err());
+        assert!(mat_tr_vec_into(&a, &[0.0; 4], &mut w).is_err());
+        assert!(quad_form(&a, &[0.0; 4]).is_err());
+        assert!(quad_form(&s, &[0.0; 4]).is_err());
+    }
+
+    #[test]
+    fn singular_values_and_min() {
+        let a = DMatrix::from_row_slice(2, 3, &[3.0, 0.0, 0.0, 0.0, -2.0, 0.0]);
+        let s = singular_values(&a).unwrap();
+        assert_eq!(s.len(), 2);
+        assert_relative_eq!(s[0], 3.0, epsilon = 1e-14);
+        assert_relative_eq!(s[1], 2.0, epsilon = 1e-14);
+        assert_relative_eq!(min_singular_value(&a).unwrap(), 2.0, epsilon = 1e-14);
+        assert!(matches!(
+            min_singular_value(&DMatrix::zeros(0, 3)),
+            Err(LinalgError::Empty { .. })
+        ));
+        let mut bad = a.clone();
+        bad[(0, 1)] = f64::INFINITY;
+        assert!(matches!(
+            singular_values(&bad),
+            Err(LinalgError::NonFinite { row: 0, col: 1, .. })
+        ));
+    }
+
+    fn check_null_space(a: &DMatrix<f64>, dim: usize) -> NullSpace {
+        let ns = null_space(a, dim).unwrap();
+        let k = a.ncols();
+        assert_eq!(ns.basis.shape(), (k, dim));
+        assert_eq!(ns.singular_values.len(), k);
+        let an = a * &ns.basis;
+        assert!(an.amax() < 1e-12, "|A N| = {}", an.amax());
+        let ntn = ns.basis.transpose() * &ns.basis;
+        assert!(max_abs_diff(ntn.as_slice(), DMatrix::identity(dim, dim).as_slice()) < 1e-12);
+        ns
+    }
+
+    #[test]
+    fn null_space_wide_tall_and_rank_deficient() {
+        let mut rng = Lcg(11);
+        // Wide, full row rank: 4 x 7 -> null space dim 3.
+        let a = rng.matrix(4, 7);
+        let ns = check_null_space(&a, 3);
+        assert!(ns.rank_gap_ratio() < 1e-12);
+        assert!(ns.smallest_retained() > 1e-3);
+        // Tall but rank deficient: 8 x 5 of rank 3 -> null space dim 2.
+        let b = rng.matrix(8, 3) * rng.matrix(3, 5);
+        let ns = check_null_space(&b, 2);
+        assert!(ns.largest_discarded() < 1e-12);
+        // Wide and rank deficient: 4 x 6 of rank 2 -> null space dim 4.
+        let c = rng.matrix(4, 2) * rng.matrix(2, 6);
+        check_null_space(&c, 4);
+        // Square full rank: dim 0.
+        let d = rng.well_conditioned(4);
+        let ns = check_null_space(&d, 0);
+        assert_eq!(ns.largest_discarded(), 0.0);
+        // Asking for too small a null space is visible in the rank gap.
+        let ns = null_space(&a, 2).unwrap();
+        assert!(ns.rank_gap_ratio() < 1e-12);
+        let ns = null_space(&a, 4).unwrap();
+        assert!(ns.rank_gap_ratio() > 1e-6);
+        // Whole space.
+        let ns = null_space(&DMatrix::zeros(1, 3), 3).unwrap();
+        assert_eq!(ns.smallest_retained(), f64::INFINITY);
+        // Errors.
+        assert!(matches!(
+            null_space_basis(&a, 8),
+            Err(LinalgError::NullSpaceDimension { dim: 8, cols: 7 })
+        ));
+        assert!(null_space_basis(&DMatrix::zeros(2, 0), 0).is_err());
+        assert_eq!(null_space_basis(&a, 3).unwrap().shape(), (7, 3));
+    }
+}
