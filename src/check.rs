@@ -163,8 +163,5 @@ impl CheckReport {
 /// complete, else its guess completed by assembly (passive coordinates found
 /// with the given ones held).
 pub fn initial_configuration(model: &Model) -> crate::Result<(Vec<f64>, bool)> {
-    if model.initial.iter().all(|v| v.is_some()) {
-        return Ok((model.q_guess.clone(), false));
-    }
-    Ok((model.q_guess.clone(), false))
+    crate::assembly::assemble_initial(model)
 }

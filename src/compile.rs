@@ -66,7 +66,19 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> Res
 fn yaml_message(e: &serde_saphyr::Error) -> String {
     // The library's Display may embed its own location/snippet; keep the first line.
     let full = e.to_string();
-    let first = full.lines().next().unwrap_or("invalid YAML").trim().to_string();
+    let mut first = full.lines().next().unwrap_or("invalid YAML").trim().to_string();
+    // Drop the library's own "error: line X column Y: " prefix and policy hints.
+    if let Some(rest) = first.strip_prefix("error: ") {
+        first = rest.to_string();
+    }
+    if first.starts_with("line ") {
+        if let Some(i) = first.find(": ") {
+            first = first[i + 2..].to_string();
+        }
+    }
+    if let Some(i) = first.find(", set DuplicateKeyPolicy") {
+        first.truncate(i);
+    }
     // Strip a trailing " at line X column Y" if present: we print our own location.
     match first.find(" at line ") {
         Some(i) => first[..i].to_string(),

@@ -69,15 +69,21 @@ impl fmt::Display for Diagnostic {
                     .map(|c| if c == '\t' { '\t' } else { ' ' })
                     .collect();
                 let width = (self.pos.len.max(1) as usize).min(src.chars().count().saturating_sub(col).max(1));
-                writeln!(f, "{pad} | {lead}{}", "^".repeat(width))?;
+                write!(f, "{pad} | {lead}{}", "^".repeat(width))?;
+                if self.help.is_some() {
+                    writeln!(f)?;
+                }
             }
         } else {
-            writeln!(f, "  --> {}", self.file)?;
+            write!(f, "  --> {}", self.file)?;
+            if self.help.is_some() {
+                writeln!(f)?;
+            }
         }
-        if let Some(h) = &self.help {
-            write!(f, "help: {h}")?;
+        match &self.help {
+            Some(h) => write!(f, "help: {h}"),
+            None => Ok(()),
         }
-        Ok(())
     }
 }
 

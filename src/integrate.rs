@@ -182,16 +182,16 @@ pub enum IntegrateError<E: std::error::Error + 'static> {
         /// Its value.
         value: f64,
     },
-    /// The adaptive step size fell below its minimum.
-    #[error("step size h = {h:e} at t = {t} fell below the minimum {h_min:e} (last scaled error estimate {err_norm}; NaN means the trial step produced non-finite values)")]
+    /// A step of the minimum size was rejected (or the step underflowed).
+    #[error("step size too small at t = {t}: a step of h = {h:e} (minimum {h_min:e}) was rejected with scaled error estimate {err_norm} (> 1 fails; NaN means the trial step produced non-finite values)")]
     StepSizeTooSmall {
         /// Time at which the step was attempted.
         t: f64,
-        /// The step size that was too small.
+        /// The rejected step size.
         h: f64,
         /// The effective minimum (`max(h_min, 10 ε |t|)`).
         h_min: f64,
-        /// Scaled error norm of the last rejected attempt (≤ 1 means acceptable).
+        /// Scaled error norm of the rejected attempt (≤ 1 would have been accepted).
         err_norm: f64,
     },
     /// The adaptive integrator needed more step attempts than allowed.
@@ -551,7 +551,7 @@ impl PaperScheme {
     /// # Errors
     /// `dt` not finite and positive, or `dim` odd.
     pub fn new(dim: usize, dt: f64) -> Result<Self, InvalidParameter> {
-        if dim % 2 != 0 {
+        if !dim.is_multiple_of(2) {
             return Err(invalid(
                 "dim",
                 dim as f64,
@@ -697,6 +697,9 @@ pub struct Dp54Options {
     /// First step size; `None` (default) uses Hairer's starting-step heuristic.
     pub h_init: Option<f64>,
     /// Minimum step size (default `0`; the effective minimum is at least `10 ε |t|`).
+    /// Proposed steps are raised to it (except a final step landing on `t_max`); a
+    /// rejected step of this size ends the integration with
+    /// [`IntegrateError::StepSizeTooSmall`].
     pub h_min: f64,
     /// Maximum step size (default `+∞`).
     pub h_max: f64,
@@ -760,8 +763,12 @@ impl Dp54Options {
             }
         }
         nonneg("h_min", self.h_min)?;
-        if !(self.h_max > 0.0) {
-            return Err(invalid("h_max", self.h_max, "must be positive (may be +inf)"));
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
+            return Err(invalid(
+                "h_max",
+                self.h_max,
+                "must be positive (may be +inf)",
+            ));
         }
         if self.h_min > self.h_max {
             return Err(invalid("h_min", self.h_min, "must not exceed h_max"));
@@ -832,7 +839,11 @@ const D7: f64 = 69997945.0 / 29380423.0;
 /// accepted when `err ≤ 1`. The new step is
 /// `h · clamp(safety · err^(−0.2 + 0.75 β) · err_prev^β, fac_min, fac_max)`,
 /// never larger than `h` right after a rejection and never above `h_max`.
-/// A trial step producing non-finite values counts as rejected (factor `fac_min`).
+/// A trial step producing non-finite values counts as rejected (factor `fac_min`), so
+/// a system that keeps returning NaN ends in [`IntegrateError::StepSizeTooSmall`] with
+/// `err_norm = NaN`; a NaN derivative at an accepted state is
+/// [`IntegrateError::NonFiniteDerivative`]. The FSAL stage is reused unless
+/// [`IntegratorState::invalidate_cache`] or a state-changing hook dropped it.
 ///
 /// Global error of the 5th-order solution is 5th order in the step size (the test
 /// `dp54_fifth_order` measures it with the step fixed by `h_max`).
@@ -1015,8 +1026,10 @@ impl IntegratorState for DormandPrince54 {
             return Ok(&self.out);
         }
         let h = self.h_last;
-        let slack = 1e-12 * h.abs().max(self.t.abs() * f64::EPSILON);
-        if !self.dense_valid || !(t >= self.t_prev - slack && t <= self.t + slack) {
+        // Tolerate rounding in t: a few ulps of t or 1e-12 of the step.
+        let slack = (1e-12 * h).max(4.0 * f64::EPSILON * self.t.abs());
+        let inside = t >= self.t_prev - slack && t <= self.t + slack;
+        if !(self.dense_valid && inside) {
             return Err(DenseOutputError {
                 t,
                 t_prev: self.t_prev,
@@ -1057,6 +1070,8 @@ impl<S: OdeSystem + ?Sized> Integrator<S> for DormandPrince54 {
         Ok(())
     }
 
+    // Indexed loops keep the Butcher-tableau formulas readable.
+    #[allow(clippy::needless_range_loop)]
     fn step(&mut self, sys: &mut S, t_max: f64) -> Result<(), IntegrateError<S::Error>> {
         if !self.initialized {
             return Err(IntegrateError::NotInitialized);
@@ -1089,14 +1104,14 @@ impl<S: OdeSystem + ?Sized> Integrator<S> for DormandPrince54 {
                     max_steps: o.max_steps,
                 });
             }
-            h = h.min(o.h_max);
+            let h_min_eff = o.h_min.max(10.0 * f64::EPSILON * t.abs());
+            h = h.min(o.h_max).max(h_min_eff);
             let mut lands = false;
             if t + 1.01 * h >= t_max {
                 h = t_max - t;
                 lands = true;
             }
-            let h_min_eff = o.h_min.max(10.0 * f64::EPSILON * t.abs());
-            if (!lands && h < h_min_eff) || h <= 0.0 || t + h == t {
+            if h <= 0.0 || t + h == t {
                 return Err(IntegrateError::StepSizeTooSmall {
                     t,
                     h,
@@ -1211,6 +1226,14 @@ impl<S: OdeSystem + ?Sized> Integrator<S> for DormandPrince54 {
             }
             // Reject.
             self.stats.rejected += 1;
+            if h <= h_min_eff {
+                return Err(IntegrateError::StepSizeTooSmall {
+                    t,
+                    h,
+                    h_min: h_min_eff,
+                    err_norm: err,
+                });
+            }
             rejected_last = true;
             let shrink = if err.is_finite() {
                 (err.powf(expo1) / o.safety).min(1.0 / o.fac_min)
@@ -1239,6 +1262,8 @@ impl<S: OdeSystem + ?Sized> Integrator<S> for DormandPrince54 {
 
 /// Any of the three integrators, for choosing one at run time. Implements
 /// [`Integrator`] for every [`SecondOrderSystem`].
+// Created once per simulation, so the size difference between variants is irrelevant.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum AnyIntegrator {
     /// [`PaperScheme`].
@@ -1338,7 +1363,7 @@ struct RecordGrid {
 impl RecordGrid {
     fn new(t0: f64, t_end: f64, dt: f64) -> Result<Self, InvalidParameter> {
         let ratio = (t_end - t0) / dt;
-        if !(ratio <= 1e12) {
+        if ratio.is_nan() || ratio > 1e12 {
             return Err(invalid(
                 "record_dt",
                 dt,
@@ -1410,7 +1435,6 @@ where
 ///   [`Integrator::apply_after_step`] can return, such as [`IntegrateError::System`]
 ///   with the time of the failing evaluation;
 /// * [`IntegrateError::Observer`] with the recording time if the observer fails.
-#[allow(clippy::too_many_arguments)]
 pub fn integrate<S, I, F>(
     sys: &mut S,
     integ: &mut I,
@@ -1472,4 +1496,790 @@ where
         }
     }
     Ok(integ.stats())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[derive(Debug, Error)]
+    #[error("test system failure at t = {0}")]
+    struct Fail(f64);
+
+    /// x' = -λ x.
+    struct Decay {
+        lambda: f64,
+    }
+    impl OdeSystem for Decay {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            dxdt[0] = -self.lambda * x[0];
+            Ok(())
+        }
+    }
+
+    /// p'' = -ω² p, state [p; v].
+    struct Oscillator {
+        omega: f64,
+    }
+    impl Oscillator {
+        /// Exact state for p(0) = 1, v(0) = 0.
+        fn exact(&self, t: f64) -> [f64; 2] {
+            let w = self.omega;
+            [(w * t).cos(), -w * (w * t).sin()]
+        }
+        fn energy(&self, x: &[f64]) -> f64 {
+            0.5 * (x[1] * x[1] + self.omega * self.omega * x[0] * x[0])
+        }
+    }
+    impl OdeSystem for Oscillator {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            dxdt[0] = x[1];
+            dxdt[1] = -self.omega * self.omega * x[0];
+            Ok(())
+        }
+    }
+    impl SecondOrderSystem for Oscillator {
+        fn n_pos(&self) -> usize {
+            1
+        }
+    }
+
+    /// Nonlinear pendulum θ'' = -(g/l) sin θ.
+    struct Pendulum;
+    impl OdeSystem for Pendulum {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            dxdt[0] = x[1];
+            dxdt[1] = -9.81 * x[0].sin();
+            Ok(())
+        }
+    }
+    impl SecondOrderSystem for Pendulum {
+        fn n_pos(&self) -> usize {
+            1
+        }
+    }
+
+    /// Integrates to `t_end` and returns the final state and stats.
+    fn final_state<S: OdeSystem, I: Integrator<S>>(
+        sys: &mut S,
+        integ: &mut I,
+        x0: &[f64],
+        t_end: f64,
+    ) -> (Vec<f64>, Stats) {
+        let stats = integrate(sys, integ, 0.0, x0, t_end, t_end, |_, _| Ok(())).unwrap();
+        (integ.state().to_vec(), stats)
+    }
+
+    fn err2(a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    fn order(e_coarse: f64, e_fine: f64, refinement: f64) -> f64 {
+        (e_coarse / e_fine).ln() / refinement.ln()
+    }
+
+    #[test]
+    fn exponential_decay_matches_closed_form() {
+        let mut sys = Decay { lambda: 1.5 };
+        let exact = (-1.5f64 * 2.0).exp();
+        let (x, st) = final_state(&mut sys, &mut Rk4::new(1, 0.01).unwrap(), &[1.0], 2.0);
+        assert!((x[0] - exact).abs() < 1e-9, "rk4 {}", x[0] - exact);
+        assert_eq!(st.steps, 200);
+        assert_eq!(st.rhs_evals, 800);
+        let mut dp = DormandPrince54::new(1, Dp54Options::with_tolerances(1e-10, 1e-12)).unwrap();
+        let (x, st) = final_state(&mut sys, &mut dp, &[1.0], 2.0);
+        assert!((x[0] - exact).abs() < 1e-10, "dp54 {}", x[0] - exact);
+        assert!(st.steps > 5 && st.steps < 200, "{st:?}");
+    }
+
+    #[test]
+    fn harmonic_oscillator_matches_closed_form() {
+        let mut sys = Oscillator { omega: 2.0 };
+        let t = 3.0;
+        let exact = sys.exact(t);
+        let (x, _) = final_state(&mut sys, &mut Rk4::new(2, 1e-3).unwrap(), &[1.0, 0.0], t);
+        assert!(err2(&x, &exact) < 1e-10, "rk4 {}", err2(&x, &exact));
+        let mut dp = DormandPrince54::new(2, Dp54Options::with_tolerances(1e-10, 1e-10)).unwrap();
+        let (x, _) = final_state(&mut sys, &mut dp, &[1.0, 0.0], t);
+        assert!(err2(&x, &exact) < 1e-8, "dp54 {}", err2(&x, &exact));
+        let (x, _) = final_state(
+            &mut sys,
+            &mut PaperScheme::new(2, 1e-5).unwrap(),
+            &[1.0, 0.0],
+            t,
+        );
+        assert!(err2(&x, &exact) < 1e-3, "paper {}", err2(&x, &exact));
+    }
+
+    #[test]
+    fn rk4_fourth_order() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let t = 5.0;
+        let exact = sys.exact(t);
+        let errs: Vec<f64> = [0.1, 0.05, 0.025]
+            .iter()
+            .map(|&dt| {
+                let (x, _) = final_state(&mut sys, &mut Rk4::new(2, dt).unwrap(), &[1.0, 0.0], t);
+                err2(&x, &exact)
+            })
+            .collect();
+        for w in errs.windows(2) {
+            let p = order(w[0], w[1], 2.0);
+            println!("RK4 observed order {p:.3}");
+            assert!((p - 4.0).abs() < 0.15, "order {p}");
+        }
+    }
+
+    #[test]
+    fn dp54_fifth_order() {
+        // Step fixed through h_init = h_max with tolerances so loose that every step is
+        // accepted: the global error of the propagated 5th-order solution.
+        let mut sys = Oscillator { omega: 1.0 };
+        let t = 5.0;
+        let exact = sys.exact(t);
+        let errs: Vec<f64> = [0.25, 0.125, 0.0625]
+            .iter()
+            .map(|&h| {
+                let opts = Dp54Options {
+                    h_init: Some(h),
+                    h_max: h,
+                    ..Dp54Options::with_tolerances(1.0, 1.0)
+                };
+                let mut dp = DormandPrince54::new(2, opts).unwrap();
+                let (x, st) = final_state(&mut sys, &mut dp, &[1.0, 0.0], t);
+                assert_eq!(st.rejected, 0);
+                assert_eq!(st.steps, (t / h).round() as usize);
+                err2(&x, &exact)
+            })
+            .collect();
+        for w in errs.windows(2) {
+            let p = order(w[0], w[1], 2.0);
+            println!("DP54 fixed-step observed order {p:.3}");
+            assert!((p - 5.0).abs() < 0.2, "order {p}");
+        }
+        // Adaptive: error against number of steps when tightening the tolerance.
+        let mut runs = Vec::new();
+        for tol in [1e-6, 1e-8, 1e-10] {
+            let mut dp = DormandPrince54::new(2, Dp54Options::with_tolerances(tol, tol)).unwrap();
+            let mut sysp = Pendulum;
+            let (x, st) = final_state(&mut sysp, &mut dp, &[1.0, 0.0], 2.0);
+            runs.push((x, st.steps as f64, tol));
+        }
+        // Reference: much tighter tolerance.
+        let mut dp = DormandPrince54::new(2, Dp54Options::with_tolerances(1e-13, 1e-13)).unwrap();
+        let (xref, _) = final_state(&mut Pendulum, &mut dp, &[1.0, 0.0], 2.0);
+        for w in runs.windows(2) {
+            let (e0, e1) = (err2(&w[0].0, &xref), err2(&w[1].0, &xref));
+            let p = order(e0, e1, w[1].1 / w[0].1);
+            println!(
+                "DP54 adaptive tol {:e} -> {:e}: steps {} -> {}, error {e0:.2e} -> {e1:.2e}, order vs steps {p:.2}",
+                w[0].2, w[1].2, w[0].1, w[1].1
+            );
+            assert!(p > 4.0 && p < 6.5, "order {p}");
+            // Tolerance proportionality: error shrinks roughly like the tolerance.
+            assert!(e1 < e0 / 20.0);
+        }
+    }
+
+    /// Relative energy drift of the ω = 2π oscillator over 10 periods, maximum over
+    /// the recording instants (every 0.05, mostly from dense output) and the final step.
+    fn energy_drift(tol: f64) -> (f64, Stats) {
+        let osc = Oscillator { omega: 2.0 * PI };
+        let mut sys = Oscillator { omega: 2.0 * PI };
+        let e0 = osc.energy(&[1.0, 0.0]);
+        let mut dp = DormandPrince54::new(2, Dp54Options::with_tolerances(tol, tol)).unwrap();
+        let mut max_drift: f64 = 0.0;
+        let mut records = 0;
+        let st = integrate(&mut sys, &mut dp, 0.0, &[1.0, 0.0], 10.0, 0.05, |_, x| {
+            max_drift = max_drift.max((osc.energy(x) - e0).abs() / e0);
+            records += 1;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(records, 201);
+        let final_drift = (osc.energy(dp.state()) - e0).abs() / e0;
+        (max_drift.max(final_drift), st)
+    }
+
+    #[test]
+    fn dp54_energy_conservation() {
+        // A correct DP5(4) drifts by a few times 1e-9 at rtol = atol = 1e-10 over 10
+        // periods (scipy's RK45: 3.3e-9 on the same problem), and the drift is
+        // proportional to the tolerance: < 1e-9 needs rtol = atol = 1e-11.
+        let (d10, st10) = energy_drift(1e-10);
+        let (d11, st11) = energy_drift(1e-11);
+        println!("DP54 energy drift over 10 periods: tol 1e-10 -> {d10:.2e} ({st10:?}); tol 1e-11 -> {d11:.2e} ({st11:?})");
+        assert!(d10 < 5e-9, "{d10}");
+        assert!(d11 < 1e-9, "{d11}");
+        assert!(d11 < d10 / 3.0);
+    }
+
+    #[test]
+    fn dp54_dense_output_between_steps() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let mut dp = DormandPrince54::new(2, Dp54Options::with_tolerances(1e-8, 1e-8)).unwrap();
+        let mut max_err: f64 = 0.0;
+        let mut times = Vec::new();
+        let st = integrate(&mut sys, &mut dp, 0.0, &[1.0, 0.0], 10.0, 1e-3, |t, x| {
+            let osc = Oscillator { omega: 1.0 };
+            max_err = max_err.max(err2(x, &osc.exact(t)));
+            times.push(t);
+            Ok(())
+        })
+        .unwrap();
+        println!(
+            "dense output: max error {max_err:.2e} over {} records, {st:?}",
+            times.len()
+        );
+        assert_eq!(times.len(), 10_001);
+        assert!(st.steps * 20 < times.len(), "steps {}", st.steps);
+        assert!(max_err < 1e-7, "{max_err}");
+        for (k, &t) in times.iter().enumerate() {
+            if k + 1 == times.len() {
+                assert_eq!(t, 10.0);
+            } else {
+                assert_eq!(t, k as f64 * 1e-3);
+            }
+        }
+        // Direct query inside and outside the last step.
+        let mut dp = DormandPrince54::new(2, Dp54Options::with_tolerances(1e-9, 1e-9)).unwrap();
+        Integrator::<Oscillator>::init(&mut dp, &mut sys, 0.0, &[1.0, 0.0]).unwrap();
+        assert!(dp.dense_output(0.1).is_err());
+        dp.step(&mut sys, 100.0).unwrap();
+        let (a, b) = (dp.t_prev(), dp.t());
+        assert!(b > a);
+        let tm = 0.5 * (a + b);
+        let y = dp.dense_output(tm).unwrap().to_vec();
+        assert!(err2(&y, &sys.exact(tm)) < 1e-8);
+        assert_eq!(dp.dense_output(a).unwrap(), &[1.0, 0.0]);
+        let e = dp.dense_output(b + 1.0).unwrap_err();
+        assert!(e.to_string().contains("dense output requested"), "{e}");
+    }
+
+    #[test]
+    fn paper_scheme_is_first_order() {
+        let t = 2.0;
+        let x0 = [1.0, 0.0];
+        let mut dp = DormandPrince54::new(2, Dp54Options::with_tolerances(1e-13, 1e-13)).unwrap();
+        let (xref, _) = final_state(&mut Pendulum, &mut dp, &x0, t);
+        let dts = [0.01, 0.005, 0.0025, 0.00125];
+        let errs: Vec<(f64, f64)> = dts
+            .iter()
+            .map(|&dt| {
+                let mut ps = PaperScheme::new(2, dt).unwrap();
+                let (x, st) = final_state(&mut Pendulum, &mut ps, &x0, t);
+                assert_eq!(st.rhs_evals, st.steps);
+                ((x[0] - xref[0]).abs(), (x[1] - xref[1]).abs())
+            })
+            .collect();
+        for w in errs.windows(2) {
+            let (pp, pv) = (order(w[0].0, w[1].0, 2.0), order(w[0].1, w[1].1, 2.0));
+            println!(
+                "paper scheme: position error {:.3e} -> {:.3e} (order {pp:.3}), velocity error {:.3e} -> {:.3e} (order {pv:.3})",
+                w[0].0, w[1].0, w[0].1, w[1].1
+            );
+            assert!((pp - 1.0).abs() < 0.1, "position order {pp}");
+            assert!((pv - 1.0).abs() < 0.1, "velocity order {pv}");
+        }
+    }
+
+    /// Fails when evaluated at t > t_fail.
+    struct Failing {
+        inner: Oscillator,
+        t_fail: f64,
+    }
+    impl OdeSystem for Failing {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            if t > self.t_fail {
+                return Err(Fail(t));
+            }
+            self.inner.rhs(t, x, dxdt)
+        }
+    }
+    impl SecondOrderSystem for Failing {
+        fn n_pos(&self) -> usize {
+            1
+        }
+    }
+
+    #[test]
+    fn rhs_errors_propagate_with_time() {
+        let integrators: Vec<AnyIntegrator> = vec![
+            PaperScheme::new(2, 0.01).unwrap().into(),
+            Rk4::new(2, 0.01).unwrap().into(),
+            DormandPrince54::new(2, Dp54Options::default())
+                .unwrap()
+                .into(),
+        ];
+        for mut integ in integrators {
+            let mut sys = Failing {
+                inner: Oscillator { omega: 1.0 },
+                t_fail: 0.5,
+            };
+            let err = integrate(&mut sys, &mut integ, 0.0, &[1.0, 0.0], 1.0, 0.1, |_, _| {
+                Ok(())
+            })
+            .unwrap_err();
+            match &err {
+                IntegrateError::System { t, source } => {
+                    assert!(*t > 0.5 && *t < 0.75, "t = {t}");
+                    assert_eq!(source.0, *t);
+                }
+                other => panic!("unexpected {other:?}"),
+            }
+            let msg = err.to_string();
+            assert!(msg.contains("t = 0.5"), "{msg}");
+            assert!(std::error::Error::source(&err).is_some());
+            // The paper scheme evaluates at the start of a step only.
+            assert!(integ.t() <= 0.51 + 1e-12);
+        }
+    }
+
+    /// Returns NaN derivatives from t >= 1 on.
+    struct NanAfter;
+    impl OdeSystem for NanAfter {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, t: f64, _x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            dxdt[0] = if t >= 1.0 { f64::NAN } else { 1.0 };
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn non_finite_state_is_an_error() {
+        let err = integrate(
+            &mut NanAfter,
+            &mut Rk4::new(1, 0.1).unwrap(),
+            0.0,
+            &[0.0],
+            2.0,
+            0.1,
+            |_, _| Ok(()),
+        )
+        .unwrap_err();
+        match err {
+            IntegrateError::NonFiniteState { t, index: 0, value } => {
+                assert!(value.is_nan());
+                assert!((t - 1.0).abs() < 1e-9, "t = {t}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let mut dp = DormandPrince54::new(1, Dp54Options::default()).unwrap();
+        let err = integrate(&mut NanAfter, &mut dp, 0.0, &[0.0], 2.0, 0.1, |_, x| {
+            assert!(x[0].is_finite());
+            Ok(())
+        })
+        .unwrap_err();
+        match err {
+            IntegrateError::StepSizeTooSmall { t, err_norm, .. } => {
+                assert!((t - 1.0).abs() < 1e-6, "t = {t}");
+                assert!(err_norm.is_nan());
+            }
+            IntegrateError::NonFiniteDerivative { t, .. } => {
+                assert!((1.0..1.0 + 1e-6).contains(&t))
+            }
+            other => panic!("{other:?}"),
+        }
+        // Non-finite initial state.
+        let err = integrate(
+            &mut Decay { lambda: 1.0 },
+            &mut Rk4::new(1, 0.1).unwrap(),
+            0.0,
+            &[f64::INFINITY],
+            1.0,
+            0.1,
+            |_, _| Ok(()),
+        )
+        .unwrap_err();
+        assert!(matches!(err, IntegrateError::NonFiniteState { t, .. } if t == 0.0));
+    }
+
+    /// Rotation on the unit circle with a hook projecting back onto it.
+    struct Circle {
+        hook_calls: usize,
+        last_hook_t: f64,
+    }
+    impl OdeSystem for Circle {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            dxdt[0] = -x[1];
+            dxdt[1] = x[0];
+            Ok(())
+        }
+        fn after_step(&mut self, t: f64, x: &mut [f64]) -> Result<bool, Fail> {
+            self.hook_calls += 1;
+            assert!(t > self.last_hook_t);
+            self.last_hook_t = t;
+            let r = x[0].hypot(x[1]);
+            x[0] /= r;
+            x[1] /= r;
+            Ok(true)
+        }
+    }
+
+    /// Runs `Circle`; with `fixed`, every recording instant ends a step and so must see
+    /// the projected state.
+    fn check_hook<I: Integrator<Circle>>(mut integ: I, fixed: bool) {
+        let mut sys = Circle {
+            hook_calls: 0,
+            last_hook_t: -1.0,
+        };
+        let st = integrate(&mut sys, &mut integ, 0.0, &[1.0, 0.0], 6.0, 0.6, |_, x| {
+            if fixed && (x[0].hypot(x[1]) - 1.0).abs() > 1e-15 {
+                return Err("off the circle".into());
+            }
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(sys.hook_calls, st.steps);
+        assert_eq!(st.hook_changes, st.steps);
+        assert!((sys.last_hook_t - 6.0).abs() < 1e-12);
+        let x = integ.state();
+        assert!((x[0].hypot(x[1]) - 1.0).abs() < 1e-15);
+        assert!((x[0] - 6.0f64.cos()).abs() < 0.05);
+    }
+
+    #[test]
+    fn after_step_hook_is_applied() {
+        check_hook(Rk4::new(2, 0.3).unwrap(), true);
+        check_hook(
+            DormandPrince54::new(2, Dp54Options::with_tolerances(1e-3, 1e-3)).unwrap(),
+            false,
+        );
+    }
+
+    /// x' = c, with a hook that switches c once the step ends past 0.5.
+    struct Switch {
+        c: f64,
+        switched_at: Option<f64>,
+        report: bool,
+    }
+    impl OdeSystem for Switch {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            1
+        }
+        fn rhs(&mut self, _t: f64, _x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            dxdt[0] = self.c;
+            Ok(())
+        }
+        fn after_step(&mut self, t: f64, _x: &mut [f64]) -> Result<bool, Fail> {
+            if self.switched_at.is_none() && t >= 0.5 {
+                self.switched_at = Some(t);
+                self.c = -2.0;
+                return Ok(self.report);
+            }
+            Ok(false)
+        }
+    }
+
+    #[test]
+    fn hook_change_discards_fsal_stage() {
+        let run = |report: bool| {
+            let mut sys = Switch {
+                c: 1.0,
+                switched_at: None,
+                report,
+            };
+            let opts = Dp54Options {
+                h_init: Some(0.3),
+                h_max: 0.3,
+                ..Dp54Options::default()
+            };
+            let mut dp = DormandPrince54::new(1, opts).unwrap();
+            let st = integrate(&mut sys, &mut dp, 0.0, &[0.0], 2.0, 0.25, |_, _| Ok(())).unwrap();
+            let ts = sys.switched_at.unwrap();
+            (dp.state()[0], ts + -2.0 * (2.0 - ts), st)
+        };
+        let (x, exact, st) = run(true);
+        assert!((x - exact).abs() < 1e-12, "{x} vs {exact}");
+        assert_eq!(st.hook_changes, 1);
+        // 1 initial evaluation + 6 per attempt + 1 re-evaluation after the change.
+        assert_eq!(st.rhs_evals, 1 + 6 * (st.steps + st.rejected) + 1);
+        assert_eq!(st.rejected, 0);
+        // Not reporting the change leaves the stale FSAL stage in use: the error
+        // estimate sees the inconsistency and the step is rejected (repeatedly).
+        let (_, _, stale) = run(false);
+        assert!(stale.rejected > 0, "{stale:?}");
+    }
+
+    #[test]
+    fn record_grid_is_exact() {
+        let mut sys = Oscillator { omega: 1.0 };
+        for (t_end, expected_last) in [(1.3, 1.3), (1.32, 1.32)] {
+            let mut integs: Vec<AnyIntegrator> = vec![
+                Rk4::new(2, 0.01).unwrap().into(),
+                PaperScheme::new(2, 0.01).unwrap().into(),
+                DormandPrince54::new(2, Dp54Options::default())
+                    .unwrap()
+                    .into(),
+            ];
+            for integ in &mut integs {
+                let mut times = Vec::new();
+                integrate(&mut sys, integ, 0.3, &[1.0, 0.0], t_end, 0.05, |t, _| {
+                    times.push(t);
+                    Ok(())
+                })
+                .unwrap();
+                let n_full = 20;
+                assert_eq!(
+                    times.len(),
+                    if t_end == 1.3 { n_full + 1 } else { n_full + 2 }
+                );
+                for (k, &t) in times.iter().enumerate().take(n_full) {
+                    assert_eq!(t, 0.3 + k as f64 * 0.05);
+                }
+                assert_eq!(*times.last().unwrap(), expected_last);
+                assert_eq!(integ.t(), t_end);
+            }
+        }
+        // Zero-length run records t0 only.
+        let mut n = 0;
+        integrate(
+            &mut sys,
+            &mut Rk4::new(2, 0.1).unwrap(),
+            1.0,
+            &[1.0, 0.0],
+            1.0,
+            0.1,
+            |t, _| {
+                assert_eq!(t, 1.0);
+                n += 1;
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(n, 1);
+    }
+
+    #[test]
+    fn invalid_arguments_are_reported() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let ok = |_: f64, _: &[f64]| Ok(());
+        let mut rk = Rk4::new(2, 0.01).unwrap();
+        let e = integrate(&mut sys, &mut rk, 0.0, &[1.0, 0.0], 1.0, 0.015, ok).unwrap_err();
+        assert!(matches!(
+            e,
+            IntegrateError::RecordIntervalNotMultiple { .. }
+        ));
+        assert!(e.to_string().contains("multiple"), "{e}");
+        let e = integrate(&mut sys, &mut rk, 0.0, &[1.0, 0.0], 1.0, 0.005, ok).unwrap_err();
+        assert!(matches!(
+            e,
+            IntegrateError::RecordIntervalNotMultiple { .. }
+        ));
+        // 0.03 / 0.01 is not exactly 3 in floating point, but within tolerance.
+        integrate(&mut sys, &mut rk, 0.0, &[1.0, 0.0], 0.3, 0.03, ok).unwrap();
+        let e = integrate(&mut sys, &mut rk, 1.0, &[1.0, 0.0], 0.5, 0.1, ok).unwrap_err();
+        assert!(matches!(e, IntegrateError::InvalidParameter(p) if p.name == "t_end"));
+        let e = integrate(&mut sys, &mut rk, 0.0, &[1.0, 0.0], 1.0, 0.0, ok).unwrap_err();
+        assert!(matches!(e, IntegrateError::InvalidParameter(p) if p.name == "record_dt"));
+        let e = integrate(&mut sys, &mut rk, 0.0, &[1.0], 1.0, 0.1, ok).unwrap_err();
+        assert!(matches!(
+            e,
+            IntegrateError::Dimension {
+                expected: 2,
+                found: 1,
+                ..
+            }
+        ));
+        let mut rk3 = Rk4::new(3, 0.01).unwrap();
+        let e = integrate(&mut sys, &mut rk3, 0.0, &[1.0, 0.0, 0.0], 1.0, 0.1, ok).unwrap_err();
+        assert!(matches!(e, IntegrateError::Dimension { .. }));
+        assert!(Rk4::new(2, 0.0).is_err());
+        assert!(Rk4::new(2, f64::NAN).is_err());
+        assert!(PaperScheme::new(3, 0.1).is_err());
+        let bad = [
+            Dp54Options::with_tolerances(-1.0, 1.0),
+            Dp54Options::with_tolerances(0.0, 0.0),
+            Dp54Options {
+                fac_min: 2.0,
+                ..Default::default()
+            },
+            Dp54Options {
+                h_init: Some(0.0),
+                ..Default::default()
+            },
+            Dp54Options {
+                h_max: f64::NAN,
+                ..Default::default()
+            },
+            Dp54Options {
+                max_steps: 0,
+                ..Default::default()
+            },
+        ];
+        for o in bad {
+            assert!(DormandPrince54::new(2, o).is_err());
+        }
+        // Stepping before init / backwards.
+        assert!(matches!(
+            Integrator::<Oscillator>::step(&mut Rk4::new(2, 0.1).unwrap(), &mut sys, 1.0),
+            Err(IntegrateError::NotInitialized)
+        ));
+        let mut dp = DormandPrince54::new(2, Dp54Options::default()).unwrap();
+        Integrator::<Oscillator>::init(&mut dp, &mut sys, 0.0, &[1.0, 0.0]).unwrap();
+        assert!(matches!(
+            dp.step(&mut sys, 0.0),
+            Err(IntegrateError::InvalidParameter(_))
+        ));
+        assert!(dp.step(&mut sys, f64::NAN).is_err());
+    }
+
+    /// Same dimension but odd layout for the paper scheme.
+    struct BadLayout;
+    impl OdeSystem for BadLayout {
+        type Error = Fail;
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, _x: &[f64], dxdt: &mut [f64]) -> Result<(), Fail> {
+            dxdt.fill(0.0);
+            Ok(())
+        }
+    }
+    impl SecondOrderSystem for BadLayout {
+        fn n_pos(&self) -> usize {
+            2
+        }
+    }
+
+    #[test]
+    fn paper_scheme_checks_layout() {
+        let e = integrate(
+            &mut BadLayout,
+            &mut PaperScheme::new(2, 0.1).unwrap(),
+            0.0,
+            &[0.0; 2],
+            1.0,
+            0.1,
+            |_, _| Ok(()),
+        )
+        .unwrap_err();
+        assert!(matches!(
+            e,
+            IntegrateError::SecondOrderLayout { dim: 2, n_pos: 2 }
+        ));
+    }
+
+    #[test]
+    fn observer_errors_propagate() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let e = integrate(
+            &mut sys,
+            &mut DormandPrince54::new(2, Dp54Options::default()).unwrap(),
+            0.0,
+            &[1.0, 0.0],
+            1.0,
+            0.1,
+            |t, _| {
+                if t > 0.45 {
+                    Err(format!("disk full at {t}").into())
+                } else {
+                    Ok(())
+                }
+            },
+        )
+        .unwrap_err();
+        match &e {
+            IntegrateError::Observer { t, source } => {
+                assert!((t - 0.5).abs() < 1e-12);
+                assert!(source.to_string().contains("disk full"));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn step_limits_are_enforced() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let opts = Dp54Options {
+            max_steps: 10,
+            ..Dp54Options::with_tolerances(1e-10, 1e-10)
+        };
+        let e = integrate(
+            &mut sys,
+            &mut DormandPrince54::new(2, opts).unwrap(),
+            0.0,
+            &[1.0, 0.0],
+            100.0,
+            1.0,
+            |_, _| Ok(()),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, IntegrateError::TooManySteps { max_steps: 10, .. }),
+            "{e}"
+        );
+        let opts = Dp54Options {
+            h_min: 0.5,
+            ..Dp54Options::with_tolerances(1e-12, 1e-12)
+        };
+        let e = integrate(
+            &mut sys,
+            &mut DormandPrince54::new(2, opts).unwrap(),
+            0.0,
+            &[1.0, 0.0],
+            10.0,
+            1.0,
+            |_, _| Ok(()),
+        )
+        .unwrap_err();
+        match e {
+            IntegrateError::StepSizeTooSmall {
+                h, h_min, err_norm, ..
+            } => {
+                assert!(h <= h_min && h_min == 0.5);
+                assert!(err_norm > 1.0);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn any_integrator_runs_all_schemes() {
+        let mut sys = Oscillator { omega: 1.0 };
+        let exact = sys.exact(1.0);
+        let cases: [(AnyIntegrator, f64); 3] = [
+            (PaperScheme::new(2, 1e-4).unwrap().into(), 1e-3),
+            (Rk4::new(2, 1e-2).unwrap().into(), 1e-9),
+            (
+                DormandPrince54::new(2, Dp54Options::with_tolerances(1e-9, 1e-9))
+                    .unwrap()
+                    .into(),
+                1e-8,
+            ),
+        ];
+        for (mut integ, tol) in cases {
+            let (x, _) = final_state(&mut sys, &mut integ, &[1.0, 0.0], 1.0);
+            assert!(err2(&x, &exact) < tol, "{integ:?}");
+        }
+    }
 }

@@ -23,14 +23,21 @@
 #![warn(missing_docs)]
 
 pub mod check;
+pub mod assembly;
+pub mod chart;
 pub mod compile;
 pub mod data;
 pub mod error;
 pub mod expr;
+pub mod forward;
+pub mod integrate;
 pub mod kinematics;
+pub mod linalg;
 pub mod math;
 pub mod model;
 pub mod metrics;
+pub mod selfmotion;
+pub mod singularity;
 pub mod spec;
 pub mod trajectory;
 

@@ -212,7 +212,7 @@ fn check_tolerance(name: &'static str, value: f64) -> Result<f64, LinalgError> {
 /// Create it once with [`LuWorkspace::new`], then call [`factor`](Self::factor) and the
 /// solves every step; none of them allocates.
 ///
-/// ```ignore
+/// ```text
 /// let mut lu = LuWorkspace::new(3);
 /// lu.factor(&a)?;
 /// lu.solve_in_place(&mut b)?; // b now holds A⁻¹ b
@@ -860,8 +860,7 @@ pub fn quad_form(a: &DMatrix<f64>, x: &[f64]) -> Result<f64, LinalgError> {
     check_shape(OP, "a", a, (n, n))?;
     check_len(OP, "x", x, n)?;
     let ad = a.as_slice();
-    Ok(x
-        .iter()
+    Ok(x.iter()
         .enumerate()
         .map(|(j, &xj)| xj * dot(&ad[j * n..(j + 1) * n], x))
         .sum())
@@ -1000,10 +999,10 @@ pub fn null_space(a: &DMatrix<f64>, dim: usize) -> Result<NullSpace, LinalgError
         a
     };
     let svd = svd_checked(OP, m, true)?;
-    let v_t = svd.v_t.as_ref().ok_or(LinalgError::SvdNoConvergence {
-        rows: r,
-        cols: k,
-    })?;
+    let v_t = svd
+        .v_t
+        .as_ref()
+        .ok_or(LinalgError::SvdNoConvergence { rows: r, cols: k })?;
     let mut order: Vec<usize> = (0..k).collect();
     order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
     let singular_values: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
@@ -1061,7 +1060,9 @@ mod tests {
     }
 
     fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-        a.iter().zip(b).fold(0.0, |m, (x, y)| f64::max(m, (x - y).abs()))
+        a.iter()
+            .zip(b)
+            .fold(0.0, |m, (x, y)| f64::max(m, (x - y).abs()))
     }
 
     #[test]
@@ -1168,12 +1169,16 @@ mod tests {
         assert!(lu.solve_matrix_in_place(&mut DMatrix::zeros(3, 2)).is_err());
         assert!(lu.inverse_into(&mut DMatrix::zeros(2, 3)).is_err());
         let msg = lu.solve_in_place(&mut [1.0; 3]).unwrap_err().to_string();
-        assert!(msg.contains("solve_in_place") && msg.contains("(2, 1)"), "{msg}");
+        assert!(
+            msg.contains("solve_in_place") && msg.contains("(2, 1)"),
+            "{msg}"
+        );
         // Empty system is fine.
         let mut lu0 = LuWorkspace::new(0);
         lu0.factor(&DMatrix::zeros(0, 0)).unwrap();
         assert_eq!(lu0.determinant().unwrap(), 1.0);
-        lu0.solve_matrix_in_place(&mut DMatrix::zeros(0, 2)).unwrap();
+        lu0.solve_matrix_in_place(&mut DMatrix::zeros(0, 2))
+            .unwrap();
     }
 
     #[test]
@@ -1278,10 +1283,7 @@ mod tests {
         let mut bad = DMatrix::zeros(7, 8);
         assert!(matches!(
             mat_mul_into(&a, &b, &mut bad),
-            Err(LinalgError::Dimension {
-                operand: "out",
-                ..
-            })
+            Err(LinalgError::Dimension { operand: "out", .. })
         ));
         assert!(mat_mul_into(&a, &a, &mut bad).is_err());
         assert!(mat_tr_mul_into(&a, &b, &mut bad).is_err());
@@ -1344,11 +1346,13 @@ mod tests {
         let d = rng.well_conditioned(4);
         let ns = check_null_space(&d, 0);
         assert_eq!(ns.largest_discarded(), 0.0);
-        // Asking for too small a null space is visible in the rank gap.
+        // A wrong dimension shows in the singular values: too small a null space
+        // retains a zero singular value, too large a one discards a non-zero one.
         let ns = null_space(&a, 2).unwrap();
-        assert!(ns.rank_gap_ratio() < 1e-12);
+        assert!(ns.smallest_retained() < 1e-12);
         let ns = null_space(&a, 4).unwrap();
-        assert!(ns.rank_gap_ratio() > 1e-6);
+        assert!(ns.largest_discarded() > 1e-3);
+        assert!(ns.rank_gap_ratio() > 1e-3);
         // Whole space.
         let ns = null_space(&DMatrix::zeros(1, 3), 3).unwrap();
         assert_eq!(ns.smallest_retained(), f64::INFINITY);
