@@ -42,16 +42,29 @@ pub struct Assembly {
 }
 
 /// Solve Φ(q) = 0 for the coordinates not in `held`, starting from `q_guess`.
-pub fn assemble(model: &Model, q_guess: &[f64], held: &[CoordId], opts: &AssemblyOptions) -> Result<Assembly> {
+pub fn assemble(
+    model: &Model,
+    q_guess: &[f64],
+    held: &[CoordId],
+    opts: &AssemblyOptions,
+) -> Result<Assembly> {
     let k = model.nq();
     let free: Vec<usize> = (0..k).filter(|i| !held.contains(&CoordId(*i))).collect();
     let mut q = q_guess.to_vec();
     if q.iter().any(|v| !v.is_finite()) {
-        return Err(Error::numerical("assembly", "the starting configuration contains a non-finite value", model.named_configuration(&q), Some("give finite initial values".into())));
+        return Err(Error::numerical(
+            "assembly",
+            "the starting configuration contains a non-finite value",
+            model.named_configuration(&q),
+            Some("give finite initial values".into()),
+        ));
     }
     let mut d = Data::new(model);
     let nc = model.nc();
-    let held_names: Vec<String> = held.iter().map(|c| model.coordinates[c.0].name.clone()).collect();
+    let held_names: Vec<String> = held
+        .iter()
+        .map(|c| model.coordinates[c.0].name.clone())
+        .collect();
     let fail = |q: &[f64], it: usize, res: f64, why: &str| {
         Error::numerical(
             "assembly",
@@ -61,20 +74,33 @@ pub fn assemble(model: &Model, q_guess: &[f64], held: &[CoordId], opts: &Assembl
         )
     };
     if nc == 0 {
-        return Ok(Assembly { q, iterations: 0, residual: 0.0 });
+        return Ok(Assembly {
+            q,
+            iterations: 0,
+            residual: 0.0,
+        });
     }
     let mut mu = 1e-10;
     for it in 0..=opts.max_iter {
         d.update_jacobians(model, &q);
         let res = d.phi.norm();
         if res <= opts.tol {
-            return Ok(Assembly { q, iterations: it, residual: res });
+            return Ok(Assembly {
+                q,
+                iterations: it,
+                residual: res,
+            });
         }
         if it == opts.max_iter {
             return Err(fail(&q, it, res, "did not converge"));
         }
         if free.is_empty() {
-            return Err(fail(&q, it, res, "every coordinate is held, nothing to adjust"));
+            return Err(fail(
+                &q,
+                it,
+                res,
+                "every coordinate is held, nothing to adjust",
+            ));
         }
         // J on the free coordinates; minimum-norm damped step Δ = −Jᵀ (J Jᵀ + μ I)⁻¹ Φ.
         let j = DMatrix::from_fn(nc, free.len(), |r, c| d.phi_q[(r, free[c])]);
@@ -93,7 +119,12 @@ pub fn assemble(model: &Model, q_guess: &[f64], held: &[CoordId], opts: &Assembl
             mu *= 100.0;
         }
         let Some(mut step) = step else {
-            return Err(fail(&q, it, res, "the constraint Jacobian is singular on the free coordinates"));
+            return Err(fail(
+                &q,
+                it,
+                res,
+                "the constraint Jacobian is singular on the free coordinates",
+            ));
         };
         let n = step.norm();
         if n > opts.max_step {
@@ -119,7 +150,12 @@ pub fn assemble(model: &Model, q_guess: &[f64], held: &[CoordId], opts: &Assembl
                 mu = (mu * 1e3).max(1e-6);
                 continue;
             }
-            return Err(fail(&q, it, res, "no descent direction (a local minimum of |Φ| that is not a solution)"));
+            return Err(fail(
+                &q,
+                it,
+                res,
+                "no descent direction (a local minimum of |Φ| that is not a solution)",
+            ));
         }
         q.copy_from_slice(&trial);
         mu = (mu * 0.1).max(1e-12);
@@ -131,7 +167,12 @@ pub fn assemble(model: &Model, q_guess: &[f64], held: &[CoordId], opts: &Assembl
 /// held when they are inputs; passive ones (given or not) are solved for. Returns
 /// the configuration and whether anything changed.
 pub fn assemble_initial(model: &Model) -> Result<(Vec<f64>, bool)> {
-    let held: Vec<CoordId> = model.inputs.iter().copied().filter(|c| model.initial[c.0].is_some()).collect();
+    let held: Vec<CoordId> = model
+        .inputs
+        .iter()
+        .copied()
+        .filter(|c| model.initial[c.0].is_some())
+        .collect();
     let mut d = Data::new(model);
     d.update_values(model, &model.q_guess);
     if d.phi.norm() <= 1e-12 && model.initial.iter().all(|v| v.is_some()) {

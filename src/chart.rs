@@ -46,18 +46,28 @@ impl Chart {
         if d.phi.norm() > 1e-9 {
             return Err(Error::numerical(
                 "chart",
-                format!("the base configuration is not assembled: |Φ| = {:.3e}", d.phi.norm()),
+                format!(
+                    "the base configuration is not assembled: |Φ| = {:.3e}",
+                    d.phi.norm()
+                ),
                 model.named_configuration(q_bar),
                 Some("assemble the configuration first (compound::assembly::assemble)".into()),
             ));
         }
         let mut lam_q = DMatrix::zeros(p, k);
         d.lambda_q_into(&mut lam_q);
-        let ns = null_space(&lam_q, nv).map_err(|e| Error::numerical("chart", e.to_string(), model.named_configuration(q_bar), None))?;
+        let ns = null_space(&lam_q, nv).map_err(|e| {
+            Error::numerical(
+                "chart",
+                e.to_string(),
+                model.named_configuration(q_bar),
+                None,
+            )
+        })?;
         let sv = ns.singular_values.clone();
         let smallest_retained = ns.smallest_retained();
         let largest = sv.first().copied().unwrap_or(1.0);
-        if !(smallest_retained > 1e-8 * largest.max(1.0)) {
+        if smallest_retained.is_nan() || smallest_retained <= 1e-8 * largest.max(1.0) {
             return Err(Error::numerical(
                 "chart",
                 format!(
@@ -70,7 +80,14 @@ impl Chart {
         let u_mat = lam_q.transpose();
         let v_mat = ns.basis;
         let utu = u_mat.transpose() * &u_mat;
-        let b_bar = utu.clone().try_inverse().ok_or_else(|| Error::numerical("chart", "UᵀU is singular", model.named_configuration(q_bar), None))?;
+        let b_bar = utu.clone().try_inverse().ok_or_else(|| {
+            Error::numerical(
+                "chart",
+                "UᵀU is singular",
+                model.named_configuration(q_bar),
+                None,
+            )
+        })?;
         let q_bar_v = DVector::from_column_slice(q_bar);
         let v_bar = v_mat.transpose() * &q_bar_v;
         let base_condition = condition_estimate(&utu, &b_bar);
@@ -268,7 +285,10 @@ impl ChartEvaluator {
             if r >= 0.5 || it >= self.opts.max_b_iter {
                 // Not contracting fast enough: invert directly.
                 if self.lu.factor(&self.p).is_err() || self.lu.inverse_into(&mut self.b).is_err() {
-                    return Err(self.singular(model, "Λ_q U is singular: the configuration has left the chart's domain"));
+                    return Err(self.singular(
+                        model,
+                        "Λ_q U is singular: the configuration has left the chart's domain",
+                    ));
                 }
                 it += 1;
                 break;
@@ -388,7 +408,8 @@ impl ChartEvaluator {
                 self.qdot[i] += self.h[(i, j)] * wj;
             }
         }
-        self.data.update_second_order(model, self.q.as_slice(), self.qdot.as_slice());
+        self.data
+            .update_second_order(model, self.q.as_slice(), self.qdot.as_slice());
         for i in 0..nc {
             self.tmp_p[i] = self.data.phi_dd[i];
         }
@@ -466,7 +487,12 @@ impl ChartTracker {
 
     /// Replace the chart by one centred at configuration `q` (assembled). z is kept
     /// (the new z̄ is s(q)); v is re-expressed as v̄ of the new chart.
-    pub fn transition_at(&mut self, model: &Model, q: &[f64], reason: TransitionReason) -> Result<()> {
+    pub fn transition_at(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        reason: TransitionReason,
+    ) -> Result<()> {
         let opts = self.eval.opts;
         self.chart = Chart::new(model, q)?;
         self.eval = ChartEvaluator::new(model, &self.chart);

@@ -88,8 +88,12 @@ pub fn check_report(model: &Model, q0: &[f64], assembled: bool) -> CheckReport {
         .map(|(c, &v)| CoordinateReport {
             name: c.name.clone(),
             kind: match c.kind {
-                CoordinateKind::Joint { joint, .. } => format!("joint {}", model.joints[joint.0].name),
-                CoordinateKind::ActuatorLength { actuator } => format!("actuator {}", model.actuators[actuator].name),
+                CoordinateKind::Joint { joint, .. } => {
+                    format!("joint {}", model.joints[joint.0].name)
+                }
+                CoordinateKind::ActuatorLength { actuator } => {
+                    format!("actuator {}", model.actuators[actuator].name)
+                }
             },
             role: if c.is_input { "input" } else { "passive" }.into(),
             value: v,
@@ -104,8 +108,16 @@ pub fn check_report(model: &Model, q0: &[f64], assembled: bool) -> CheckReport {
         self_motion_dim: model.nv(),
         coordinates: model.coordinate_names(),
         coordinate_details,
-        constraints: model.constraints.iter().map(|c| (c.name.clone(), c.constraint.rows())).collect(),
-        inputs: model.inputs.iter().map(|c| model.coordinates[c.0].name.clone()).collect(),
+        constraints: model
+            .constraints
+            .iter()
+            .map(|c| (c.name.clone(), c.constraint.rows()))
+            .collect(),
+        inputs: model
+            .inputs
+            .iter()
+            .map(|c| model.coordinates[c.0].name.clone())
+            .collect(),
         outputs: model.outputs.iter().map(|o| o.name.clone()).collect(),
         q0: q0.to_vec(),
         assembled,
@@ -131,10 +143,25 @@ impl CheckReport {
             self.k - self.n,
             self.self_motion_dim
         );
-        let _ = writeln!(s, "coordinates (q order){}:", if self.assembled { ", passive ones assembled" } else { "" });
+        let _ = writeln!(
+            s,
+            "coordinates (q order){}:",
+            if self.assembled {
+                ", passive ones assembled"
+            } else {
+                ""
+            }
+        );
         for c in &self.coordinate_details {
-            let lim = c.limits.map(|(a, b)| format!("  limits [{a}, {b}]")).unwrap_or_default();
-            let _ = writeln!(s, "  {:<10} {:<8} {:<28} q0 = {:>12.6}{lim}", c.name, c.role, c.kind, c.value);
+            let lim = c
+                .limits
+                .map(|(a, b)| format!("  limits [{a}, {b}]"))
+                .unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "  {:<10} {:<8} {:<28} q0 = {:>12.6}{lim}",
+                c.name, c.role, c.kind, c.value
+            );
         }
         let _ = writeln!(s, "constraints:");
         for (n, r) in &self.constraints {
@@ -145,16 +172,36 @@ impl CheckReport {
         let z: Vec<String> = self.z0.iter().map(|v| format!("{v:.6}")).collect();
         let _ = writeln!(s, "z(q0) = [{}]", z.join(", "));
         let _ = writeln!(s, "|Phi(q0)| = {:.3e}", self.constraint_residual);
-        let _ = writeln!(s, "min singular value of Phi_q(q0)    = {:.6e}", self.phi_q_min_singular_value);
-        let _ = writeln!(s, "min singular value of Omega_q(q0)  = {:.6e}", self.omega_q_min_singular_value);
-        let _ = write!(s, "min singular value of Lambda_q(q0) = {:.6e}", self.lambda_q_min_singular_value);
+        let _ = writeln!(
+            s,
+            "min singular value of Phi_q(q0)    = {:.6e}",
+            self.phi_q_min_singular_value
+        );
+        let _ = writeln!(
+            s,
+            "min singular value of Omega_q(q0)  = {:.6e}",
+            self.omega_q_min_singular_value
+        );
+        let _ = write!(
+            s,
+            "min singular value of Lambda_q(q0) = {:.6e}",
+            self.lambda_q_min_singular_value
+        );
         let warn = |s: &mut String, v: f64, what: &str| {
             if v < 1e-8 {
                 let _ = write!(s, "\nwarning: {what} is singular at q0");
             }
         };
-        warn(&mut s, self.omega_q_min_singular_value, "Omega_q (the inputs do not determine the configuration)");
-        warn(&mut s, self.lambda_q_min_singular_value, "Lambda_q (the outputs are dependent or the task is singular)");
+        warn(
+            &mut s,
+            self.omega_q_min_singular_value,
+            "Omega_q (the inputs do not determine the configuration)",
+        );
+        warn(
+            &mut s,
+            self.lambda_q_min_singular_value,
+            "Lambda_q (the outputs are dependent or the task is singular)",
+        );
         s
     }
 }

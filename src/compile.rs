@@ -1,6 +1,6 @@
 //! `spec` → validated, indexed [`Model`].
 //!
-//! [`load_model`] reads a file (YAML; `.urdf` goes through [`crate::urdf`] when
+//! [`load_model`] reads a file (YAML; `.urdf` goes through the URDF importer when
 //! available), [`parse_model`] parses text into a [`ModelSpec`] and [`compile`]
 //! validates it. Every error is located: file, line and column, the element, what is
 //! wrong and what would fix it.
@@ -55,7 +55,10 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> Res
     match serde_saphyr::from_str::<T>(text) {
         Ok(spec) => Ok((spec, src)),
         Err(e) => {
-            let pos = e.location().map(|l| Pos::from_location(&l)).unwrap_or_default();
+            let pos = e
+                .location()
+                .map(|l| Pos::from_location(&l))
+                .unwrap_or_default();
             let msg = yaml_message(&e);
             let help = yaml_help(&msg);
             Err(src.diag(pos, "", msg, help))
@@ -66,7 +69,12 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> Res
 fn yaml_message(e: &serde_saphyr::Error) -> String {
     // The library's Display may embed its own location/snippet; keep the first line.
     let full = e.to_string();
-    let mut first = full.lines().next().unwrap_or("invalid YAML").trim().to_string();
+    let mut first = full
+        .lines()
+        .next()
+        .unwrap_or("invalid YAML")
+        .trim()
+        .to_string();
     // Drop the library's own "error: line X column Y: " prefix and policy hints.
     if let Some(rest) = first.strip_prefix("error: ") {
         first = rest.to_string();
@@ -88,7 +96,10 @@ fn yaml_message(e: &serde_saphyr::Error) -> String {
 
 fn yaml_help(msg: &str) -> Option<String> {
     if msg.contains("unknown field") {
-        Some("check the spelling against docs/format.md; the expected fields are listed above".into())
+        Some(
+            "check the spelling against docs/format.md; the expected fields are listed above"
+                .into(),
+        )
     } else if msg.contains("duplicate") {
         Some("each key may appear once per mapping; remove or rename one of them".into())
     } else if msg.contains("unknown variant") {
@@ -113,7 +124,13 @@ pub(crate) struct Ctx<'a> {
 }
 
 impl<'a> Ctx<'a> {
-    pub fn err(&self, p: Pos, element: impl Into<String>, msg: impl Into<String>, help: Option<String>) -> Error {
+    pub fn err(
+        &self,
+        p: Pos,
+        element: impl Into<String>,
+        msg: impl Into<String>,
+        help: Option<String>,
+    ) -> Error {
         self.src.diag(p, element, msg, help)
     }
 
@@ -146,7 +163,12 @@ impl<'a> Ctx<'a> {
             }
             NumSpec::Expr(s) => {
                 let e = Expr::parse(s).map_err(|e| {
-                    self.err(self.expr_pos(p, e.offset), element, format!("bad expression \"{s}\": {}", e.message), None)
+                    self.err(
+                        self.expr_pos(p, e.offset),
+                        element,
+                        format!("bad expression \"{s}\": {}", e.message),
+                        None,
+                    )
                 })?;
                 e.eval(&|name| self.params.get(name).copied()).map_err(|e| {
                     let mut known: Vec<&str> = self.params.keys().map(|s| s.as_str()).collect();
@@ -162,7 +184,12 @@ impl<'a> Ctx<'a> {
                     } else {
                         None
                     };
-                    self.err(self.expr_pos(p, e.offset), element, format!("bad expression \"{s}\": {}", e.message), help)
+                    self.err(
+                        self.expr_pos(p, e.offset),
+                        element,
+                        format!("bad expression \"{s}\": {}", e.message),
+                        help,
+                    )
                 })
             }
         }
@@ -174,7 +201,10 @@ impl<'a> Ctx<'a> {
                 pos(l),
                 element,
                 format!("`{what}` needs {len} numbers but has {}", l.value.len()),
-                Some(format!("write it as a list of {len}, e.g. [{}]", vec!["0"; len].join(", "))),
+                Some(format!(
+                    "write it as a list of {len}, e.g. [{}]",
+                    vec!["0"; len].join(", ")
+                )),
             ));
         }
         l.value.iter().map(|n| self.num(n, element)).collect()
@@ -203,15 +233,26 @@ impl<'a> Ctx<'a> {
 }
 
 /// Resolve `parameters` in dependency order; detect unknown names and cycles.
-pub(crate) fn resolve_parameters<'a>(src: &'a Source, params: &HashMap<Name, Num>) -> Result<Ctx<'a>> {
+pub(crate) fn resolve_parameters<'a>(
+    src: &'a Source,
+    params: &HashMap<Name, Num>,
+) -> Result<Ctx<'a>> {
     let mut ctx = Ctx {
         src,
         params: HashMap::new(),
     };
-    let by_name: HashMap<&str, (&Name, &Num)> = params.iter().map(|(k, v)| (k.value.as_str(), (k, v))).collect();
+    let by_name: HashMap<&str, (&Name, &Num)> = params
+        .iter()
+        .map(|(k, v)| (k.value.as_str(), (k, v)))
+        .collect();
     for (k, _) in params.iter() {
         if k.value == "pi" || crate::expr::Expr::parse(&format!("{}(1)", k.value)).is_ok() {
-            return Err(ctx.err(pos(k), format!("parameter '{}'", k.value), "this name is reserved (a constant or function)", Some("choose another name".into())));
+            return Err(ctx.err(
+                pos(k),
+                format!("parameter '{}'", k.value),
+                "this name is reserved (a constant or function)",
+                Some("choose another name".into()),
+            ));
         }
     }
     let mut names: Vec<&str> = by_name.keys().copied().collect();
@@ -231,7 +272,10 @@ pub(crate) fn resolve_parameters<'a>(src: &'a Source, params: &HashMap<Name, Num
             return Err(ctx.err(
                 pos(k),
                 format!("parameter '{name}'"),
-                format!("parameters depend on each other in a cycle: {}", stack.join(" -> ")),
+                format!(
+                    "parameters depend on each other in a cycle: {}",
+                    stack.join(" -> ")
+                ),
                 Some("define one of them by a number".into()),
             ));
         }
@@ -295,7 +339,12 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         pts.sort_by_key(|(k, _)| (k.referenced.line(), k.referenced.column()));
         for (k, v) in pts {
             if k.value == "origin" {
-                return Err(ctx.err(pos(k), "ground", "the point name 'origin' is reserved (every body has it)", Some("choose another name".into())));
+                return Err(ctx.err(
+                    pos(k),
+                    "ground",
+                    "the point name 'origin' is reserved (every body has it)",
+                    Some("choose another name".into()),
+                ));
             }
             points.push(Point {
                 name: k.value.clone(),
@@ -308,11 +357,24 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     for b in &spec.bodies {
         let el = format!("body '{}'", b.name.value);
         if b.name.value == "ground" {
-            return Err(ctx.err(pos(&b.name), &el, "'ground' is the fixed frame and cannot be declared as a body", Some("rename the body, or put ground points under `ground: points:`".into())));
+            return Err(ctx.err(
+                pos(&b.name),
+                &el,
+                "'ground' is the fixed frame and cannot be declared as a body",
+                Some("rename the body, or put ground points under `ground: points:`".into()),
+            ));
         }
         if let Some(i) = bodies.iter().position(|x| x.name == b.name.value) {
             let first = body_pos[i];
-            return Err(ctx.err(pos(&b.name), &el, format!("duplicate body name (first declared at line {})", first.line), Some("body names must be unique".into())));
+            return Err(ctx.err(
+                pos(&b.name),
+                &el,
+                format!(
+                    "duplicate body name (first declared at line {})",
+                    first.line
+                ),
+                Some("body names must be unique".into()),
+            ));
         }
         let mass = ctx.num(&b.mass, &el)?;
         if mass <= 0.0 {
@@ -333,7 +395,12 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         });
         for (k, v) in pts {
             if k.value == "origin" {
-                return Err(ctx.err(pos(k), &el, "the point name 'origin' is reserved (it is the body frame origin)", Some("choose another name".into())));
+                return Err(ctx.err(
+                    pos(k),
+                    &el,
+                    "the point name 'origin' is reserved (it is the body frame origin)",
+                    Some("choose another name".into()),
+                ));
             }
             points.push(Point {
                 name: k.value.clone(),
@@ -362,7 +429,12 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
                 let help = did_you_mean(&n.value, body_names.iter().map(|s| s.as_str()))
                     .map(|d| format!("did you mean '{d}'?"))
                     .unwrap_or_else(|| format!("declared bodies: {}", body_names.join(", ")));
-                ctx.err(pos(n), el, format!("unknown body '{}'", n.value), Some(help))
+                ctx.err(
+                    pos(n),
+                    el,
+                    format!("unknown body '{}'", n.value),
+                    Some(help),
+                )
             })
     };
     let find_point = |r: &PointRef, el: &str| -> Result<PointId> {
@@ -372,11 +444,22 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
             .position(|p| p.body == b && p.name == r.point.value)
             .map(PointId)
             .ok_or_else(|| {
-                let names: Vec<&str> = points.iter().filter(|p| p.body == b).map(|p| p.name.as_str()).collect();
+                let names: Vec<&str> = points
+                    .iter()
+                    .filter(|p| p.body == b)
+                    .map(|p| p.name.as_str())
+                    .collect();
                 let help = did_you_mean(&r.point.value, names.iter().copied())
                     .map(|d| format!("did you mean '{d}'?"))
-                    .unwrap_or_else(|| format!("points of '{}': {}", r.body.value, names.join(", ")));
-                ctx.err(pos(&r.point), el, format!("body '{}' has no point '{}'", r.body.value, r.point.value), Some(help))
+                    .unwrap_or_else(|| {
+                        format!("points of '{}': {}", r.body.value, names.join(", "))
+                    });
+                ctx.err(
+                    pos(&r.point),
+                    el,
+                    format!("body '{}' has no point '{}'", r.body.value, r.point.value),
+                    Some(help),
+                )
             })
     };
 
@@ -387,15 +470,30 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     for j in &spec.joints {
         let el = format!("joint '{}'", j.name.value);
         if let Some((_, p)) = raw_joints.iter().find(|(x, _)| x.name == j.name.value) {
-            return Err(ctx.err(pos(&j.name), &el, format!("duplicate joint name (first declared at line {})", p.line), Some("joint names must be unique".into())));
+            return Err(ctx.err(
+                pos(&j.name),
+                &el,
+                format!("duplicate joint name (first declared at line {})", p.line),
+                Some("joint names must be unique".into()),
+            ));
         }
         let parent = find_body(&j.parent, &el)?;
         let child = find_body(&j.child, &el)?;
         if child == BodyId::GROUND {
-            return Err(ctx.err(pos(&j.child), &el, "ground cannot be the child of a joint", Some("swap parent and child: the tree is rooted at ground".into())));
+            return Err(ctx.err(
+                pos(&j.child),
+                &el,
+                "ground cannot be the child of a joint",
+                Some("swap parent and child: the tree is rooted at ground".into()),
+            ));
         }
         if parent == child {
-            return Err(ctx.err(pos(&j.child), &el, "a joint cannot connect a body to itself", None));
+            return Err(ctx.err(
+                pos(&j.child),
+                &el,
+                "a joint cannot connect a body to itself",
+                None,
+            ));
         }
         if let Some((other, _)) = raw_joints.iter().find(|(x, _)| x.child == child) {
             return Err(ctx.err(
@@ -409,12 +507,22 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         let kind = match j.kind.value {
             JointType::Revolute | JointType::Prismatic => {
                 let Some(a) = &j.axis else {
-                    return Err(ctx.err(pos(&j.kind), &el, "a revolute or prismatic joint needs an `axis`", Some("add e.g. `axis: [0, 0, 1]`".into())));
+                    return Err(ctx.err(
+                        pos(&j.kind),
+                        &el,
+                        "a revolute or prismatic joint needs an `axis`",
+                        Some("add e.g. `axis: [0, 0, 1]`".into()),
+                    ));
                 };
                 let a = ctx.vec3(a, &el, "axis")?;
                 let nrm = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
                 if nrm < 1e-12 {
-                    return Err(ctx.err(pos(j.axis.as_ref().expect("checked")), &el, "the axis is zero", Some("give a nonzero direction".into())));
+                    return Err(ctx.err(
+                        pos(j.axis.as_ref().expect("checked")),
+                        &el,
+                        "the axis is zero",
+                        Some("give a nonzero direction".into()),
+                    ));
                 }
                 let axis = [a[0] / nrm, a[1] / nrm, a[2] / nrm];
                 if j.kind.value == JointType::Revolute {
@@ -426,9 +534,17 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
             JointType::Fixed => JointKind::Fixed,
             JointType::Spherical => JointKind::Spherical,
         };
-        if !matches!(kind, JointKind::Revolute { .. } | JointKind::Prismatic { .. }) {
+        if !matches!(
+            kind,
+            JointKind::Revolute { .. } | JointKind::Prismatic { .. }
+        ) {
             if let Some(a) = &j.axis {
-                return Err(ctx.err(pos(a), &el, "this joint type takes no `axis`", Some("remove it".into())));
+                return Err(ctx.err(
+                    pos(a),
+                    &el,
+                    "this joint type takes no `axis`",
+                    Some("remove it".into()),
+                ));
             }
         }
         let jid = JointId(raw_joints.len());
@@ -446,7 +562,12 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         let limits = match &j.limits {
             Some(l) => {
                 if kind.ncoords() != 1 {
-                    return Err(ctx.err(pos(l), &el, "limits are only supported on revolute and prismatic joints", None));
+                    return Err(ctx.err(
+                        pos(l),
+                        &el,
+                        "limits are only supported on revolute and prismatic joints",
+                        None,
+                    ));
                 }
                 Some(limits_pair(&ctx, l, &el)?)
             }
@@ -455,9 +576,31 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         let initial: Vec<Option<f64>> = match &j.initial {
             None => vec![None; names.len()],
             Some(NumList1::One(n)) if names.len() == 1 => vec![Some(ctx.num(n, &el)?)],
-            Some(NumList1::Many(l)) if l.value.len() == names.len() => ctx.list(l, names.len(), &el, "initial")?.into_iter().map(Some).collect(),
-            Some(NumList1::One(n)) => return Err(ctx.err(pos(n), &el, format!("`initial` needs {} values for this joint", names.len()), None)),
-            Some(NumList1::Many(l)) => return Err(ctx.err(pos(l), &el, format!("`initial` needs {} value(s) for this joint, got {}", names.len(), l.value.len()), None)),
+            Some(NumList1::Many(l)) if l.value.len() == names.len() => ctx
+                .list(l, names.len(), &el, "initial")?
+                .into_iter()
+                .map(Some)
+                .collect(),
+            Some(NumList1::One(n)) => {
+                return Err(ctx.err(
+                    pos(n),
+                    &el,
+                    format!("`initial` needs {} values for this joint", names.len()),
+                    None,
+                ))
+            }
+            Some(NumList1::Many(l)) => {
+                return Err(ctx.err(
+                    pos(l),
+                    &el,
+                    format!(
+                        "`initial` needs {} value(s) for this joint, got {}",
+                        names.len(),
+                        l.value.len()
+                    ),
+                    None,
+                ))
+            }
         };
         for (dof, (n, init)) in names.iter().zip(initial).enumerate() {
             coord_decls.push(CoordDecl {
@@ -506,7 +649,12 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
             break;
         }
         if order.len() == before {
-            let (j, p) = raw_joints.iter().enumerate().find(|(i, _)| !order.contains(i)).map(|(_, x)| x).expect("some joint is unordered");
+            let (j, p) = raw_joints
+                .iter()
+                .enumerate()
+                .find(|(i, _)| !order.contains(i))
+                .map(|(_, x)| x)
+                .expect("some joint is unordered");
             return Err(ctx.err(
                 *p,
                 format!("joint '{}'", j.name),
@@ -522,7 +670,10 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     let mut joints: Vec<Joint> = order.iter().map(|&i| raw_joints[i].0.clone()).collect();
     for d in coord_decls.iter_mut() {
         if let CoordinateKind::Joint { joint, dof } = d.kind {
-            d.kind = CoordinateKind::Joint { joint: JointId(old_to_new[joint.0]), dof };
+            d.kind = CoordinateKind::Joint {
+                joint: JointId(old_to_new[joint.0]),
+                dof,
+            };
         }
     }
     for (i, j) in joints.iter().enumerate() {
@@ -535,12 +686,25 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     for a in &spec.actuators {
         let el = format!("actuator '{}'", a.name.value);
         if let Some(i) = actuators.iter().position(|x| x.name == a.name.value) {
-            return Err(ctx.err(pos(&a.name), &el, format!("duplicate actuator name (first declared at line {})", act_pos[i].line), None));
+            return Err(ctx.err(
+                pos(&a.name),
+                &el,
+                format!(
+                    "duplicate actuator name (first declared at line {})",
+                    act_pos[i].line
+                ),
+                None,
+            ));
         }
         let from = find_point(&a.from, &el)?;
         let to = find_point(&a.to, &el)?;
         if points[from.0].body == points[to.0].body {
-            return Err(ctx.err(pos(&a.to.body), &el, "both ends are on the same body, so the length cannot change", Some("attach the ends to two different bodies".into())));
+            return Err(ctx.err(
+                pos(&a.to.body),
+                &el,
+                "both ends are on the same body, so the length cannot change",
+                Some("attach the ends to two different bodies".into()),
+            ));
         }
         let limits = match &a.limits {
             Some(l) => Some(limits_pair(&ctx, l, &el)?),
@@ -553,7 +717,9 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         coord_decls.push(CoordDecl {
             name: a.coordinate.value.clone(),
             pos: pos(&a.coordinate),
-            kind: CoordinateKind::ActuatorLength { actuator: actuators.len() },
+            kind: CoordinateKind::ActuatorLength {
+                actuator: actuators.len(),
+            },
             limits,
             initial,
         });
@@ -569,7 +735,15 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     // ---- coordinates and their order
     for (i, d) in coord_decls.iter().enumerate() {
         if let Some(o) = coord_decls[..i].iter().find(|o| o.name == d.name) {
-            return Err(ctx.err(d.pos, format!("coordinate '{}'", d.name), format!("duplicate coordinate name (first used at line {})", o.pos.line), Some("every coordinate needs its own name".into())));
+            return Err(ctx.err(
+                d.pos,
+                format!("coordinate '{}'", d.name),
+                format!(
+                    "duplicate coordinate name (first used at line {})",
+                    o.pos.line
+                ),
+                Some("every coordinate needs its own name".into()),
+            ));
         }
     }
     let order: Vec<usize> = match &spec.coordinates {
@@ -577,11 +751,22 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
             let mut ord = Vec::new();
             for n in &list.value {
                 let Some(i) = coord_decls.iter().position(|d| d.name == n.value) else {
-                    let help = did_you_mean(&n.value, coord_decls.iter().map(|d| d.name.as_str())).map(|d| format!("did you mean '{d}'?"));
-                    return Err(ctx.err(pos(n), "coordinates", format!("unknown coordinate '{}'", n.value), help));
+                    let help = did_you_mean(&n.value, coord_decls.iter().map(|d| d.name.as_str()))
+                        .map(|d| format!("did you mean '{d}'?"));
+                    return Err(ctx.err(
+                        pos(n),
+                        "coordinates",
+                        format!("unknown coordinate '{}'", n.value),
+                        help,
+                    ));
                 };
                 if ord.contains(&i) {
-                    return Err(ctx.err(pos(n), "coordinates", format!("coordinate '{}' is listed twice", n.value), None));
+                    return Err(ctx.err(
+                        pos(n),
+                        "coordinates",
+                        format!("coordinate '{}' is listed twice", n.value),
+                        None,
+                    ));
                 }
                 ord.push(i);
             }
@@ -610,12 +795,21 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     }
     let coord_names: Vec<String> = coordinates.iter().map(|c| c.name.clone()).collect();
     let find_coord = |n: &Name, el: &str| -> Result<CoordId> {
-        coord_names.iter().position(|c| *c == n.value).map(CoordId).ok_or_else(|| {
-            let help = did_you_mean(&n.value, coord_names.iter().map(|s| s.as_str()))
-                .map(|d| format!("did you mean '{d}'?"))
-                .unwrap_or_else(|| format!("coordinates: {}", coord_names.join(", ")));
-            ctx.err(pos(n), el, format!("unknown coordinate '{}'", n.value), Some(help))
-        })
+        coord_names
+            .iter()
+            .position(|c| *c == n.value)
+            .map(CoordId)
+            .ok_or_else(|| {
+                let help = did_you_mean(&n.value, coord_names.iter().map(|s| s.as_str()))
+                    .map(|d| format!("did you mean '{d}'?"))
+                    .unwrap_or_else(|| format!("coordinates: {}", coord_names.join(", ")));
+                ctx.err(
+                    pos(n),
+                    el,
+                    format!("unknown coordinate '{}'", n.value),
+                    Some(help),
+                )
+            })
     };
     for (qi, c) in coordinates.iter().enumerate() {
         match c.kind {
@@ -636,14 +830,26 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     let mut row = 0;
     let mut push = |name: String, c: Constraint, constraints: &mut Vec<ConstraintBlock>| {
         let r = c.rows();
-        constraints.push(ConstraintBlock { name, constraint: c, row });
+        constraints.push(ConstraintBlock {
+            name,
+            constraint: c,
+            row,
+        });
         row += r;
     };
     for (i, a) in actuators.iter().enumerate() {
-        push(format!("actuator '{}'", a.name), Constraint::ActuatorLength { actuator: i }, &mut constraints);
+        push(
+            format!("actuator '{}'", a.name),
+            Constraint::ActuatorLength { actuator: i },
+            &mut constraints,
+        );
     }
     for (ci, c) in spec.constraints.iter().enumerate() {
-        let name = c.name.as_ref().map(|n| n.value.clone()).unwrap_or_else(|| format!("#{}", ci + 1));
+        let name = c
+            .name
+            .as_ref()
+            .map(|n| n.value.clone())
+            .unwrap_or_else(|| format!("#{}", ci + 1));
         let el = format!("constraint '{name}'");
         let p = pos(&c.kind);
         let need_pts = |ctx: &Ctx| -> Result<(PointId, PointId)> {
@@ -656,12 +862,22 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
                     }
                     Ok((pa, pb))
                 }
-                _ => Err(ctx.err(p, &el, "needs two points `a: {body: .., point: ..}` and `b: {body: .., point: ..}`", None)),
+                _ => Err(ctx.err(
+                    p,
+                    &el,
+                    "needs two points `a: {body: .., point: ..}` and `b: {body: .., point: ..}`",
+                    None,
+                )),
             }
         };
         let forbid = |ctx: &Ctx, present: bool, field: &str| -> Result<()> {
             if present {
-                Err(ctx.err(p, &el, format!("field `{field}` does not apply to this constraint type"), Some("remove it".into())))
+                Err(ctx.err(
+                    p,
+                    &el,
+                    format!("field `{field}` does not apply to this constraint type"),
+                    Some("remove it".into()),
+                ))
             } else {
                 Ok(())
             }
@@ -669,20 +885,33 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         let cons = match c.kind.value {
             ConstraintType::Distance => {
                 forbid(&ctx, c.planar.is_some(), "planar")?;
-                forbid(&ctx, c.coordinate.is_some() || c.leader.is_some(), "coordinate/leader")?;
+                forbid(
+                    &ctx,
+                    c.coordinate.is_some() || c.leader.is_some(),
+                    "coordinate/leader",
+                )?;
                 let (a, b) = need_pts(&ctx)?;
                 let Some(l) = &c.length else {
                     return Err(ctx.err(p, &el, "a distance constraint needs `length`", None));
                 };
                 let length = ctx.num(l, &el)?;
                 if length <= 0.0 {
-                    return Err(ctx.err(pos(l), &el, format!("length must be positive, got {length}"), Some("for points that coincide use `type: coincident`".into())));
+                    return Err(ctx.err(
+                        pos(l),
+                        &el,
+                        format!("length must be positive, got {length}"),
+                        Some("for points that coincide use `type: coincident`".into()),
+                    ));
                 }
                 Constraint::Distance { a, b, length }
             }
             ConstraintType::Coincident => {
                 forbid(&ctx, c.length.is_some(), "length")?;
-                forbid(&ctx, c.coordinate.is_some() || c.leader.is_some(), "coordinate/leader")?;
+                forbid(
+                    &ctx,
+                    c.coordinate.is_some() || c.leader.is_some(),
+                    "coordinate/leader",
+                )?;
                 let (a, b) = need_pts(&ctx)?;
                 let components = if c.planar == Some(true) {
                     let n = c.normal.as_ref().map(|n| n.value.index()).unwrap_or(2);
@@ -699,26 +928,55 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
                 forbid(&ctx, c.a.is_some() || c.b.is_some(), "a/b")?;
                 forbid(&ctx, c.length.is_some(), "length")?;
                 let (Some(f), Some(l)) = (&c.coordinate, &c.leader) else {
-                    return Err(ctx.err(p, &el, "a mimic constraint needs `coordinate` (the follower) and `leader`", None));
+                    return Err(ctx.err(
+                        p,
+                        &el,
+                        "a mimic constraint needs `coordinate` (the follower) and `leader`",
+                        None,
+                    ));
                 };
                 let follower = find_coord(f, &el)?;
                 let leader = find_coord(l, &el)?;
                 if follower == leader {
                     return Err(ctx.err(pos(l), &el, "a coordinate cannot mimic itself", None));
                 }
-                let ratio = c.ratio.as_ref().map(|r| ctx.num(r, &el)).transpose()?.unwrap_or(1.0);
-                let offset = c.offset.as_ref().map(|r| ctx.num(r, &el)).transpose()?.unwrap_or(0.0);
-                Constraint::Mimic { follower, leader, ratio, offset }
+                let ratio = c
+                    .ratio
+                    .as_ref()
+                    .map(|r| ctx.num(r, &el))
+                    .transpose()?
+                    .unwrap_or(1.0);
+                let offset = c
+                    .offset
+                    .as_ref()
+                    .map(|r| ctx.num(r, &el))
+                    .transpose()?
+                    .unwrap_or(0.0);
+                Constraint::Mimic {
+                    follower,
+                    leader,
+                    ratio,
+                    offset,
+                }
             }
         };
         if c.kind.value != ConstraintType::Mimic && (c.ratio.is_some() || c.offset.is_some()) {
-            return Err(ctx.err(p, &el, "`ratio`/`offset` apply only to mimic constraints", None));
+            return Err(ctx.err(
+                p,
+                &el,
+                "`ratio`/`offset` apply only to mimic constraints",
+                None,
+            ));
         }
         push(el, cons, &mut constraints);
     }
     for (ji, j) in joints.iter().enumerate() {
         if j.kind == JointKind::Spherical {
-            push(format!("Euler-parameter normalisation of joint '{}'", j.name), Constraint::EulerNormalization { joint: JointId(ji) }, &mut constraints);
+            push(
+                format!("Euler-parameter normalisation of joint '{}'", j.name),
+                Constraint::EulerNormalization { joint: JointId(ji) },
+                &mut constraints,
+            );
         }
     }
     let n_constraints = row;
@@ -728,7 +986,12 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     for n in &spec.inputs {
         let c = find_coord(n, "inputs")?;
         if inputs.contains(&c) {
-            return Err(ctx.err(pos(n), "inputs", format!("coordinate '{}' is listed twice", n.value), None));
+            return Err(ctx.err(
+                pos(n),
+                "inputs",
+                format!("coordinate '{}' is listed twice", n.value),
+                None,
+            ));
         }
         inputs.push(c);
         coordinates[c.0].is_input = true;
@@ -736,9 +999,21 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     let mut outputs: Vec<Output> = Vec::new();
     for (oi, o) in spec.outputs.iter().enumerate() {
         let el = format!("output #{}", oi + 1);
-        let given = [o.point.is_some(), o.coordinate.is_some(), o.rotation.is_some()].iter().filter(|x| **x).count();
+        let given = [
+            o.point.is_some(),
+            o.coordinate.is_some(),
+            o.rotation.is_some(),
+        ]
+        .iter()
+        .filter(|x| **x)
+        .count();
         let p = o.name.as_ref().map(pos).unwrap_or_else(|| {
-            o.point.as_ref().map(|r| pos(&r.body)).or(o.coordinate.as_ref().map(pos)).or(o.rotation.as_ref().map(|r| pos(&r.body))).unwrap_or_default()
+            o.point
+                .as_ref()
+                .map(|r| pos(&r.body))
+                .or(o.coordinate.as_ref().map(pos))
+                .or(o.rotation.as_ref().map(|r| pos(&r.body)))
+                .unwrap_or_default()
         });
         if given != 1 {
             return Err(ctx.err(p, &el, "an output needs exactly one of `point` (with `component`), `coordinate` or `rotation`", Some("e.g. `{point: {body: bucket, point: B2}, component: x}`".into())));
@@ -749,10 +1024,24 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         let (kind, default_name, is_angle) = if let Some(r) = &o.point {
             let point = find_point(r, &el)?;
             let Some(comp) = &o.component else {
-                return Err(ctx.err(pos(&r.point), &el, "a point output needs `component: x`, `y` or `z`", None));
+                return Err(ctx.err(
+                    pos(&r.point),
+                    &el,
+                    "a point output needs `component: x`, `y` or `z`",
+                    None,
+                ));
             };
             let axis = comp.value.index();
-            (OutputKind::PointComponent { point, axis }, format!("{}.{}.{}", r.body.value, r.point.value, ["x", "y", "z"][axis]), false)
+            (
+                OutputKind::PointComponent { point, axis },
+                format!(
+                    "{}.{}.{}",
+                    r.body.value,
+                    r.point.value,
+                    ["x", "y", "z"][axis]
+                ),
+                false,
+            )
         } else if let Some(c) = &o.coordinate {
             let id = find_coord(c, &el)?;
             let ang = matches!(coordinates[id.0].kind, CoordinateKind::Joint { joint, .. } if matches!(joints[joint.0].kind, JointKind::Revolute { .. }));
@@ -773,20 +1062,49 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
             }
             let axis = [a[0] / nrm, a[1] / nrm, a[2] / nrm];
             let reference = perpendicular(&axis);
-            (OutputKind::Rotation { body, axis, reference }, format!("{}.angle", r.body.value), true)
+            (
+                OutputKind::Rotation {
+                    body,
+                    axis,
+                    reference,
+                },
+                format!("{}.angle", r.body.value),
+                true,
+            )
         };
-        let name = o.name.as_ref().map(|n| n.value.clone()).unwrap_or(default_name);
+        let name = o
+            .name
+            .as_ref()
+            .map(|n| n.value.clone())
+            .unwrap_or(default_name);
         if outputs.iter().any(|x| x.name == name) {
-            return Err(ctx.err(p, &el, format!("duplicate output name '{name}'"), Some("give the outputs distinct `name:`s".into())));
+            return Err(ctx.err(
+                p,
+                &el,
+                format!("duplicate output name '{name}'"),
+                Some("give the outputs distinct `name:`s".into()),
+            ));
         }
-        outputs.push(Output { name, kind, is_angle });
+        outputs.push(Output {
+            name,
+            kind,
+            is_angle,
+        });
     }
 
     // ---- initial configuration
     for (k, v) in &spec.initial {
         let c = find_coord(k, "initial")?;
         if initial[c.0].is_some() {
-            return Err(ctx.err(pos(k), "initial", format!("coordinate '{}' already has an initial value in its joint or actuator", k.value), Some("give it in one place only".into())));
+            return Err(ctx.err(
+                pos(k),
+                "initial",
+                format!(
+                    "coordinate '{}' already has an initial value in its joint or actuator",
+                    k.value
+                ),
+                Some("give it in one place only".into()),
+            ));
         }
         initial[c.0] = Some(ctx.num(v, "initial")?);
     }
@@ -813,25 +1131,59 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         let a = find_body(&pspec.a, &el)?;
         let b = find_body(&pspec.b, &el)?;
         if a == b {
-            return Err(ctx.err(pos(&pspec.b), &el, "a body cannot be paired with itself", None));
+            return Err(ctx.err(
+                pos(&pspec.b),
+                &el,
+                "a body cannot be paired with itself",
+                None,
+            ));
         }
         for (id, n) in [(a, &pspec.a), (b, &pspec.b)] {
             if bodies[id.0].shapes.is_empty() {
-                return Err(ctx.err(pos(n), &el, format!("body '{}' has no geometry", n.value), Some("add `geometry:` to the body".into())));
+                return Err(ctx.err(
+                    pos(n),
+                    &el,
+                    format!("body '{}' has no geometry", n.value),
+                    Some("add `geometry:` to the body".into()),
+                ));
             }
         }
         let margin = ctx.num(&pspec.margin, &el)?;
-        let stiffness = pspec.stiffness.as_ref().map(|s| ctx.num(s, &el)).transpose()?.unwrap_or(100.0);
-        let delta = pspec.delta.as_ref().map(|s| ctx.num(s, &el)).transpose()?.unwrap_or(0.01);
+        let stiffness = pspec
+            .stiffness
+            .as_ref()
+            .map(|s| ctx.num(s, &el))
+            .transpose()?
+            .unwrap_or(100.0);
+        let delta = pspec
+            .delta
+            .as_ref()
+            .map(|s| ctx.num(s, &el))
+            .transpose()?
+            .unwrap_or(0.01);
         if margin <= 0.0 || stiffness <= 0.0 || delta <= 0.0 {
-            return Err(ctx.err(pos(&pspec.a), &el, "margin, stiffness and delta must be positive", None));
+            return Err(ctx.err(
+                pos(&pspec.a),
+                &el,
+                "margin, stiffness and delta must be positive",
+                None,
+            ));
         }
-        proximity.push(ProximityPair { a, b, margin, stiffness, delta });
+        proximity.push(ProximityPair {
+            a,
+            b,
+            margin,
+            stiffness,
+            delta,
+        });
     }
 
     let model = Model {
         name: spec.name.clone().unwrap_or_else(|| {
-            Path::new(&src.name).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "model".into())
+            Path::new(&src.name)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "model".into())
         }),
         gravity,
         bodies,
@@ -866,7 +1218,11 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
     let (k, n, m, nc) = (model.nq(), model.ny(), model.nz(), model.nc());
     let first_input = spec.inputs.first().map(pos).unwrap_or_default();
     if nc + n != k {
-        let list: Vec<String> = model.constraints.iter().map(|c| format!("{} ({} eq.)", c.name, c.constraint.rows())).collect();
+        let list: Vec<String> = model
+            .constraints
+            .iter()
+            .map(|c| format!("{} ({} eq.)", c.name, c.constraint.rows()))
+            .collect();
         let help = if nc + n > k {
             format!("remove {} input(s) or constraint equation(s); with k = {k} coordinates the inputs and constraints together must number k", nc + n - k)
         } else {
@@ -884,8 +1240,25 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
         ));
     }
     if m > n {
-        let p = spec.outputs.first().and_then(|o| o.name.as_ref().map(pos).or(o.coordinate.as_ref().map(pos)).or(o.point.as_ref().map(|p| pos(&p.body)))).unwrap_or_default();
-        return Err(ctx.err(p, "outputs", format!("m = {m} outputs exceed n = {n} inputs: the task cannot be achieved by the inputs"), Some("remove outputs or add inputs".into())));
+        let p = spec
+            .outputs
+            .first()
+            .and_then(|o| {
+                o.name
+                    .as_ref()
+                    .map(pos)
+                    .or(o.coordinate.as_ref().map(pos))
+                    .or(o.point.as_ref().map(|p| pos(&p.body)))
+            })
+            .unwrap_or_default();
+        return Err(ctx.err(
+            p,
+            "outputs",
+            format!(
+                "m = {m} outputs exceed n = {n} inputs: the task cannot be achieved by the inputs"
+            ),
+            Some("remove outputs or add inputs".into()),
+        ));
     }
     Ok(())
 }
@@ -893,14 +1266,21 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
 fn limits_pair(ctx: &Ctx, l: &NumList, el: &str) -> Result<(f64, f64)> {
     let v = ctx.list(l, 2, el, "limits")?;
     if v[0] >= v[1] {
-        return Err(ctx.err(pos(l), el, format!("limits [{}, {}] are not increasing", v[0], v[1]), Some("write `limits: [lower, upper]` with lower < upper".into())));
+        return Err(ctx.err(
+            pos(l),
+            el,
+            format!("limits [{}, {}] are not increasing", v[0], v[1]),
+            Some("write `limits: [lower, upper]` with lower < upper".into()),
+        ));
     }
     Ok((v[0], v[1]))
 }
 
 fn perpendicular(a: &Vec3<f64>) -> Vec3<f64> {
     // The world axis least aligned with a, projected orthogonal to a.
-    let i = (0..3).min_by(|&i, &j| a[i].abs().total_cmp(&a[j].abs())).unwrap_or(0);
+    let i = (0..3)
+        .min_by(|&i, &j| a[i].abs().total_cmp(&a[j].abs()))
+        .unwrap_or(0);
     let mut e = [0.0; 3];
     e[i] = 1.0;
     let d = e[0] * a[0] + e[1] * a[1] + e[2] * a[2];
@@ -915,11 +1295,18 @@ fn compile_inertia(ctx: &Ctx, spec: &Option<InertiaSpec>, el: &str, at: Pos) -> 
     };
     let comps = [&s.ixx, &s.iyy, &s.izz, &s.ixy, &s.ixz, &s.iyz];
     let n_comp = comps.iter().filter(|c| c.is_some()).count();
-    let forms = usize::from(s.matrix.is_some()) + usize::from(s.principal.is_some()) + usize::from(n_comp > 0);
+    let forms = usize::from(s.matrix.is_some())
+        + usize::from(s.principal.is_some())
+        + usize::from(n_comp > 0);
     if forms != 1 {
         return Err(ctx.err(at, el, "give the inertia in exactly one form: `matrix`, `principal`, or components `ixx`..`iyz` (or `izz` alone for planar models)", None));
     }
-    let g = |o: &Option<Num>| -> Result<f64> { o.as_ref().map(|n| ctx.num(n, el)).transpose().map(|v| v.unwrap_or(0.0)) };
+    let g = |o: &Option<Num>| -> Result<f64> {
+        o.as_ref()
+            .map(|n| ctx.num(n, el))
+            .transpose()
+            .map(|v| v.unwrap_or(0.0))
+    };
     let mut planar_only = false;
     let m = if let Some(mat) = &s.matrix {
         if mat.value.len() != 3 {
@@ -942,13 +1329,25 @@ fn compile_inertia(ctx: &Ctx, spec: &Option<InertiaSpec>, el: &str, at: Pos) -> 
         let v = ctx.vec3(p, el, "principal")?;
         [[v[0], 0.0, 0.0], [0.0, v[1], 0.0], [0.0, 0.0, v[2]]]
     } else {
-        let (ixx, iyy, izz, ixy, ixz, iyz) = (g(&s.ixx)?, g(&s.iyy)?, g(&s.izz)?, g(&s.ixy)?, g(&s.ixz)?, g(&s.iyz)?);
+        let (ixx, iyy, izz, ixy, ixz, iyz) = (
+            g(&s.ixx)?,
+            g(&s.iyy)?,
+            g(&s.izz)?,
+            g(&s.ixy)?,
+            g(&s.ixz)?,
+            g(&s.iyz)?,
+        );
         planar_only = s.izz.is_some() && n_comp == 1;
         [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
     };
     if planar_only {
         if m[2][2] <= 0.0 {
-            return Err(ctx.err(at, el, format!("izz must be positive, got {}", m[2][2]), None));
+            return Err(ctx.err(
+                at,
+                el,
+                format!("izz must be positive, got {}", m[2][2]),
+                None,
+            ));
         }
         return Ok(m);
     }
@@ -974,7 +1373,12 @@ fn compile_shapes(ctx: &Ctx, geo: &[GeometrySpec], el: &str) -> Result<Vec<Shape
             };
             let v = ctx.num(n, el)?;
             if v <= 0.0 {
-                return Err(ctx.err(pos(n), el, format!("`{what}` must be positive, got {v}"), None));
+                return Err(ctx.err(
+                    pos(n),
+                    el,
+                    format!("`{what}` must be positive, got {v}"),
+                    None,
+                ));
             }
             Ok(v)
         };
@@ -987,18 +1391,42 @@ fn compile_shapes(ctx: &Ctx, geo: &[GeometrySpec], el: &str) -> Result<Vec<Shape
                 if s.iter().any(|v| *v <= 0.0) {
                     return Err(ctx.err(p, el, "box sizes must be positive", None));
                 }
-                Shape::Cuboid { half_extents: [s[0] / 2.0, s[1] / 2.0, s[2] / 2.0], pose: ctx.pose(&g.origin, el)? }
+                Shape::Cuboid {
+                    half_extents: [s[0] / 2.0, s[1] / 2.0, s[2] / 2.0],
+                    pose: ctx.pose(&g.origin, el)?,
+                }
             }
-            ShapeType::Sphere => Shape::Ball { radius: positive(&g.radius, "radius")?, pose: ctx.pose(&g.origin, el)? },
-            ShapeType::Cylinder => Shape::Cylinder { radius: positive(&g.radius, "radius")?, length: positive(&g.length, "length")?, pose: ctx.pose(&g.origin, el)? },
+            ShapeType::Sphere => Shape::Ball {
+                radius: positive(&g.radius, "radius")?,
+                pose: ctx.pose(&g.origin, el)?,
+            },
+            ShapeType::Cylinder => Shape::Cylinder {
+                radius: positive(&g.radius, "radius")?,
+                length: positive(&g.length, "length")?,
+                pose: ctx.pose(&g.origin, el)?,
+            },
             ShapeType::Capsule => {
                 let (Some(a), Some(b)) = (&g.from, &g.to) else {
-                    return Err(ctx.err(p, el, "a capsule needs `from: [..]`, `to: [..]` and `radius`", None));
+                    return Err(ctx.err(
+                        p,
+                        el,
+                        "a capsule needs `from: [..]`, `to: [..]` and `radius`",
+                        None,
+                    ));
                 };
                 if g.origin.is_some() {
-                    return Err(ctx.err(p, el, "a capsule is placed by `from`/`to`; remove `origin`", None));
+                    return Err(ctx.err(
+                        p,
+                        el,
+                        "a capsule is placed by `from`/`to`; remove `origin`",
+                        None,
+                    ));
                 }
-                Shape::Capsule { a: ctx.vec3(a, el, "from")?, b: ctx.vec3(b, el, "to")?, radius: positive(&g.radius, "radius")? }
+                Shape::Capsule {
+                    a: ctx.vec3(a, el, "from")?,
+                    b: ctx.vec3(b, el, "to")?,
+                    radius: positive(&g.radius, "radius")?,
+                }
             }
         };
         out.push(shape);

@@ -6,7 +6,7 @@ use crate::kinematics::{com_position, stacked, CHUNK, D8};
 use crate::math::*;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
-use num_dual::{Derivative, Dual2_64};
+use num_dual::Dual2_64;
 
 /// Evaluation results and scratch space for one model (Pinocchio's Model/Data split).
 ///
@@ -73,7 +73,7 @@ pub struct Data {
 
 #[inline]
 fn eps(x: &D8, i: usize) -> f64 {
-    x.eps.0.as_ref().map_or(0.0, |v| v[i])
+    x.eps[i]
 }
 
 #[inline]
@@ -100,7 +100,13 @@ fn mul_tr(a: &Mat3<f64>, b: &Mat3<f64>) -> Mat3<f64> {
 impl Data {
     /// Allocate for `model`.
     pub fn new(model: &Model) -> Data {
-        let (k, nc, n, m, nb) = (model.nq(), model.nc(), model.ny(), model.nz(), model.bodies.len());
+        let (k, nc, n, m, nb) = (
+            model.nq(),
+            model.nc(),
+            model.ny(),
+            model.nz(),
+            model.bodies.len(),
+        );
         let tot = nc + n + m;
         Data {
             q: DVector::zeros(k),
@@ -124,9 +130,9 @@ impl Data {
             jw_dot_a: vec![[0.0; 3]; nb],
             v_com: vec![[0.0; 3]; nb],
             omega: vec![[0.0; 3]; nb],
-            q8: vec![D8::from(0.0); k],
+            q8: vec![D8::constant(0.0); k],
             poses8: vec![Pose::identity(); nb],
-            out8: vec![D8::from(0.0); tot],
+            out8: vec![D8::constant(0.0); tot],
             q2: vec![Dual2_64::from(0.0); k],
             poses2: vec![Pose::identity(); nb],
             out2: vec![Dual2_64::from(0.0); tot],
@@ -153,6 +159,16 @@ impl Data {
     /// Values and first derivatives (chunked forward mode, [`CHUNK`] directions per
     /// pass): Φ_q, r_q, s_q and the body Jacobians J_v, J_ω.
     pub fn update_jacobians(&mut self, model: &Model, q: &[f64]) {
+        self.jacobian_passes(model, q, true);
+    }
+
+    /// Values and Φ_q, r_q, s_q only (no body Jacobians): the kinematic part of
+    /// [`Data::update_jacobians`].
+    pub fn update_kinematic_jacobians(&mut self, model: &Model, q: &[f64]) {
+        self.jacobian_passes(model, q, false);
+    }
+
+    fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
         let k = model.nq();
         let (nc, n) = (model.nc(), model.ny());
         self.q.copy_from_slice(q);
@@ -162,9 +178,9 @@ impl Data {
             let end = (start + CHUNK).min(k);
             for (i, qi) in self.q8.iter_mut().enumerate() {
                 *qi = if (start..end).contains(&i) {
-                    D8::from_re(q[i]).derivative(i - start)
+                    D8::variable(q[i], i - start)
                 } else {
-                    D8::new(q[i], Derivative::none())
+                    D8::constant(q[i])
                 };
             }
             stacked(model, &self.q8, &mut self.poses8, &mut self.out8);
@@ -180,7 +196,7 @@ impl Data {
                     }
                 }
             }
-            for b in 0..nb {
+            for b in 0..if bodies { nb } else { 0 } {
                 let pose = &self.poses8[b];
                 let c = com_position(model, &self.poses8, b);
                 let rre = pose.rot.map(|r| r.map(|x| x.re));

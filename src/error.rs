@@ -56,7 +56,11 @@ impl fmt::Display for Diagnostic {
             writeln!(f, "error: {}: {}", self.element, self.message)?;
         }
         if self.pos.is_known() {
-            writeln!(f, "  --> {}:{}:{}", self.file, self.pos.line, self.pos.column)?;
+            writeln!(
+                f,
+                "  --> {}:{}:{}",
+                self.file, self.pos.line, self.pos.column
+            )?;
             if let Some(src) = &self.source_line {
                 let num = self.pos.line.to_string();
                 let pad = " ".repeat(num.len());
@@ -68,7 +72,8 @@ impl fmt::Display for Diagnostic {
                     .take(col)
                     .map(|c| if c == '\t' { '\t' } else { ' ' })
                     .collect();
-                let width = (self.pos.len.max(1) as usize).min(src.chars().count().saturating_sub(col).max(1));
+                let width = (self.pos.len.max(1) as usize)
+                    .min(src.chars().count().saturating_sub(col).max(1));
                 write!(f, "{pad} | {lead}{}", "^".repeat(width))?;
                 if self.help.is_some() {
                     writeln!(f)?;
@@ -203,7 +208,10 @@ impl Source {
 }
 
 /// The closest candidate to `name` by edit distance, for "did you mean" hints.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
     let mut best: Option<(usize, &str)> = None;
     for c in candidates {
         let d = levenshtein(&name.to_lowercase(), &c.to_lowercase());
@@ -237,7 +245,10 @@ mod tests {
 
     #[test]
     fn suggestions() {
-        assert_eq!(did_you_mean("bom", ["boom", "stick", "bucket"]), Some("boom".into()));
+        assert_eq!(
+            did_you_mean("bom", ["boom", "stick", "bucket"]),
+            Some("boom".into())
+        );
         assert_eq!(did_you_mean("xyz", ["boom", "stick"]), None);
         assert_eq!(levenshtein("kitten", "sitting"), 3);
     }

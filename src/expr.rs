@@ -219,12 +219,19 @@ impl<'a> Parser<'a> {
             self.pos
         };
         match self.peek() {
-            None => self.err(start, "expected a number, a name or '(' but the expression ends here"),
+            None => self.err(
+                start,
+                "expected a number, a name or '(' but the expression ends here",
+            ),
             Some(b'(') => {
                 self.pos += 1;
                 let e = self.expr()?;
                 if self.peek() != Some(b')') {
-                    return self.err(self.pos, "expected ')' to close the '(' opened here".to_string() + &format!(" (at character {})", start + 1));
+                    return self.err(
+                        self.pos,
+                        "expected ')' to close the '(' opened here".to_string()
+                            + &format!(" (at character {})", start + 1),
+                    );
                 }
                 self.pos += 1;
                 Ok(e)
@@ -232,7 +239,8 @@ impl<'a> Parser<'a> {
             Some(c) if c.is_ascii_digit() || c == b'.' => self.number(start),
             Some(c) if c.is_ascii_alphabetic() || c == b'_' => {
                 while self.pos < self.bytes.len()
-                    && (self.bytes[self.pos].is_ascii_alphanumeric() || self.bytes[self.pos] == b'_')
+                    && (self.bytes[self.pos].is_ascii_alphanumeric()
+                        || self.bytes[self.pos] == b'_')
                 {
                     self.pos += 1;
                 }
@@ -242,7 +250,10 @@ impl<'a> Parser<'a> {
                         let names: Vec<&str> = Func::ALL.iter().map(|(n, _, _)| *n).collect();
                         return self.err(
                             start,
-                            format!("unknown function '{name}'; known functions: {}", names.join(", ")),
+                            format!(
+                                "unknown function '{name}'; known functions: {}",
+                                names.join(", ")
+                            ),
                         );
                     };
                     self.pos += 1;
@@ -252,13 +263,19 @@ impl<'a> Parser<'a> {
                         args.push(self.expr()?);
                     }
                     if self.peek() != Some(b')') {
-                        return self.err(self.pos, format!("expected ')' or ',' in the call of '{name}'"));
+                        return self.err(
+                            self.pos,
+                            format!("expected ')' or ',' in the call of '{name}'"),
+                        );
                     }
                     self.pos += 1;
                     if args.len() != arity {
                         return self.err(
                             start,
-                            format!("'{name}' takes {arity} argument(s) but {} were given", args.len()),
+                            format!(
+                                "'{name}' takes {arity} argument(s) but {} were given",
+                                args.len()
+                            ),
                         );
                     }
                     Ok(Expr::Call(func, args, start))
@@ -311,7 +328,10 @@ impl Expr {
         if let Some(c) = p.peek() {
             return p.err(
                 p.pos,
-                format!("unexpected '{}' after a complete expression (missing operator?)", c as char),
+                format!(
+                    "unexpected '{}' after a complete expression (missing operator?)",
+                    c as char
+                ),
             );
         }
         Ok(e)

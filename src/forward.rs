@@ -87,7 +87,12 @@ impl ForwardKinematics {
             }
             let res = self.rhs.norm();
             if !res.is_finite() {
-                return Err(Error::numerical("forward kinematics", "the residual is not finite", model.named_configuration(self.q.as_slice()), None));
+                return Err(Error::numerical(
+                    "forward kinematics",
+                    "the residual is not finite",
+                    model.named_configuration(self.q.as_slice()),
+                    None,
+                ));
             }
             self.data.omega_q_into(&mut self.omega_q);
             if self.lu.factor(&self.omega_q).is_err() {
@@ -120,25 +125,38 @@ impl ForwardKinematics {
         for i in 0..model.ny() {
             out[(nc + i, i)] = 1.0;
         }
-        self.lu.solve_matrix_in_place(out).map_err(|_| self.singular_error(model, "f'(y)"))
+        self.lu
+            .solve_matrix_in_place(out)
+            .map_err(|_| self.singular_error(model, "f'(y)"))
     }
 
     /// K(y, ẏ) = −Ω_q⁻¹ [Φ''[q̇, q̇]; r''[q̇, q̇]] with q̇ = f'(y) ẏ (NOTES.md), into `out`;
     /// `qdot` receives q̇. Uses the factorisation of the last solve.
-    pub fn k_term_into(&mut self, model: &Model, ydot: &[f64], qdot: &mut DVector<f64>, out: &mut DVector<f64>) -> Result<()> {
+    pub fn k_term_into(
+        &mut self,
+        model: &Model,
+        ydot: &[f64],
+        qdot: &mut DVector<f64>,
+        out: &mut DVector<f64>,
+    ) -> Result<()> {
         let nc = model.nc();
         qdot.fill(0.0);
         for i in 0..model.ny() {
             qdot[nc + i] = ydot[i];
         }
-        self.lu.solve_in_place(qdot.as_mut_slice()).map_err(|_| self.singular_error(model, "q̇"))?;
-        self.data.update_second_order(model, self.q.as_slice(), qdot.as_slice());
+        self.lu
+            .solve_in_place(qdot.as_mut_slice())
+            .map_err(|_| self.singular_error(model, "q̇"))?;
+        self.data
+            .update_second_order(model, self.q.as_slice(), qdot.as_slice());
         for i in 0..nc {
             out[i] = -self.data.phi_dd[i];
         }
         for i in 0..model.ny() {
             out[nc + i] = -self.data.r_dd[i];
         }
-        self.lu.solve_in_place(out.as_mut_slice()).map_err(|_| self.singular_error(model, "K"))
+        self.lu
+            .solve_in_place(out.as_mut_slice())
+            .map_err(|_| self.singular_error(model, "K"))
     }
 }

@@ -11,7 +11,7 @@ use crate::math::*;
 use crate::model::*;
 
 /// The dual vector type of one chunked forward-mode pass: 8 directions.
-pub type D8 = num_dual::DualSVec64<8>;
+pub type D8 = crate::jet::Jet<8>;
 /// Directions per chunked pass.
 pub const CHUNK: usize = 8;
 
@@ -27,6 +27,19 @@ fn fmat_mul<D: Real>(a: &Mat3<f64>, b: &Mat3<D>) -> Mat3<D> {
     out
 }
 
+/// `Some((axis index, ±1))` for a revolute joint about ±x, ±y or ±z.
+#[inline]
+fn coordinate_axis(kind: &JointKind) -> Option<(usize, f64)> {
+    if let JointKind::Revolute { axis } = kind {
+        for k in 0..3 {
+            if axis[k].abs() == 1.0 && axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0 {
+                return Some((k, axis[k]));
+            }
+        }
+    }
+    None
+}
+
 /// Pose of every body in world coordinates (index = [`BodyId`]); `poses[0]` is the
 /// ground. `poses.len()` must be `model.bodies.len()`.
 pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
@@ -34,6 +47,12 @@ pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
     for j in &model.joints {
         let o = &j.origin;
         // Joint motion in the joint frame.
+        let o_ident = o.rot == Iso::IDENTITY.rot;
+        let ground = j.parent == BodyId::GROUND;
+        if coordinate_axis(&j.kind).is_some() {
+            revolute_elementary(model, j, q, poses, o_ident, ground);
+            continue;
+        }
         let (rj, tj): (Option<Mat3<D>>, Option<Vec3<D>>) = match j.kind {
             JointKind::Revolute { axis } => (Some(axis_angle(&axis, q[j.coords[0].0])), None),
             JointKind::Prismatic { axis } => {
@@ -42,34 +61,110 @@ pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
             }
             JointKind::Fixed => (None, None),
             JointKind::Spherical => {
-                let e = [q[j.coords[0].0], q[j.coords[1].0], q[j.coords[2].0], q[j.coords[3].0]];
+                let e = [
+                    q[j.coords[0].0],
+                    q[j.coords[1].0],
+                    q[j.coords[2].0],
+                    q[j.coords[3].0],
+                ];
                 (Some(euler_parameters(&e)), None)
             }
         };
-        // Child rotation and translation relative to the parent: O.R Rj, O.t + O.R tj.
-        let rel_rot: Mat3<D> = match &rj {
-            Some(r) => fmat_mul(&o.rot, r),
-            None => o.rot.map(|r| r.map(D::from)),
-        };
-        let mut rel_t: Vec3<D> = o.trans.map(D::from);
-        if let Some(t) = tj {
-            for (i, v) in rel_t.iter_mut().enumerate() {
-                *v += t[0] * o.rot[i][0] + t[1] * o.rot[i][1] + t[2] * o.rot[i][2];
+        // Child pose: R = R_p O.R Rj, t = t_p + R_p (O.t + O.R tj). Products with
+        // constant factors are done in mixed f64 × D arithmetic.
+        let rot: Mat3<D> = match (&rj, ground) {
+            (Some(r), true) => {
+                if o_ident {
+                    *r
+                } else {
+                    fmat_mul(&o.rot, r)
+                }
             }
-        }
-        let pose = if j.parent == BodyId::GROUND {
-            Pose { rot: rel_rot, trans: rel_t }
-        } else {
-            let p = &poses[j.parent.0];
-            let rot = mat_mul(&p.rot, &rel_rot);
-            let rt = mat_vec(&p.rot, &rel_t);
-            Pose {
-                rot,
-                trans: [p.trans[0] + rt[0], p.trans[1] + rt[1], p.trans[2] + rt[2]],
+            (Some(r), false) => {
+                let p = &poses[j.parent.0].rot;
+                if o_ident {
+                    mat_mul(p, r)
+                } else {
+                    mat_mul(&mat_mul_f(p, &o.rot), r)
+                }
+            }
+            (None, true) => o.rot.map(|r| r.map(D::cst)),
+            (None, false) => {
+                let p = &poses[j.parent.0].rot;
+                if o_ident {
+                    *p
+                } else {
+                    mat_mul_f(p, &o.rot)
+                }
             }
         };
+        let trans: Vec3<D> = match (tj, ground) {
+            (None, true) => o.trans.map(D::cst),
+            (None, false) => {
+                let p = &poses[j.parent.0];
+                let rt = mat_vec_f(&p.rot, &o.trans);
+                [p.trans[0] + rt[0], p.trans[1] + rt[1], p.trans[2] + rt[2]]
+            }
+            (Some(t), _) => {
+                let mut rel: Vec3<D> = [D::zero(); 3];
+                for (i, v) in rel.iter_mut().enumerate() {
+                    *v = t[0] * o.rot[i][0] + t[1] * o.rot[i][1] + t[2] * o.rot[i][2] + o.trans[i];
+                }
+                if ground {
+                    rel
+                } else {
+                    let p = &poses[j.parent.0];
+                    let rt = mat_vec(&p.rot, &rel);
+                    [p.trans[0] + rt[0], p.trans[1] + rt[1], p.trans[2] + rt[2]]
+                }
+            }
+        };
+        let pose = Pose { rot, trans };
         poses[j.child.0] = pose;
     }
+}
+
+/// Child pose of a revolute joint about a coordinate axis: R = R_p O.R R_k(±θ)
+/// applied as an elementary column rotation (columns i, j = k+1, k+2 mix), 12
+/// products instead of the 27 of a general matrix product.
+#[inline]
+fn revolute_elementary<D: Real>(
+    model: &Model,
+    j: &Joint,
+    q: &[D],
+    poses: &mut [Pose<D>],
+    o_ident: bool,
+    ground: bool,
+) {
+    let _ = model;
+    let o = &j.origin;
+    let Some((k, sign)) = coordinate_axis(&j.kind) else {
+        return;
+    };
+    let (s, c) = q[j.coords[0].0].sin_cos();
+    let s = if sign < 0.0 { -s } else { s };
+    let base: Mat3<D> = if ground {
+        o.rot.map(|r| r.map(D::cst))
+    } else if o_ident {
+        poses[j.parent.0].rot
+    } else {
+        mat_mul_f(&poses[j.parent.0].rot, &o.rot)
+    };
+    let (ci, cj) = ((k + 1) % 3, (k + 2) % 3);
+    let mut rot = base;
+    for r in 0..3 {
+        let (a, b) = (base[r][ci], base[r][cj]);
+        rot[r][ci] = a * c + b * s;
+        rot[r][cj] = b * c - a * s;
+    }
+    let trans = if ground {
+        o.trans.map(D::cst)
+    } else {
+        let p = &poses[j.parent.0];
+        let rt = mat_vec_f(&p.rot, &o.trans);
+        [p.trans[0] + rt[0], p.trans[1] + rt[1], p.trans[2] + rt[2]]
+    };
+    poses[j.child.0] = Pose { rot, trans };
 }
 
 /// Convenience: f64 body poses (allocates; not for hot loops).
@@ -94,16 +189,25 @@ pub fn constraints<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut
         match &blk.constraint {
             Constraint::ActuatorLength { actuator } => {
                 let a = &model.actuators[*actuator];
-                let d = sub(&point_position(model, poses, a.from), &point_position(model, poses, a.to));
+                let d = sub(
+                    &point_position(model, poses, a.from),
+                    &point_position(model, poses, a.to),
+                );
                 let l = q[a.coord.0];
                 out[r] = (dot(&d, &d) - l * l) * half;
             }
             Constraint::Distance { a, b, length } => {
-                let d = sub(&point_position(model, poses, *a), &point_position(model, poses, *b));
+                let d = sub(
+                    &point_position(model, poses, *a),
+                    &point_position(model, poses, *b),
+                );
                 out[r] = (dot(&d, &d) - length * length) * half;
             }
             Constraint::Coincident { a, b, components } => {
-                let d = sub(&point_position(model, poses, *a), &point_position(model, poses, *b));
+                let d = sub(
+                    &point_position(model, poses, *a),
+                    &point_position(model, poses, *b),
+                );
                 for (i, &c) in components.iter().enumerate() {
                     out[r + i] = d[c];
                 }
@@ -116,7 +220,12 @@ pub fn constraints<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut
                 }
                 out[r] = (s - 1.0) * half;
             }
-            Constraint::Mimic { follower, leader, ratio, offset } => {
+            Constraint::Mimic {
+                follower,
+                leader,
+                ratio,
+                offset,
+            } => {
                 out[r] = q[follower.0] - q[leader.0] * *ratio - *offset;
             }
         }
@@ -134,9 +243,15 @@ pub fn inputs<D: Real>(model: &Model, q: &[D], out: &mut [D]) {
 pub fn outputs<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]) {
     for (o, out_def) in out.iter_mut().zip(&model.outputs) {
         *o = match &out_def.kind {
-            OutputKind::PointComponent { point, axis } => point_position(model, poses, *point)[*axis],
+            OutputKind::PointComponent { point, axis } => {
+                point_position(model, poses, *point)[*axis]
+            }
             OutputKind::Coordinate(c) => q[c.0],
-            OutputKind::Rotation { body, axis, reference } => {
+            OutputKind::Rotation {
+                body,
+                axis,
+                reference,
+            } => {
                 let ru = mat_vec_f(&poses[body.0].rot, reference);
                 let w = [
                     axis[1] * reference[2] - axis[2] * reference[1],

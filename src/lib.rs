@@ -7,7 +7,7 @@
 //! Non-Serial Compound Robotic Manipulators* (2025).
 //!
 //! A model is described in YAML ([`spec`], `docs/format.md`), compiled into an
-//! immutable [`Model`] ([`compile`]), and evaluated into a preallocated [`Data`]:
+//! immutable [`Model`] ([`compile()`]), and evaluated into a preallocated [`Data`]:
 //! constraints Φ(q), inputs y = r(q), outputs z = s(q), their Jacobians and second
 //! directional derivatives, all from one generic implementation ([`kinematics`])
 //! differentiated with dual numbers.
@@ -22,20 +22,21 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod check;
 pub mod assembly;
 pub mod chart;
+pub mod check;
 pub mod compile;
 pub mod data;
 pub mod error;
 pub mod expr;
 pub mod forward;
 pub mod integrate;
+pub mod jet;
 pub mod kinematics;
 pub mod linalg;
 pub mod math;
-pub mod model;
 pub mod metrics;
+pub mod model;
 pub mod selfmotion;
 pub mod singularity;
 pub mod spec;

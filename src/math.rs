@@ -2,10 +2,75 @@
 //! once and evaluated in f64, first-order dual vectors and second-order duals.
 
 use num_dual::DualNum;
+use std::fmt::Debug;
+use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-/// The scalar bound of all kinematic code: a (possibly dual) number over f64.
-pub trait Real: DualNum<Primitive = f64> + Copy + Send + Sync {}
-impl<T: DualNum<Primitive = f64> + Copy + Send + Sync> Real for T {}
+/// The scalar bound of all kinematic code: f64 or a dual number over f64.
+///
+/// Implemented for every num-dual number type (`f64`, `Dual64`, `Dual2_64`,
+/// `HyperDual64`, `DualSVec64<N>`, ...) and for the flat [`crate::jet::Jet`] used by
+/// the chunked Jacobian pass.
+pub trait Real:
+    Copy
+    + Debug
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+{
+    /// A constant.
+    fn cst(x: f64) -> Self;
+    /// The real part.
+    fn value(&self) -> f64;
+    /// (sin x, cos x).
+    fn sin_cos(self) -> (Self, Self);
+    /// √x.
+    fn sqrt(self) -> Self;
+    /// atan2(self, x).
+    fn atan2(self, x: Self) -> Self;
+    /// 0.
+    #[inline]
+    fn zero() -> Self {
+        Self::cst(0.0)
+    }
+    /// 1.
+    #[inline]
+    fn one() -> Self {
+        Self::cst(1.0)
+    }
+}
+
+impl<T: DualNum<Primitive = f64> + Copy + Send + Sync> Real for T {
+    #[inline]
+    fn cst(x: f64) -> Self {
+        T::from(x)
+    }
+    #[inline]
+    fn value(&self) -> f64 {
+        self.re()
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        DualNum::sin_cos(&self)
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        DualNum::sqrt(&self)
+    }
+    #[inline]
+    fn atan2(self, x: Self) -> Self {
+        DualNum::atan2(&self, x)
+    }
+}
 
 /// A 3-vector.
 pub type Vec3<D> = [D; 3];
@@ -35,8 +100,8 @@ impl<D: Real> Pose<D> {
     /// Lift an f64 pose.
     pub fn from_f64(rot: &Mat3<f64>, trans: &Vec3<f64>) -> Self {
         Pose {
-            rot: rot.map(|r| r.map(D::from)),
-            trans: trans.map(D::from),
+            rot: rot.map(|r| r.map(D::cst)),
+            trans: trans.map(D::cst),
         }
     }
 
@@ -108,7 +173,7 @@ pub fn mat_vec<D: Real>(a: &Mat3<D>, v: &Vec3<D>) -> Vec3<D> {
 }
 
 /// Rotation by angle θ about the unit axis a (Rodrigues):
-/// R = I + sin θ [a]× + (1 − cos θ) [a]×².
+/// `R = I + sin θ [a]× + (1 − cos θ) [a]×²`.
 #[inline]
 pub fn axis_angle<D: Real>(a: &Vec3<f64>, theta: D) -> Mat3<D> {
     let (s, c) = theta.sin_cos();
@@ -123,11 +188,11 @@ pub fn axis_angle<D: Real>(a: &Vec3<f64>, theta: D) -> Mat3<D> {
 }
 
 /// Rotation matrix of Euler parameters e = (e0, e1, e2, e3) (unit quaternion
-/// w, x, y, z): R = (2e0² − 1) I + 2(ẽ ẽᵀ + e0 [ẽ]×), exact on eᵀe = 1.
+/// w, x, y, z): `R = (2e0² − 1) I + 2(ẽ ẽᵀ + e0 [ẽ]×)`, exact on eᵀe = 1.
 #[inline]
 pub fn euler_parameters<D: Real>(e: &[D; 4]) -> Mat3<D> {
     let [e0, e1, e2, e3] = *e;
-    let two = D::from(2.0);
+    let two = D::cst(2.0);
     let d = two * e0 * e0 - D::one();
     [
         [
@@ -215,7 +280,7 @@ mod tests {
         let rtr = mat_mul(&transpose(&r), &r);
         for (i, row) in rtr.iter().enumerate() {
             for (j, v) in row.iter().enumerate() {
-                assert!((v - if i == j { 1.0 } else { 0.0 }).abs() < 1e-15);
+                assert!((v - if i == j { 1.0f64 } else { 0.0 }).abs() < 1e-15);
             }
         }
         // Euler parameters of the same rotation agree with Rodrigues.
@@ -233,6 +298,8 @@ mod tests {
     fn eigenvalues() {
         let a = [[2.0, 1.0, 0.0], [1.0, 2.0, 0.0], [0.0, 0.0, 5.0]];
         let e = sym_eigenvalues(&a);
-        assert!((e[0] - 1.0).abs() < 1e-12 && (e[1] - 3.0).abs() < 1e-12 && (e[2] - 5.0).abs() < 1e-12);
+        assert!(
+            (e[0] - 1.0).abs() < 1e-12 && (e[1] - 3.0).abs() < 1e-12 && (e[2] - 5.0).abs() < 1e-12
+        );
     }
 }

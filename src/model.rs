@@ -1,6 +1,6 @@
 //! The compiled, immutable, index-based model.
 //!
-//! Produced by [`crate::compile`]; nothing in it is looked up by string when
+//! Produced by [`crate::compile()`]; nothing in it is looked up by string when
 //! evaluating. Mutable state and scratch space live in [`crate::Data`].
 
 use crate::math::{Mat3, Vec3};
@@ -335,7 +335,7 @@ pub struct Model {
     /// Constraint blocks in Φ row order: actuator lengths, then loop constraints in
     /// file order, then Euler-parameter normalisations.
     pub constraints: Vec<ConstraintBlock>,
-    /// Input coordinates (y = r(q) = q[inputs]).
+    /// Input coordinates (`y = r(q) = q[inputs]`).
     pub inputs: Vec<CoordId>,
     /// Outputs.
     pub outputs: Vec<Output>,

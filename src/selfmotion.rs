@@ -26,7 +26,14 @@ pub struct SelfMotionPoint {
 
 /// Move an evaluator on `chart` from its current (z, v) to (z, v) targets by
 /// continuation in `steps` equal steps (Newton warm-started along the way).
-pub fn continue_to(model: &Model, chart: &Chart, eval: &mut ChartEvaluator, z: &[f64], v: &[f64], steps: usize) -> Result<()> {
+pub fn continue_to(
+    model: &Model,
+    chart: &Chart,
+    eval: &mut ChartEvaluator,
+    z: &[f64],
+    v: &[f64],
+    steps: usize,
+) -> Result<()> {
     let z0 = eval.z.clone();
     let v0 = eval.v.clone();
     let steps = steps.max(1);
@@ -68,15 +75,35 @@ fn point(model: &Model, eval: &ChartEvaluator, chart0: &Chart, chart: usize) -> 
 /// gives (lo, hi) per self-motion coordinate; `steps` points per coordinate. The
 /// grid is traversed in serpentine order so that every solve is warm-started from
 /// a neighbour. Points where the chart does not reach are skipped and counted.
-pub fn sample_grid(model: &Model, q0: &[f64], z: &[f64], ranges: &[(f64, f64)], steps: usize) -> Result<(Vec<SelfMotionPoint>, usize)> {
+pub fn sample_grid(
+    model: &Model,
+    q0: &[f64],
+    z: &[f64],
+    ranges: &[(f64, f64)],
+    steps: usize,
+) -> Result<(Vec<SelfMotionPoint>, usize)> {
     let nv = model.nv();
     if ranges.len() != nv {
-        return Err(Error::numerical("self-motion", format!("{} ranges given for {nv} self-motion coordinates", ranges.len()), vec![], Some("give one lo:hi range per self-motion coordinate".into())));
+        return Err(Error::numerical(
+            "self-motion",
+            format!(
+                "{} ranges given for {nv} self-motion coordinates",
+                ranges.len()
+            ),
+            vec![],
+            Some("give one lo:hi range per self-motion coordinate".into()),
+        ));
     }
     let chart = Chart::new(model, q0)?;
     let mut eval = ChartEvaluator::new(model, &chart);
     let steps = steps.max(1);
-    let at = |r: (f64, f64), i: usize| if steps == 1 { r.0 } else { r.0 + (r.1 - r.0) * i as f64 / (steps - 1) as f64 };
+    let at = |r: (f64, f64), i: usize| {
+        if steps == 1 {
+            r.0
+        } else {
+            r.0 + (r.1 - r.0) * i as f64 / (steps - 1) as f64
+        }
+    };
     // Move to z at the first grid point.
     let first: Vec<f64> = ranges.iter().map(|r| at(*r, 0)).collect();
     continue_to(model, &chart, &mut eval, z, &first, 50)?;
@@ -116,7 +143,13 @@ pub fn sample_grid(model: &Model, q0: &[f64], z: &[f64], ranges: &[(f64, f64)], 
 /// every chart transition the direction is carried over as the same q-space
 /// direction re-expressed on the new chart, Δv_new = V_newᵀ V_old Δv (rescaled to the
 /// same length). `z` must be reachable from s(q0) (the walk first moves there).
-pub fn sweep(model: &Model, q0: &[f64], z: &[f64], dv: &[f64], steps: usize) -> Result<(Vec<SelfMotionPoint>, ChartTracker)> {
+pub fn sweep(
+    model: &Model,
+    q0: &[f64],
+    z: &[f64],
+    dv: &[f64],
+    steps: usize,
+) -> Result<(Vec<SelfMotionPoint>, ChartTracker)> {
     let mut tr = ChartTracker::new(model, q0)?;
     let chart0 = tr.chart.clone();
     let v_start = tr.eval.v.clone();
@@ -127,10 +160,17 @@ pub fn sweep(model: &Model, q0: &[f64], z: &[f64], dv: &[f64], steps: usize) -> 
     out.push(point(model, &tr.eval, &chart0, 0));
     for _ in 0..steps {
         let v_next = &tr.eval.v + &dir;
-        if tr.eval.solve(model, &tr.chart, z, v_next.as_slice()).is_err() {
+        if tr
+            .eval
+            .solve(model, &tr.chart, z, v_next.as_slice())
+            .is_err()
+        {
             // Switch charts at the last good configuration and retry on the new chart.
             let q_dir = &tr.chart.v_mat * &dir;
-            let last = out.last().map(|p| p.q.clone()).unwrap_or_else(|| q0.to_vec());
+            let last = out
+                .last()
+                .map(|p| p.q.clone())
+                .unwrap_or_else(|| q0.to_vec());
             tr.transition_at(model, &last, TransitionReason::Failure)?;
             dir = rescale(tr.chart.v_mat.transpose() * q_dir, len);
             let v_next = &tr.eval.v + &dir;

@@ -30,8 +30,12 @@ impl SingularityKind {
     pub fn describe(self) -> &'static str {
         match self {
             SingularityKind::Constraint => "Φ_q loses rank (dependent constraints)",
-            SingularityKind::Input => "Ω_q = [Φ_q; r_q] is singular (the inputs do not determine the configuration)",
-            SingularityKind::Task => "Λ_q = [Φ_q; s_q] loses rank (the outputs are dependent: task singularity)",
+            SingularityKind::Input => {
+                "Ω_q = [Φ_q; r_q] is singular (the inputs do not determine the configuration)"
+            }
+            SingularityKind::Task => {
+                "Λ_q = [Φ_q; s_q] loses rank (the outputs are dependent: task singularity)"
+            }
         }
     }
 }
@@ -113,7 +117,15 @@ impl Default for PathGuard {
 }
 
 /// The approach to a singular set, detected along a path.
-pub fn singular_approach_error(model: &Model, what: &str, kind: SingularityKind, step: usize, sigma: f64, sigma0: f64, q: &[f64]) -> Error {
+pub fn singular_approach_error(
+    model: &Model,
+    what: &str,
+    kind: SingularityKind,
+    step: usize,
+    sigma: f64,
+    sigma0: f64,
+    q: &[f64],
+) -> Error {
     Error::numerical(
         what,
         format!(
@@ -128,7 +140,12 @@ pub fn singular_approach_error(model: &Model, what: &str, kind: SingularityKind,
 /// Follow forward kinematics q = f(y) along a sequence of inputs from the assembled
 /// configuration `q0`, with the tangent predictor q ← q + f'(y)Δy and singular-set
 /// monitoring of Ω_q. Returns the configurations (one per y).
-pub fn forward_path(model: &Model, q0: &[f64], ys: &[Vec<f64>], guard: &PathGuard) -> Result<Vec<Vec<f64>>> {
+pub fn forward_path(
+    model: &Model,
+    q0: &[f64],
+    ys: &[Vec<f64>],
+    guard: &PathGuard,
+) -> Result<Vec<Vec<f64>>> {
     let k = model.nq();
     let n = model.ny();
     let mut fk = ForwardKinematics::new(model, q0);
@@ -151,12 +168,32 @@ pub fn forward_path(model: &Model, q0: &[f64], ys: &[Vec<f64>], guard: &PathGuar
                 let s = min_singular_value(&om);
                 let s0 = sigma0.unwrap_or(s);
                 // Newton failed: if Ω_q was degrading, this is the fold of a singular set.
-                return Err(if s < 0.5 * s0 { singular_approach_error(model, "forward kinematics", SingularityKind::Input, step, s, s0, last_good.as_slice()) } else { e });
+                return Err(if s < 0.5 * s0 {
+                    singular_approach_error(
+                        model,
+                        "forward kinematics",
+                        SingularityKind::Input,
+                        step,
+                        s,
+                        s0,
+                        last_good.as_slice(),
+                    )
+                } else {
+                    e
+                });
             }
             let corr = (&fk.q - &predicted).norm();
             if corr > guard.max_correction_ratio * pred_len.max(1e-300) && corr > 1e-8 {
                 let s = min_singular_value(&om);
-                return Err(singular_approach_error(model, "forward kinematics", SingularityKind::Input, step, s, sigma0.unwrap_or(s), fk.q.as_slice()));
+                return Err(singular_approach_error(
+                    model,
+                    "forward kinematics",
+                    SingularityKind::Input,
+                    step,
+                    s,
+                    sigma0.unwrap_or(s),
+                    fk.q.as_slice(),
+                ));
             }
         } else {
             fk.solve(model, y)?;
@@ -165,7 +202,15 @@ pub fn forward_path(model: &Model, q0: &[f64], ys: &[Vec<f64>], guard: &PathGuar
         let s = min_singular_value(&om);
         let s0 = *sigma0.get_or_insert(s);
         if s < guard.relative * s0 || s < guard.absolute {
-            return Err(singular_approach_error(model, "forward kinematics", SingularityKind::Input, step, s, s0, fk.q.as_slice()));
+            return Err(singular_approach_error(
+                model,
+                "forward kinematics",
+                SingularityKind::Input,
+                step,
+                s,
+                s0,
+                fk.q.as_slice(),
+            ));
         }
         out.push(fk.q.iter().copied().collect());
         y_prev = Some(y.clone());

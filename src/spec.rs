@@ -1,7 +1,7 @@
 //! The user-facing model description: serde types that mirror the YAML file format
 //! exactly (see `docs/format.md`). Unknown fields and duplicate keys are rejected.
 //!
-//! A [`ModelSpec`] is what the file says; [`crate::compile`] turns it into a validated,
+//! A [`ModelSpec`] is what the file says; [`crate::compile()`] turns it into a validated,
 //! indexed [`crate::Model`]. Every name and number keeps its position in the file
 //! ([`Spanned`]) so that semantic errors can point at the line and column.
 

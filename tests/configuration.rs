@@ -17,7 +17,10 @@ fn q0(model: &Model) -> Vec<f64> {
 fn w_of_q(model: &Model, chart: &Chart, q: &[f64]) -> Vec<f64> {
     let mut d = Data::new(model);
     d.update_values(model, q);
-    d.s.iter().copied().chain(chart.v_of_q(q).iter().copied()).collect()
+    d.s.iter()
+        .copied()
+        .chain(chart.v_of_q(q).iter().copied())
+        .collect()
 }
 
 fn y_of_q(model: &Model, q: &[f64]) -> Vec<f64> {
@@ -80,11 +83,22 @@ fn velocity_and_acceleration_against_finite_differences() {
         // a smooth curve w(t) = w̄ + a sin(ωt + φ)
         let amp: Vec<f64> = (0..n).map(|i| 0.05 + 0.02 * i as f64).collect();
         let om: Vec<f64> = (0..n).map(|i| 1.0 + 0.3 * i as f64).collect();
-        let wbar: Vec<f64> = chart.z_bar.iter().chain(chart.v_bar.iter()).copied().collect();
+        let wbar: Vec<f64> = chart
+            .z_bar
+            .iter()
+            .chain(chart.v_bar.iter())
+            .copied()
+            .collect();
         let w = |t: f64| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-            let p = (0..n).map(|i| wbar[i] + amp[i] * (om[i] * t + i as f64).sin()).collect();
-            let v = (0..n).map(|i| amp[i] * om[i] * (om[i] * t + i as f64).cos()).collect();
-            let a = (0..n).map(|i| -amp[i] * om[i] * om[i] * (om[i] * t + i as f64).sin()).collect();
+            let p = (0..n)
+                .map(|i| wbar[i] + amp[i] * (om[i] * t + i as f64).sin())
+                .collect();
+            let v = (0..n)
+                .map(|i| amp[i] * om[i] * (om[i] * t + i as f64).cos())
+                .collect();
+            let a = (0..n)
+                .map(|i| -amp[i] * om[i] * om[i] * (om[i] * t + i as f64).sin())
+                .collect();
             (p, v, a)
         };
         let m = model.nz();
@@ -106,8 +120,18 @@ fn velocity_and_acceleration_against_finite_differences() {
             let fd_v = (&qp - &qm) / (2.0 * h);
             let fd_a = (&qp - 2.0 * &qc + &qm) / (h * h);
             for i in 0..model.nq() {
-                assert!(rel_err(qdot[i], fd_v[i]) < 1e-6, "{name} t={t}: q̇[{i}] = {} vs FD {}", qdot[i], fd_v[i]);
-                assert!(rel_err(qdd[i], fd_a[i]) < 1e-6, "{name} t={t}: q̈[{i}] = {} vs FD {}", qdd[i], fd_a[i]);
+                assert!(
+                    rel_err(qdot[i], fd_v[i]) < 1e-6,
+                    "{name} t={t}: q̇[{i}] = {} vs FD {}",
+                    qdot[i],
+                    fd_v[i]
+                );
+                assert!(
+                    rel_err(qdd[i], fd_a[i]) < 1e-6,
+                    "{name} t={t}: q̈[{i}] = {} vs FD {}",
+                    qdd[i],
+                    fd_a[i]
+                );
                 assert!((ev.qdot[i] - qdot[i]).abs() < 1e-14);
             }
         }
@@ -116,27 +140,54 @@ fn velocity_and_acceleration_against_finite_differences() {
 
 #[test]
 fn long_self_motion_sweep_crosses_charts() {
-    for (name, dv, steps) in [("material_loader.yaml", vec![0.004, 0.0], 400), ("planar_3r.yaml", vec![0.01], 500)] {
+    for (name, dv, steps) in [
+        ("material_loader.yaml", vec![0.004, 0.0], 400),
+        ("planar_3r.yaml", vec![0.01], 500),
+    ] {
         let model = load(name);
         let q0 = q0(&model);
         let mut d = Data::new(&model);
         d.update_values(&model, &q0);
         let z: Vec<f64> = d.s.iter().copied().collect();
         let (pts, tracker) = compound::selfmotion::sweep(&model, &q0, &z, &dv, steps).unwrap();
-        assert!(tracker.transitions >= 2, "{name}: only {} transitions", tracker.transitions);
+        assert!(
+            tracker.transitions >= 2,
+            "{name}: only {} transitions",
+            tracker.transitions
+        );
         let mut max_jump: f64 = 0.0;
         let step_len: f64 = dv.iter().map(|x| x * x).sum::<f64>().sqrt();
         for p in &pts {
-            assert!(p.residual < 1e-12, "{name}: |Λ| = {:e} at chart {}", p.residual, p.chart);
+            assert!(
+                p.residual < 1e-12,
+                "{name}: |Λ| = {:e} at chart {}",
+                p.residual,
+                p.chart
+            );
         }
         for w in pts.windows(2) {
-            let jump: f64 = w[0].q.iter().zip(&w[1].q).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+            let jump: f64 = w[0]
+                .q
+                .iter()
+                .zip(&w[1].q)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt();
             max_jump = max_jump.max(jump);
         }
         // continuity: no step in q is more than a few times the step in v (no branch jumps)
-        assert!(max_jump < 5.0 * step_len, "{name}: max |Δq| = {max_jump} for |Δv| = {step_len}");
+        assert!(
+            max_jump < 5.0 * step_len,
+            "{name}: max |Δq| = {max_jump} for |Δv| = {step_len}"
+        );
         // the walk actually travelled along the manifold
-        let travel: f64 = pts[0].q.iter().zip(&pts.last().unwrap().q).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+        let travel: f64 = pts[0]
+            .q
+            .iter()
+            .zip(&pts.last().unwrap().q)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
         assert!(travel > 0.5, "{name}: travelled only {travel}");
     }
 }
@@ -158,8 +209,15 @@ fn cyclicity_versus_pseudoinverse_drift() {
     let period = 4.0;
     let zloop = |t: f64| -> (Vec<f64>, Vec<f64>) {
         let a = 2.0 * std::f64::consts::PI * t / period;
-        let z = vec![chart.z_bar[0] + 0.3 * a.sin(), chart.z_bar[1] + 0.2 * (1.0 - a.cos()), chart.z_bar[2] + 0.15 * (2.0 * a).sin()];
-        let zd = vec![0.3 * a.cos(), 0.2 * a.sin(), 0.3 * (2.0 * a).cos()].iter().map(|x| x * 2.0 * std::f64::consts::PI / period).collect();
+        let z = vec![
+            chart.z_bar[0] + 0.3 * a.sin(),
+            chart.z_bar[1] + 0.2 * (1.0 - a.cos()),
+            chart.z_bar[2] + 0.15 * (2.0 * a).sin(),
+        ];
+        let zd = [0.3 * a.cos(), 0.2 * a.sin(), 0.3 * (2.0 * a).cos()]
+            .iter()
+            .map(|x| x * 2.0 * std::f64::consts::PI / period)
+            .collect();
         (z, zd)
     };
     let steps = 4000;
@@ -170,8 +228,15 @@ fn cyclicity_versus_pseudoinverse_drift() {
     }
     let y_end = y_of_q(&model, ev.q.as_slice());
     let y0 = y_of_q(&model, &q0);
-    let chart_err: f64 = y_end.iter().zip(&y0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    assert!(chart_err < 1e-10, "chart method: |y(T) − y(0)| = {chart_err:e}");
+    let chart_err: f64 = y_end
+        .iter()
+        .zip(&y0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        chart_err < 1e-10,
+        "chart method: |y(T) − y(0)| = {chart_err:e}"
+    );
 
     // Pseudoinverse rate law ẏ = J⁺ ż (Eq. 2.2 with ẏ⁰ = 0), RK4 on the same loop.
     let mut fk = ForwardKinematics::new(&model, &q0);
@@ -195,11 +260,25 @@ fn cyclicity_versus_pseudoinverse_drift() {
     fk.solve(&model, y.as_slice()).unwrap();
     let z_end: Vec<f64> = fk.data.s.iter().copied().collect();
     let (z0, _) = zloop(0.0);
-    let z_err: f64 = z_end.iter().zip(&z0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    assert!(z_err < 1e-6, "pseudoinverse: task loop should close, |z(T) − z(0)| = {z_err:e}");
-    let drift: f64 = y.iter().zip(&y0).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let z_err: f64 = z_end
+        .iter()
+        .zip(&z0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        z_err < 1e-6,
+        "pseudoinverse: task loop should close, |z(T) − z(0)| = {z_err:e}"
+    );
+    let drift: f64 = y
+        .iter()
+        .zip(&y0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     eprintln!("cyclicity: chart |y(T)-y(0)| = {chart_err:.2e}, pseudoinverse drift = {drift:.3e}");
-    assert!(drift > 1e-3, "pseudoinverse drift {drift:e} should be visible");
+    assert!(
+        drift > 1e-3,
+        "pseudoinverse drift {drift:e} should be visible"
+    );
 }
 
 #[test]
@@ -209,19 +288,33 @@ fn singularity_detection_loader_cylinder_aligned_with_boom() {
     let model = load("material_loader.yaml");
     let q0 = q0(&model);
     let y0 = y_of_q(&model, &q0);
-    let ys: Vec<Vec<f64>> = (1..=400).map(|i| {
-        let mut y = y0.clone();
-        y[2] = y0[2] + (3.0 - y0[2]) * i as f64 / 400.0;
-        y
-    }).collect();
-    let e = compound::singularity::forward_path(&model, &q0, &ys, &Default::default()).unwrap_err().to_string();
-    assert!(e.contains("approaching a singular configuration") && e.contains("Ω_q"), "{e}");
-    assert!(e.contains("q3 = ") && e.contains("q4 = "), "message must give the configuration: {e}");
+    let ys: Vec<Vec<f64>> = (1..=400)
+        .map(|i| {
+            let mut y = y0.clone();
+            y[2] = y0[2] + (3.0 - y0[2]) * i as f64 / 400.0;
+            y
+        })
+        .collect();
+    let e = compound::singularity::forward_path(&model, &q0, &ys, &Default::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("approaching a singular configuration") && e.contains("Ω_q"),
+        "{e}"
+    );
+    assert!(
+        e.contains("q3 = ") && e.contains("q4 = "),
+        "message must give the configuration: {e}"
+    );
     // the exact singular configuration is classified
     let mut qs = q0.clone();
     qs[2] = 3.0;
     qs[3] = std::f64::consts::FRAC_PI_2;
     let reg = compound::singularity::regularity(&model, &qs, 1e-9);
-    assert!(reg.failing.contains(&compound::singularity::SingularityKind::Input), "{reg:?}");
+    assert!(
+        reg.failing
+            .contains(&compound::singularity::SingularityKind::Input),
+        "{reg:?}"
+    );
     assert!(compound::singularity::regularity(&model, &q0, 1e-9).is_regular());
 }

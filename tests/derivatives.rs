@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use compound::kinematics::{stacked, body_poses, com_position};
+use compound::kinematics::{body_poses, com_position, stacked};
 use compound::math::Pose;
 use compound::{Data, Model};
 use num_dual::{Dual64, HyperDual64};
@@ -32,7 +32,9 @@ fn jacobian_rows(d: &Data) -> Vec<Vec<f64>> {
 fn body_state(model: &Model, q: &[f64]) -> (Vec<[[f64; 3]; 3]>, Vec<[f64; 3]>) {
     let mut poses = vec![Pose::identity(); model.bodies.len()];
     body_poses(model, q, &mut poses);
-    let com = (0..model.bodies.len()).map(|b| com_position(model, &poses, b)).collect();
+    let com = (0..model.bodies.len())
+        .map(|b| com_position(model, &poses, b))
+        .collect();
     (poses.iter().map(|p| p.rot).collect(), com)
 }
 
@@ -45,7 +47,21 @@ fn check_model(name: &str) {
     let h2 = 1e-4;
     let nb = model.bodies.len();
     for trial in 0..50 {
-        let q: Vec<f64> = model.q_guess.iter().map(|v| v + rng.range(-0.5, 0.5)).collect();
+        let mut q: Vec<f64> = model
+            .q_guess
+            .iter()
+            .map(|v| v + rng.range(-0.5, 0.5))
+            .collect();
+        // Angular velocity is defined on the Euler-parameter sphere eᵀe = 1, where R(e)
+        // is a rotation: normalise each spherical joint's parameters.
+        for j in &model.joints {
+            if j.kind == compound::model::JointKind::Spherical {
+                let n: f64 = j.coords.iter().map(|c| q[c.0] * q[c.0]).sum::<f64>().sqrt();
+                for c in &j.coords {
+                    q[c.0] /= n;
+                }
+            }
+        }
         let a = rng.vec(k, 1.0);
         data.update_jacobians(&model, &q);
         let jac = jacobian_rows(&data);
@@ -60,16 +76,23 @@ fn check_model(name: &str) {
             let (fp, fm) = (f_stacked(&model, &qp), f_stacked(&model, &qm));
             for (i, row) in jac.iter().enumerate() {
                 let fd = (fp[i] - fm[i]) / (2.0 * h);
-                assert!(rel_err(row[j], fd) < 1e-6, "{name} trial {trial}: d f{i}/dq{j} = {} vs FD {fd}", row[j]);
+                assert!(
+                    rel_err(row[j], fd) < 1e-6,
+                    "{name} trial {trial}: d f{i}/dq{j} = {} vs FD {fd}",
+                    row[j]
+                );
             }
             let ((rp, cp), (rm, cm)) = (body_state(&model, &qp), body_state(&model, &qm));
             let (r0, _) = body_state(&model, &q);
             for b in 0..nb {
                 for ax in 0..3 {
                     let fd = (cp[b][ax] - cm[b][ax]) / (2.0 * h);
-                    assert!(rel_err(jv[(3 * b + ax, j)], fd) < 1e-6, "{name}: J_v body {b}");
+                    assert!(
+                        rel_err(jv[(3 * b + ax, j)], fd) < 1e-6,
+                        "{name}: J_v body {b}"
+                    );
                 }
-                // ω_j = vee(dR/dq_j Rᵀ)
+                // ω_j = vee(skew(dR/dq_j Rᵀ)) (exactly skew when the direction is tangent)
                 let mut w = [[0.0; 3]; 3];
                 for r in 0..3 {
                     for c in 0..3 {
@@ -78,15 +101,30 @@ fn check_model(name: &str) {
                         }
                     }
                 }
-                let om = [w[2][1], w[0][2], w[1][0]];
+                let om = [
+                    0.5 * (w[2][1] - w[1][2]),
+                    0.5 * (w[0][2] - w[2][0]),
+                    0.5 * (w[1][0] - w[0][1]),
+                ];
                 for ax in 0..3 {
-                    assert!(rel_err(jw[(3 * b + ax, j)], om[ax]) < 1e-6, "{name}: J_ω body {b} axis {ax}: {} vs {}", jw[(3 * b + ax, j)], om[ax]);
+                    assert!(
+                        rel_err(jw[(3 * b + ax, j)], om[ax]) < 1e-6,
+                        "{name}: J_ω body {b} axis {ax}: {} vs {}",
+                        jw[(3 * b + ax, j)],
+                        om[ax]
+                    );
                 }
             }
         }
         // --- second directional derivatives: Dual2 pass vs FD of the Jacobian pass along a
         data.update_second_order(&model, &q, &a);
-        let dd: Vec<f64> = data.phi_dd.iter().chain(data.r_dd.iter()).chain(data.s_dd.iter()).copied().collect();
+        let dd: Vec<f64> = data
+            .phi_dd
+            .iter()
+            .chain(data.r_dd.iter())
+            .chain(data.s_dd.iter())
+            .copied()
+            .collect();
         let jva = data.jv_dot_a.clone();
         let jwa = data.jw_dot_a.clone();
         let mut dp = Data::new(&model);
@@ -99,14 +137,32 @@ fn check_model(name: &str) {
         let scale: f64 = a.iter().map(|x| x * x).sum::<f64>().sqrt();
         for i in 0..dd.len() {
             let ja: f64 = (0..k).map(|j| (jp[i][j] - jm[i][j]) * a[j]).sum::<f64>() / (2.0 * h2);
-            assert!(rel_err(dd[i], ja) / scale.max(1.0) < 1e-6, "{name}: f{i}''[a,a] = {} vs FD {ja}", dd[i]);
+            assert!(
+                rel_err(dd[i], ja) / scale.max(1.0) < 1e-6,
+                "{name}: f{i}''[a,a] = {} vs FD {ja}",
+                dd[i]
+            );
         }
         for b in 0..nb {
             for ax in 0..3 {
-                let fv: f64 = (0..k).map(|j| (dp.jv[(3 * b + ax, j)] - dm.jv[(3 * b + ax, j)]) * a[j]).sum::<f64>() / (2.0 * h2);
-                let fw: f64 = (0..k).map(|j| (dp.jw[(3 * b + ax, j)] - dm.jw[(3 * b + ax, j)]) * a[j]).sum::<f64>() / (2.0 * h2);
-                assert!(rel_err(jva[b][ax], fv) < 1e-6, "{name}: J̇_v a body {b}: {} vs {fv}", jva[b][ax]);
-                assert!(rel_err(jwa[b][ax], fw) < 1e-6, "{name}: J̇_ω a body {b}: {} vs {fw}", jwa[b][ax]);
+                let fv: f64 = (0..k)
+                    .map(|j| (dp.jv[(3 * b + ax, j)] - dm.jv[(3 * b + ax, j)]) * a[j])
+                    .sum::<f64>()
+                    / (2.0 * h2);
+                let fw: f64 = (0..k)
+                    .map(|j| (dp.jw[(3 * b + ax, j)] - dm.jw[(3 * b + ax, j)]) * a[j])
+                    .sum::<f64>()
+                    / (2.0 * h2);
+                assert!(
+                    rel_err(jva[b][ax], fv) < 1e-6,
+                    "{name}: J̇_v a body {b}: {} vs {fv}",
+                    jva[b][ax]
+                );
+                assert!(
+                    rel_err(jwa[b][ax], fw) < 1e-6,
+                    "{name}: J̇_ω a body {b}: {} vs {fw}",
+                    jwa[b][ax]
+                );
                 // velocities from the second-order pass agree with J a
                 let jva_: f64 = (0..k).map(|j| jv[(3 * b + ax, j)] * a[j]).sum();
                 assert!((data.v_com[b][ax] - jva_).abs() < 1e-12);
@@ -117,19 +173,43 @@ fn check_model(name: &str) {
         let mut poses1 = vec![Pose::<Dual64>::identity(); nb];
         let mut out1 = vec![Dual64::from(0.0); n];
         for j in 0..k {
-            let qd: Vec<Dual64> = q.iter().enumerate().map(|(i, &v)| if i == j { Dual64::from(v).derivative() } else { Dual64::from(v) }).collect();
+            let qd: Vec<Dual64> = q
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    if i == j {
+                        Dual64::from(v).derivative()
+                    } else {
+                        Dual64::from(v)
+                    }
+                })
+                .collect();
             stacked(&model, &qd, &mut poses1, &mut out1);
             for i in 0..n {
-                assert!((out1[i].eps - jac[i][j]).abs() < 1e-12 * jac[i][j].abs().max(1.0), "{name}: D8 vs Dual64");
+                assert!(
+                    (out1[i].eps - jac[i][j]).abs() < 1e-12 * jac[i][j].abs().max(1.0),
+                    "{name}: D8 vs Dual64"
+                );
             }
         }
-        let qh: Vec<HyperDual64> = q.iter().zip(&a).map(|(&v, &d)| HyperDual64::new(v, d, d, 0.0)).collect();
+        let qh: Vec<HyperDual64> = q
+            .iter()
+            .zip(&a)
+            .map(|(&v, &d)| HyperDual64::new(v, d, d, 0.0))
+            .collect();
         let mut posesh = vec![Pose::<HyperDual64>::identity(); nb];
         let mut outh = vec![HyperDual64::from(0.0); n];
         stacked(&model, &qh, &mut posesh, &mut outh);
         for i in 0..n {
-            assert!((outh[i].eps1eps2 - dd[i]).abs() < 1e-12 * dd[i].abs().max(1.0), "{name}: Dual2 vs HyperDual f{i}: {} vs {}", dd[i], outh[i].eps1eps2);
-            assert!((outh[i].re - f_stacked(&model, &q)[i]).abs() < 1e-15 * outh[i].re.abs().max(1.0));
+            assert!(
+                (outh[i].eps1eps2 - dd[i]).abs() < 1e-12 * dd[i].abs().max(1.0),
+                "{name}: Dual2 vs HyperDual f{i}: {} vs {}",
+                dd[i],
+                outh[i].eps1eps2
+            );
+            assert!(
+                (outh[i].re - f_stacked(&model, &q)[i]).abs() < 1e-15 * outh[i].re.abs().max(1.0)
+            );
         }
     }
 }
@@ -137,7 +217,10 @@ fn check_model(name: &str) {
 #[test]
 fn all_shipped_models_derivatives() {
     let models = shipped_models();
-    assert!(models.len() >= 1);
+    assert!(
+        models.len() >= 5,
+        "expected the five shipped models, got {models:?}"
+    );
     for m in &models {
         check_model(m);
     }

@@ -26,7 +26,10 @@ fn phi_closed(q: &[f64]) -> [f64; 2] {
     let th = q[3] + q[6];
     let d2 = [b2[0] - th.sin() * S_D1D2, b2[1] + th.cos() * S_D1D2];
     let n2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
-    [0.5 * (n2(a3, a1) - q[2] * q[2]), 0.5 * (n2(d2, c) - l_cd().powi(2))]
+    [
+        0.5 * (n2(a3, a1) - q[2] * q[2]),
+        0.5 * (n2(d2, c) - l_cd().powi(2)),
+    ]
 }
 
 /// Φ_q derived by hand from Φ1 = ½(1 + q2² + 2 q2 sin q4 − q3²) and
@@ -35,13 +38,25 @@ fn phi_q_closed(q: &[f64]) -> [[f64; 7]; 2] {
     let (q2, q3, q4, q6, q7) = (q[1], q[2], q[3], q[5], q[6]);
     [
         [0.0, q2 + q4.sin(), -q3, q2 * q4.cos(), 0.0, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 0.0, -(L3 - q6) + S_D1D2 * q7.sin(), -S_D1D2 * (L3 - q6) * q7.cos()],
+        [
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            -(L3 - q6) + S_D1D2 * q7.sin(),
+            -S_D1D2 * (L3 - q6) * q7.cos(),
+        ],
     ]
 }
 
 /// s(q), Eq. 3.3.
 fn s_closed(q: &[f64]) -> [f64; 3] {
-    [q[0] + (q[4] + L3) * q[3].cos(), q[1] + (q[4] + L3) * q[3].sin(), q[6]]
+    [
+        q[0] + (q[4] + L3) * q[3].cos(),
+        q[1] + (q[4] + L3) * q[3].sin(),
+        q[6],
+    ]
 }
 
 fn check_at(model: &compound::Model, data: &mut Data, q: &[f64]) {
@@ -50,13 +65,30 @@ fn check_at(model: &compound::Model, data: &mut Data, q: &[f64]) {
     let phi_q = phi_q_closed(q);
     let s = s_closed(q);
     for i in 0..2 {
-        assert!((data.phi[i] - phi[i]).abs() < 1e-12, "Φ{} = {} vs {}", i + 1, data.phi[i], phi[i]);
+        assert!(
+            (data.phi[i] - phi[i]).abs() < 1e-12,
+            "Φ{} = {} vs {}",
+            i + 1,
+            data.phi[i],
+            phi[i]
+        );
         for j in 0..7 {
-            assert!((data.phi_q[(i, j)] - phi_q[i][j]).abs() < 1e-12, "Φ_q[{i},{j}] = {} vs {} at {q:?}", data.phi_q[(i, j)], phi_q[i][j]);
+            assert!(
+                (data.phi_q[(i, j)] - phi_q[i][j]).abs() < 1e-12,
+                "Φ_q[{i},{j}] = {} vs {} at {q:?}",
+                data.phi_q[(i, j)],
+                phi_q[i][j]
+            );
         }
     }
     for i in 0..3 {
-        assert!((data.s[i] - s[i]).abs() < 1e-12, "s{} = {} vs {}", i + 1, data.s[i], s[i]);
+        assert!(
+            (data.s[i] - s[i]).abs() < 1e-12,
+            "s{} = {} vs {}",
+            i + 1,
+            data.s[i],
+            s[i]
+        );
     }
     let y = [q[0], q[1], q[2], q[4], q[5]];
     for i in 0..5 {
@@ -72,8 +104,14 @@ fn check_at(model: &compound::Model, data: &mut Data, q: &[f64]) {
 #[test]
 fn loader_matches_closed_form_at_q0_and_random_configurations() {
     let model = load("material_loader.yaml");
-    assert_eq!((model.nq(), model.ny(), model.nz(), model.nc(), model.nv()), (7, 5, 3, 2, 2));
-    assert_eq!(model.coordinate_names(), ["q1", "q2", "q3", "q4", "q5", "q6", "q7"]);
+    assert_eq!(
+        (model.nq(), model.ny(), model.nz(), model.nc(), model.nv()),
+        (7, 5, 3, 2, 2)
+    );
+    assert_eq!(
+        model.coordinate_names(),
+        ["q1", "q2", "q3", "q4", "q5", "q6", "q7"]
+    );
     let q0 = [0.0, 2.0, 5f64.sqrt(), 0.0, 0.5, 1.1725, 0.0];
     for (a, b) in model.q_guess.iter().zip(&q0) {
         assert_eq!(a, b);

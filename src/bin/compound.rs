@@ -7,7 +7,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "compound", version, about = "Kinematics, dynamics and control of redundant compound manipulators")]
+#[command(
+    name = "compound",
+    version,
+    about = "Kinematics, dynamics and control of redundant compound manipulators"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -79,25 +83,46 @@ fn usage(msg: impl Into<String>) -> Error {
 }
 
 fn parse_list(s: &str, what: &str, n: usize) -> Result<Vec<f64>> {
-    let v: std::result::Result<Vec<f64>, _> = s.split(',').map(|x| x.trim().parse::<f64>()).collect();
-    let v = v.map_err(|_| usage(format!("--{what}: expected {n} comma-separated numbers, got '{s}'")))?;
+    let v: std::result::Result<Vec<f64>, _> =
+        s.split(',').map(|x| x.trim().parse::<f64>()).collect();
+    let v = v.map_err(|_| {
+        usage(format!(
+            "--{what}: expected {n} comma-separated numbers, got '{s}'"
+        ))
+    })?;
     if v.len() != n || v.iter().any(|x| !x.is_finite()) {
-        return Err(usage(format!("--{what}: expected {n} finite numbers, got {}", v.len())));
+        return Err(usage(format!(
+            "--{what}: expected {n} finite numbers, got {}",
+            v.len()
+        )));
     }
     Ok(v)
 }
 
 fn named(names: &[String], v: &[f64]) -> serde_json::Value {
-    serde_json::Value::Object(names.iter().zip(v).map(|(n, x)| (n.clone(), json!(x))).collect())
+    serde_json::Value::Object(
+        names
+            .iter()
+            .zip(v)
+            .map(|(n, x)| (n.clone(), json!(x)))
+            .collect(),
+    )
 }
 
 fn print_named(title: &str, names: &[String], v: &[f64]) {
-    let parts: Vec<String> = names.iter().zip(v).map(|(n, x)| format!("{n} = {x:.12}")).collect();
+    let parts: Vec<String> = names
+        .iter()
+        .zip(v)
+        .map(|(n, x)| format!("{n} = {x:.12}"))
+        .collect();
     println!("{title}: {}", parts.join(", "));
 }
 
 fn input_names(m: &Model) -> Vec<String> {
-    m.inputs.iter().map(|c| m.coordinates[c.0].name.clone()).collect()
+    m.inputs
+        .iter()
+        .map(|c| m.coordinates[c.0].name.clone())
+        .collect()
 }
 
 fn output_names(m: &Model) -> Vec<String> {
@@ -111,32 +136,56 @@ fn run(cli: Cli) -> Result<()> {
             let (q0, assembled) = compound::check::initial_configuration(&m)?;
             let report = compound::check::check_report(&m, &q0, assembled);
             if json {
-                println!("{}", serde_json::to_string_pretty(&report).unwrap_or_default());
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).unwrap_or_default()
+                );
             } else {
                 println!("{}", report.to_text());
             }
         }
-        Cmd::Fk { model, y, steps, json } => {
+        Cmd::Fk {
+            model,
+            y,
+            steps,
+            json,
+        } => {
             let m = compound::load_model(&model)?;
             let y = parse_list(&y, "y", m.ny())?;
             let (q0, _) = compound::check::initial_configuration(&m)?;
             let y0: Vec<f64> = m.inputs.iter().map(|c| q0[c.0]).collect();
             let steps = steps.max(1);
-            let ys: Vec<Vec<f64>> = (1..=steps).map(|s| y0.iter().zip(&y).map(|(a, b)| a + (b - a) * s as f64 / steps as f64).collect()).collect();
+            let ys: Vec<Vec<f64>> = (1..=steps)
+                .map(|s| {
+                    y0.iter()
+                        .zip(&y)
+                        .map(|(a, b)| a + (b - a) * s as f64 / steps as f64)
+                        .collect()
+                })
+                .collect();
             let path = compound::singularity::forward_path(&m, &q0, &ys, &Default::default())?;
             let q = path.last().cloned().unwrap_or(q0);
             let mut d = compound::Data::new(&m);
             d.update_values(&m, &q);
             let z: Vec<f64> = d.s.iter().copied().collect();
             if json {
-                println!("{}", json!({"q": named(&m.coordinate_names(), &q), "z": named(&output_names(&m), &z), "constraint_residual": d.phi.norm()}));
+                println!(
+                    "{}",
+                    json!({"q": named(&m.coordinate_names(), &q), "z": named(&output_names(&m), &z), "constraint_residual": d.phi.norm()})
+                );
             } else {
                 print_named("q", &m.coordinate_names(), &q);
                 print_named("z", &output_names(&m), &z);
                 println!("|Phi| = {:.3e}", d.phi.norm());
             }
         }
-        Cmd::Ik { model, z, v, steps, json } => {
+        Cmd::Ik {
+            model,
+            z,
+            v,
+            steps,
+            json,
+        } => {
             let m = compound::load_model(&model)?;
             let z = parse_list(&z, "z", m.nz())?;
             let (q0, _) = compound::check::initial_configuration(&m)?;
@@ -150,14 +199,26 @@ fn run(cli: Cli) -> Result<()> {
             let q: Vec<f64> = eval.q.iter().copied().collect();
             let y: Vec<f64> = m.inputs.iter().map(|c| q[c.0]).collect();
             if json {
-                println!("{}", json!({"q": named(&m.coordinate_names(), &q), "y": named(&input_names(&m), &y), "v": v, "v_bar": chart.v_bar.iter().collect::<Vec<_>>()}));
+                println!(
+                    "{}",
+                    json!({"q": named(&m.coordinate_names(), &q), "y": named(&input_names(&m), &y), "v": v, "v_bar": chart.v_bar.iter().collect::<Vec<_>>()})
+                );
             } else {
                 print_named("q", &m.coordinate_names(), &q);
                 print_named("y", &input_names(&m), &y);
-                println!("v = {v:?} on the chart at q0 (v_bar = {:?})", chart.v_bar.iter().collect::<Vec<_>>());
+                println!(
+                    "v = {v:?} on the chart at q0 (v_bar = {:?})",
+                    chart.v_bar.iter().collect::<Vec<_>>()
+                );
             }
         }
-        Cmd::Selfmotion { model, z, v_range, steps, out } => {
+        Cmd::Selfmotion {
+            model,
+            z,
+            v_range,
+            steps,
+            out,
+        } => {
             let m = compound::load_model(&model)?;
             let z = parse_list(&z, "z", m.nz())?;
             let (q0, _) = compound::check::initial_configuration(&m)?;
@@ -168,8 +229,14 @@ fn run(cli: Cli) -> Result<()> {
                     let mut r = Vec::new();
                     for p in parts {
                         let ab: Vec<&str> = p.split(':').collect();
-                        let (Some(a), Some(b), 2) = (ab.first().and_then(|x| x.trim().parse::<f64>().ok()), ab.get(1).and_then(|x| x.trim().parse::<f64>().ok()), ab.len()) else {
-                            return Err(usage(format!("--v-range: expected lo:hi per coordinate, got '{p}'")));
+                        let (Some(a), Some(b), 2) = (
+                            ab.first().and_then(|x| x.trim().parse::<f64>().ok()),
+                            ab.get(1).and_then(|x| x.trim().parse::<f64>().ok()),
+                            ab.len(),
+                        ) else {
+                            return Err(usage(format!(
+                                "--v-range: expected lo:hi per coordinate, got '{p}'"
+                            )));
                         };
                         r.push((a, b));
                     }
@@ -185,12 +252,29 @@ fn run(cli: Cli) -> Result<()> {
             w.push_str(&header.join(","));
             w.push('\n');
             for p in &pts {
-                let row: Vec<String> = p.v.iter().chain(&p.y).chain(&p.q).map(|x| format!("{x:.15e}")).collect();
+                let row: Vec<String> =
+                    p.v.iter()
+                        .chain(&p.y)
+                        .chain(&p.q)
+                        .map(|x| format!("{x:.15e}"))
+                        .collect();
                 w.push_str(&row.join(","));
                 w.push('\n');
             }
-            std::fs::write(&out, w).map_err(|source| Error::Io { path: out.clone(), source })?;
-            eprintln!("wrote {} points to {}{}", pts.len(), out.display(), if skipped > 0 { format!(" ({skipped} grid points outside the chart's reach were skipped)") } else { String::new() });
+            std::fs::write(&out, w).map_err(|source| Error::Io {
+                path: out.clone(),
+                source,
+            })?;
+            eprintln!(
+                "wrote {} points to {}{}",
+                pts.len(),
+                out.display(),
+                if skipped > 0 {
+                    format!(" ({skipped} grid points outside the chart's reach were skipped)")
+                } else {
+                    String::new()
+                }
+            );
         }
     }
     Ok(())
