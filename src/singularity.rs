@@ -217,3 +217,59 @@ pub fn forward_path(
     }
     Ok(out)
 }
+
+/// Follow inverse kinematics q = g(z, v) along a sequence of operational
+/// coordinates (z and v on the first chart, v = V₀ᵀq) from the assembled `q0`,
+/// monitoring the smallest singular value of Λ_q = [Φ_q; s_q] (task singularities:
+/// the outputs become dependent, e.g. a four-bar's rocker at its extreme).
+/// Returns the configurations.
+pub fn inverse_path(
+    model: &Model,
+    q0: &[f64],
+    zs: &[Vec<f64>],
+    vs: &[Vec<f64>],
+    guard: &PathGuard,
+) -> Result<Vec<Vec<f64>>> {
+    let chart = crate::chart::Chart::new(model, q0)?;
+    let mut ev = crate::chart::ChartEvaluator::new(model, &chart);
+    let (k, nc, m) = (model.nq(), model.nc(), model.nz());
+    let mut la = DMatrix::zeros(nc + m, k);
+    let mut sigma0 = None;
+    let mut out = Vec::with_capacity(zs.len());
+    for (step, (z, v)) in zs.iter().zip(vs).enumerate() {
+        let last_good: Vec<f64> = ev.q.iter().copied().collect();
+        if let Err(e) = ev.solve(model, &chart, z, v) {
+            let s = min_singular_value(&la);
+            let s0 = sigma0.unwrap_or(s);
+            return Err(if s < 0.5 * s0 {
+                singular_approach_error(
+                    model,
+                    "inverse kinematics",
+                    SingularityKind::Task,
+                    step,
+                    s,
+                    s0,
+                    &last_good,
+                )
+            } else {
+                e
+            });
+        }
+        ev.data.lambda_q_into(&mut la);
+        let s = min_singular_value(&la);
+        let s0 = *sigma0.get_or_insert(s);
+        if s < guard.relative * s0 || s < guard.absolute {
+            return Err(singular_approach_error(
+                model,
+                "inverse kinematics",
+                SingularityKind::Task,
+                step,
+                s,
+                s0,
+                ev.q.as_slice(),
+            ));
+        }
+        out.push(ev.q.iter().copied().collect());
+    }
+    Ok(out)
+}

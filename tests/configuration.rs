@@ -318,3 +318,64 @@ fn singularity_detection_loader_cylinder_aligned_with_boom() {
     );
     assert!(compound::singularity::regularity(&model, &q0, 1e-9).is_regular());
 }
+
+#[test]
+fn singularity_detection_four_bar_dead_centre() {
+    // Crank and coupler collinear (extended): crank 0.712171787126178 rad, rocker at
+    // its extreme 1.770028414040068 rad. There Λ_q = [Φ_q; s_q] is singular (the
+    // rocker angle cannot be commanded further) while Ω_q stays regular.
+    let model = load("four_bar.yaml");
+    let q_dead = [0.712171787126178, 0.0, 1.770028414040068];
+    let mut d = Data::new(&model);
+    d.update_values(&model, &q_dead);
+    assert!(
+        d.phi.norm() < 1e-12,
+        "dead-centre configuration must be assembled: {}",
+        d.phi.norm()
+    );
+    let reg = compound::singularity::regularity(&model, &q_dead, 1e-9);
+    assert!(
+        reg.failing
+            .contains(&compound::singularity::SingularityKind::Task),
+        "{reg:?}"
+    );
+    assert!(
+        !reg.failing
+            .contains(&compound::singularity::SingularityKind::Input),
+        "{reg:?}"
+    );
+    let e = Chart::new(&model, &q_dead).unwrap_err().to_string();
+    assert!(e.contains("rank") && e.contains("singular"), "{e}");
+    // Driving the rocker angle towards (and past) its extreme stops with a clear error.
+    let q0 = q0(&model);
+    d.update_values(&model, &q0);
+    let z0 = d.s[0];
+    // The rocker angle decreases from q0 to its minimum 1.770028 at the dead centre; aim past it.
+    let z_end = 1.770028414040068 - 0.01;
+    let zs: Vec<Vec<f64>> = (1..=300)
+        .map(|i| vec![z0 + (z_end - z0) * i as f64 / 300.0])
+        .collect();
+    let vs = vec![vec![]; zs.len()];
+    let e = match compound::singularity::inverse_path(&model, &q0, &zs, &vs, &Default::default()) {
+        Ok(p) => panic!(
+            "the path through the dead centre must fail; it ended at {:?}",
+            p.last()
+        ),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("approaching a singular configuration") && e.contains("Λ_q"),
+        "{e}"
+    );
+    // ... before reaching the extreme: the reported rocker angle is below it
+    let th4: f64 = e
+        .split("th4 = ")
+        .nth(1)
+        .and_then(|s| s.split([',', '\n']).next())
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no th4 in: {e}"));
+    assert!(
+        th4 > 1.770028414040068 && th4 < z0,
+        "stopped at th4 = {th4}: {e}"
+    );
+}
