@@ -1399,12 +1399,18 @@ impl RecordGrid {
     }
 }
 
-fn observe<E, F>(observer: &mut F, t: f64, x: &[f64]) -> Result<(), IntegrateError<E>>
+fn observe<S, E, F>(
+    observer: &mut F,
+    sys: &mut S,
+    t: f64,
+    x: &[f64],
+) -> Result<(), IntegrateError<E>>
 where
+    S: ?Sized,
     E: std::error::Error + 'static,
-    F: FnMut(f64, &[f64]) -> Result<(), ObserverError>,
+    F: FnMut(&mut S, f64, &[f64]) -> Result<(), ObserverError>,
 {
-    observer(t, x).map_err(|source| IntegrateError::Observer { t, source })
+    observer(sys, t, x).map_err(|source| IntegrateError::Observer { t, source })
 }
 
 /// Integrates `sys` from `(t0, x0)` to `t_end` with `integ` (re-initialised here),
@@ -1449,6 +1455,28 @@ where
     I: Integrator<S> + ?Sized,
     F: FnMut(f64, &[f64]) -> Result<(), ObserverError>,
 {
+    integrate_with(sys, integ, t0, x0, t_end, record_dt, |_, t, x| {
+        observer(t, x)
+    })
+}
+
+/// As [`integrate`], but the observer also receives the system, so that it can map
+/// the state to physical quantities with the system's current mode (e.g. the chart
+/// of an operational-space formulation): `observer(sys, t, x)`.
+pub fn integrate_with<S, I, F>(
+    sys: &mut S,
+    integ: &mut I,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    record_dt: f64,
+    mut observer: F,
+) -> Result<Stats, IntegrateError<S::Error>>
+where
+    S: OdeSystem + ?Sized,
+    I: Integrator<S> + ?Sized,
+    F: FnMut(&mut S, f64, &[f64]) -> Result<(), ObserverError>,
+{
     if !t0.is_finite() {
         return Err(invalid("t0", t0, "must be finite").into());
     }
@@ -1466,14 +1494,14 @@ where
     }
     let mut grid = RecordGrid::new(t0, t_end, record_dt)?;
     integ.init(sys, t0, x0)?;
-    observe(&mut observer, t0, integ.state())?;
+    observe(&mut observer, sys, t0, integ.state())?;
     if integ.fixed_step().is_some() {
         while let Some(tg) = grid.next_time() {
             while integ.t() < tg {
                 integ.step(sys, tg)?;
                 integ.apply_after_step(sys)?;
             }
-            observe(&mut observer, tg, integ.state())?;
+            observe(&mut observer, sys, tg, integ.state())?;
         }
     } else {
         let mut next = grid.next_time();
@@ -1485,12 +1513,12 @@ where
                     break;
                 }
                 let x = integ.dense_output(tg)?;
-                observe(&mut observer, tg, x)?;
+                observe(&mut observer, sys, tg, x)?;
                 next = grid.next_time();
             }
             integ.apply_after_step(sys)?;
             if next == Some(t_cur) {
-                observe(&mut observer, t_cur, integ.state())?;
+                observe(&mut observer, sys, t_cur, integ.state())?;
                 next = grid.next_time();
             }
         }
