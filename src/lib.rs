@@ -40,6 +40,7 @@ pub mod linalg;
 pub mod math;
 pub mod metrics;
 pub mod model;
+pub mod scenario;
 pub mod selfmotion;
 pub mod simulation;
 pub mod singularity;

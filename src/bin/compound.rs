@@ -58,6 +58,23 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Run a scenario file: writes DIR/trajectory.csv and DIR/summary.json.
+    Simulate {
+        /// Scenario file (.yaml).
+        scenario: PathBuf,
+        /// Output directory (default out/<scenario name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override the formulation: baumgarte, input_space or operational_space.
+        #[arg(long)]
+        formulation: Option<compound::formulation::FormulationKind>,
+        /// Skip the refined run of the convergence check.
+        #[arg(long)]
+        no_convergence_check: bool,
+        /// No progress bar and no summary on stderr.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Sample the self-motion manifold SMM(z) over a grid of v (Eq. 4.18).
     Selfmotion {
         /// Model file.
@@ -211,6 +228,21 @@ fn run(cli: Cli) -> Result<()> {
                     chart.v_bar.iter().collect::<Vec<_>>()
                 );
             }
+        }
+        Cmd::Simulate {
+            scenario,
+            out,
+            formulation,
+            no_convergence_check,
+            quiet,
+        } => {
+            compound::scenario::simulate_command(
+                &scenario,
+                out,
+                formulation,
+                no_convergence_check,
+                quiet,
+            )?;
         }
         Cmd::Selfmotion {
             model,

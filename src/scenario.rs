@@ -1,0 +1,650 @@
+//! Scenario files: what to simulate (model, initial state, formulation, integrator,
+//! duration, force elements, recording), with the same error standards as the model
+//! format (file, line and column; unknown fields and duplicate keys rejected).
+//!
+//! See `docs/dynamics.md` for the reference. The runner writes `trajectory.csv` and
+//! `summary.json` (see [`write_outputs`]).
+
+use crate::compile::{parse_yaml, pos, Ctx};
+use crate::error::{did_you_mean, Error, Pos, Result, Source};
+use crate::expr::Expr;
+use crate::forces::{ForceElement, Forces, TimeFunction};
+use crate::formulation::{qdot_from_input_velocity, FormulationKind};
+use crate::model::Model;
+use crate::simulation::{simulate, IntegratorSpec, SimulationOptions, Trajectory};
+use crate::spec::{Name, Num, NumList, NumSpec, Spanned};
+use serde::Deserialize;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// The scenario file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Optional name.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Model file, relative to the scenario file.
+    pub model: Spanned<String>,
+    /// Simulated time (s).
+    pub duration: Num,
+    /// Formulation (default `baumgarte`).
+    #[serde(default)]
+    pub formulation: Option<Spanned<FormulationKind>>,
+    /// Integrator.
+    pub integrator: Spanned<IntegratorSpec>,
+    /// Recording.
+    #[serde(default)]
+    pub record: Option<RecordSpec>,
+    /// Baumgarte settings.
+    #[serde(default)]
+    pub baumgarte: Option<BaumgarteSpec>,
+    /// Initial state.
+    #[serde(default)]
+    pub initial: Option<InitialSpec>,
+    /// Force elements.
+    #[serde(default)]
+    pub forces: Vec<ForceSpec>,
+    /// Run a refined simulation (half step / tolerance ÷ 10) and report the
+    /// largest difference in q (default true).
+    #[serde(default)]
+    pub convergence_check: Option<bool>,
+}
+
+/// Recording settings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordSpec {
+    /// Interval (s), default 0.01.
+    #[serde(default)]
+    pub dt: Option<Num>,
+}
+
+/// Baumgarte settings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaumgarteSpec {
+    /// α (default 100).
+    #[serde(default)]
+    pub alpha: Option<Num>,
+    /// β (default 20).
+    #[serde(default)]
+    pub beta: Option<Num>,
+    /// Project onto the constraints after each step (default false).
+    #[serde(default)]
+    pub project: Option<bool>,
+}
+
+/// Initial state: configuration overrides (assembled) and velocities.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Coordinate values overriding the model's initial configuration.
+    #[serde(default)]
+    pub q: HashMap<Name, Num>,
+    /// Input velocities ẏ(0), in the order of the model's inputs; q̇(0) = f'(y0) ẏ(0).
+    #[serde(default)]
+    pub ydot: Option<NumList>,
+}
+
+/// Force element types.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceType {
+    /// Exponential springs at the model's coordinate limits.
+    JointLimits,
+    /// −c M q̇.
+    KineticDamping,
+    /// −c q̇_i.
+    Viscous,
+    /// Actuator force P^y at an input.
+    Input,
+    /// Task force P^z at an output.
+    Task,
+    /// Generalized force on a coordinate.
+    Coordinate,
+}
+
+/// A force element.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceSpec {
+    /// Type.
+    #[serde(rename = "type")]
+    pub kind: Spanned<ForceType>,
+    /// Joint limits: K (N), default 100.
+    #[serde(default)]
+    pub stiffness: Option<Num>,
+    /// Joint limits: δ (m or rad), default 0.01.
+    #[serde(default)]
+    pub delta: Option<Num>,
+    /// Damping coefficient.
+    #[serde(default)]
+    pub c: Option<Num>,
+    /// Coordinate name (viscous, coordinate).
+    #[serde(default)]
+    pub coordinate: Option<Name>,
+    /// Input coordinate name (input).
+    #[serde(default)]
+    pub input: Option<Name>,
+    /// Output name (task).
+    #[serde(default)]
+    pub output: Option<Name>,
+    /// Value: a number or an expression in `t` (input, task, coordinate).
+    #[serde(default)]
+    pub value: Option<Num>,
+}
+
+/// A compiled scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// Path of the model file.
+    pub model_path: PathBuf,
+    /// The model.
+    pub model: Model,
+    /// Forces.
+    pub forces: Forces,
+    /// Options.
+    pub options: SimulationOptions,
+    /// Assembled initial configuration.
+    pub q0: Vec<f64>,
+    /// Initial velocity.
+    pub qdot0: Vec<f64>,
+    /// Whether to run the convergence check.
+    pub convergence_check: bool,
+}
+
+fn located(src: &Source, p: Pos, el: &str, e: Error) -> Error {
+    match e {
+        Error::Numerical(n) => {
+            src.diag(p, el, format!("{}: {}", n.what, n.message), n.help.clone())
+        }
+        e => e,
+    }
+}
+
+/// Load and compile a scenario file.
+pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let (spec, src): (ScenarioSpec, Source) = parse_yaml(&text, &path.display().to_string())?;
+    compile_scenario(&spec, &src, path.parent().unwrap_or(Path::new(".")))
+}
+
+/// Compile a parsed scenario; `base` is the directory model paths are relative to.
+pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Result<Scenario> {
+    let ctx = Ctx {
+        src,
+        params: HashMap::new(),
+    };
+    let model_path = base.join(&spec.model.value);
+    if !model_path.exists() {
+        return Err(ctx.err(
+            pos(&spec.model),
+            "model",
+            format!(
+                "model file '{}' not found (looked for {})",
+                spec.model.value,
+                model_path.display()
+            ),
+            Some("the path is relative to the scenario file".into()),
+        ));
+    }
+    let model = crate::load_model(&model_path)?;
+    let duration = ctx.num(&spec.duration, "duration")?;
+    if duration <= 0.0 {
+        return Err(ctx.err(pos(&spec.duration), "duration", "must be positive", None));
+    }
+    let record_dt = match spec.record.as_ref().and_then(|r| r.dt.as_ref()) {
+        Some(n) => {
+            let v = ctx.num(n, "record")?;
+            if v <= 0.0 {
+                return Err(ctx.err(pos(n), "record", "dt must be positive", None));
+            }
+            v
+        }
+        None => 0.01,
+    };
+    let integrator = spec.integrator.value;
+    let ip = pos(&spec.integrator);
+    match integrator {
+        IntegratorSpec::Paper { dt } | IntegratorSpec::Rk4 { dt } => {
+            if !(dt > 0.0 && dt.is_finite()) {
+                return Err(ctx.err(
+                    ip,
+                    "integrator",
+                    format!("dt must be positive, got {dt}"),
+                    None,
+                ));
+            }
+            let m = (record_dt / dt).round();
+            if m < 1.0 || (record_dt - m * dt).abs() > 1e-9 * record_dt {
+                return Err(ctx.err(
+                    ip,
+                    "integrator",
+                    format!("the recording interval {record_dt} is not a multiple of dt = {dt}"),
+                    Some("choose dt so that record.dt / dt is an integer".into()),
+                ));
+            }
+        }
+        IntegratorSpec::Dopri54 { rtol, atol, .. } => {
+            if !(rtol > 0.0 && atol > 0.0) {
+                return Err(ctx.err(ip, "integrator", "rtol and atol must be positive", None));
+            }
+        }
+    }
+    let (alpha, beta, project) = match &spec.baumgarte {
+        Some(b) => (
+            b.alpha
+                .as_ref()
+                .map(|n| ctx.num(n, "baumgarte"))
+                .transpose()?
+                .unwrap_or(100.0),
+            b.beta
+                .as_ref()
+                .map(|n| ctx.num(n, "baumgarte"))
+                .transpose()?
+                .unwrap_or(20.0),
+            b.project.unwrap_or(false),
+        ),
+        None => (100.0, 20.0, false),
+    };
+    // Initial configuration: model's, with overrides; assembled holding the inputs.
+    let names = model.coordinate_names();
+    let find_coord = |n: &Name, el: &str| -> Result<usize> {
+        names.iter().position(|c| *c == n.value).ok_or_else(|| {
+            let help = did_you_mean(&n.value, names.iter().map(|s| s.as_str()))
+                .map(|d| format!("did you mean '{d}'?"))
+                .unwrap_or_else(|| format!("coordinates: {}", names.join(", ")));
+            ctx.err(
+                pos(n),
+                el,
+                format!("unknown coordinate '{}'", n.value),
+                Some(help),
+            )
+        })
+    };
+    let mut model_for_q = model.clone();
+    if let Some(init) = &spec.initial {
+        for (k, v) in &init.q {
+            let i = find_coord(k, "initial")?;
+            let val = ctx.num(v, "initial")?;
+            model_for_q.initial[i] = Some(val);
+            model_for_q.q_guess[i] = val;
+        }
+    }
+    let ipos = spec
+        .initial
+        .as_ref()
+        .and_then(|i| i.q.keys().next().map(pos))
+        .unwrap_or_else(|| pos(&spec.model));
+    let (q0, _) = crate::assembly::assemble_initial(&model_for_q)
+        .map_err(|e| located(src, ipos, "initial", e))?;
+    let qdot0 = match spec.initial.as_ref().and_then(|i| i.ydot.as_ref()) {
+        Some(l) => {
+            let yd = ctx.list(l, model.ny(), "initial", "ydot")?;
+            qdot_from_input_velocity(&model, &q0, &yd)
+                .map_err(|e| located(src, pos(l), "initial", e))?
+        }
+        None => vec![0.0; model.nq()],
+    };
+    // Forces
+    let mut forces = Forces::default();
+    for f in &spec.forces {
+        let p = pos(&f.kind);
+        let el = format!("force '{:?}'", f.kind.value).to_lowercase();
+        let allowed: &[&str] = match f.kind.value {
+            ForceType::JointLimits => &["stiffness", "delta"],
+            ForceType::KineticDamping => &["c"],
+            ForceType::Viscous => &["c", "coordinate"],
+            ForceType::Input => &["input", "value"],
+            ForceType::Task => &["output", "value"],
+            ForceType::Coordinate => &["coordinate", "value"],
+        };
+        let present = [
+            ("stiffness", f.stiffness.is_some()),
+            ("delta", f.delta.is_some()),
+            ("c", f.c.is_some()),
+            ("coordinate", f.coordinate.is_some()),
+            ("input", f.input.is_some()),
+            ("output", f.output.is_some()),
+            ("value", f.value.is_some()),
+        ];
+        for (name, is) in present {
+            if is && !allowed.contains(&name) {
+                return Err(ctx.err(
+                    p,
+                    &el,
+                    format!("field `{name}` does not apply to this force type"),
+                    Some(format!("fields of this type: {}", allowed.join(", "))),
+                ));
+            }
+        }
+        let need = |o: &Option<Num>, what: &str| -> Result<f64> {
+            match o {
+                Some(n) => ctx.num(n, &el),
+                None => Err(ctx.err(p, &el, format!("needs `{what}`"), None)),
+            }
+        };
+        let time_fn = |o: &Option<Num>| -> Result<TimeFunction> {
+            let Some(n) = o else {
+                return Err(ctx.err(
+                    p,
+                    &el,
+                    "needs `value` (a number or an expression in t)",
+                    None,
+                ));
+            };
+            match &n.value {
+                NumSpec::Value(v) => Ok(TimeFunction::Constant(*v)),
+                NumSpec::Expr(s) => {
+                    let e = Expr::parse(s).map_err(|e| {
+                        ctx.err(
+                            pos(n),
+                            &el,
+                            format!("bad expression \"{s}\": {}", e.message),
+                            None,
+                        )
+                    })?;
+                    let tf = TimeFunction::Expr(e);
+                    tf.eval(0.0).map_err(|m| {
+                        ctx.err(
+                            pos(n),
+                            &el,
+                            format!("\"{s}\" cannot be evaluated at t = 0: {m}"),
+                            Some("the only variable is `t`".into()),
+                        )
+                    })?;
+                    Ok(tf)
+                }
+            }
+        };
+        let elem = match f.kind.value {
+            ForceType::JointLimits => {
+                let k = f
+                    .stiffness
+                    .as_ref()
+                    .map(|n| ctx.num(n, &el))
+                    .transpose()?
+                    .unwrap_or(100.0);
+                let d = f
+                    .delta
+                    .as_ref()
+                    .map(|n| ctx.num(n, &el))
+                    .transpose()?
+                    .unwrap_or(0.01);
+                if k <= 0.0 || d <= 0.0 {
+                    return Err(ctx.err(p, &el, "stiffness and delta must be positive", None));
+                }
+                if model.coordinates.iter().all(|c| c.limits.is_none()) {
+                    return Err(ctx.err(
+                        p,
+                        &el,
+                        "the model declares no coordinate limits",
+                        Some("add `limits: [lo, hi]` to joints or actuators in the model".into()),
+                    ));
+                }
+                Forces::limits_from_model(&model, k, d)
+            }
+            ForceType::KineticDamping => ForceElement::KineticDamping {
+                c: need(&f.c, "c")?,
+            },
+            ForceType::Viscous => {
+                let Some(cn) = &f.coordinate else {
+                    return Err(ctx.err(p, &el, "needs `coordinate`", None));
+                };
+                ForceElement::Viscous {
+                    coord: find_coord(cn, &el)?,
+                    c: need(&f.c, "c")?,
+                }
+            }
+            ForceType::Coordinate => {
+                let Some(cn) = &f.coordinate else {
+                    return Err(ctx.err(p, &el, "needs `coordinate`", None));
+                };
+                ForceElement::Coordinate {
+                    coord: find_coord(cn, &el)?,
+                    value: time_fn(&f.value)?,
+                }
+            }
+            ForceType::Input => {
+                let Some(n) = &f.input else {
+                    return Err(ctx.err(p, &el, "needs `input` (an input coordinate name)", None));
+                };
+                let c = find_coord(n, &el)?;
+                let Some(input) = model.inputs.iter().position(|x| x.0 == c) else {
+                    return Err(ctx.err(
+                        pos(n),
+                        &el,
+                        format!("'{}' is not an input of the model", n.value),
+                        Some("use `type: coordinate` for a force on a passive coordinate".into()),
+                    ));
+                };
+                ForceElement::Input {
+                    input,
+                    value: time_fn(&f.value)?,
+                }
+            }
+            ForceType::Task => {
+                let Some(n) = &f.output else {
+                    return Err(ctx.err(p, &el, "needs `output` (an output name)", None));
+                };
+                let outs: Vec<&str> = model.outputs.iter().map(|o| o.name.as_str()).collect();
+                let Some(output) = outs.iter().position(|o| *o == n.value) else {
+                    let help = did_you_mean(&n.value, outs.iter().copied())
+                        .map(|d| format!("did you mean '{d}'?"))
+                        .unwrap_or_else(|| format!("outputs: {}", outs.join(", ")));
+                    return Err(ctx.err(
+                        pos(n),
+                        &el,
+                        format!("unknown output '{}'", n.value),
+                        Some(help),
+                    ));
+                };
+                ForceElement::Task {
+                    output,
+                    value: time_fn(&f.value)?,
+                }
+            }
+        };
+        forces.elements.push(elem);
+    }
+    let formulation = spec
+        .formulation
+        .as_ref()
+        .map(|f| f.value)
+        .unwrap_or(FormulationKind::Baumgarte);
+    Ok(Scenario {
+        name: spec.name.clone().unwrap_or_else(|| {
+            Path::new(&src.name)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        }),
+        model_path,
+        model,
+        forces,
+        options: SimulationOptions {
+            formulation,
+            integrator,
+            duration,
+            record_dt,
+            alpha,
+            beta,
+            project,
+        },
+        q0,
+        qdot0,
+        convergence_check: spec.convergence_check.unwrap_or(true),
+    })
+}
+
+/// A finished run with its convergence estimate.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The trajectory.
+    pub trajectory: Trajectory,
+    /// max |q − q_refined| over the recording, if checked.
+    pub convergence: Option<(IntegratorSpec, f64)>,
+}
+
+impl Scenario {
+    /// Run it (and the refined run when `convergence_check`).
+    pub fn run(&self, progress: &mut dyn FnMut(f64)) -> Result<Run> {
+        let trajectory = simulate(
+            &self.model,
+            &self.forces,
+            &self.q0,
+            &self.qdot0,
+            &self.options,
+            progress,
+        )?;
+        let convergence = if self.convergence_check {
+            let mut o = self.options;
+            o.integrator = o.integrator.refined();
+            let fine = simulate(
+                &self.model,
+                &self.forces,
+                &self.q0,
+                &self.qdot0,
+                &o,
+                &mut |_| {},
+            )?;
+            Some((o.integrator, trajectory.max_q_difference(&fine)))
+        } else {
+            None
+        };
+        Ok(Run {
+            trajectory,
+            convergence,
+        })
+    }
+}
+
+/// Write `trajectory.csv` and `summary.json` into `dir`.
+pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let tr = &run.trajectory;
+    let names = scn.model.coordinate_names();
+    let mut csv = String::new();
+    let mut header = vec!["t".to_string()];
+    header.extend(names.iter().cloned());
+    header.extend(names.iter().map(|n| format!("{n}_dot")));
+    header.extend(["kinetic_energy", "potential_energy", "constraint_residual"].map(String::from));
+    csv.push_str(&header.join(","));
+    csv.push('\n');
+    for i in 0..tr.t.len() {
+        let mut row = vec![format!("{:.9}", tr.t[i])];
+        row.extend(tr.q[i].iter().map(|v| format!("{v:.15e}")));
+        row.extend(tr.qdot[i].iter().map(|v| format!("{v:.15e}")));
+        row.extend([tr.kinetic[i], tr.potential[i], tr.residual[i]].map(|v| format!("{v:.15e}")));
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    let p = dir.join("trajectory.csv");
+    std::fs::write(&p, csv).map_err(|source| Error::Io {
+        path: p.clone(),
+        source,
+    })?;
+    let conservative = scn.forces.is_conservative();
+    let summary = serde_json::json!({
+        "scenario": scn.name,
+        "model": scn.model_path.display().to_string(),
+        "formulation": scn.options.formulation,
+        "integrator": scn.options.integrator,
+        "duration": scn.options.duration,
+        "record_dt": scn.options.record_dt,
+        "steps": tr.stats.steps,
+        "rejected_steps": tr.stats.rejected,
+        "rhs_evaluations": tr.stats.rhs_evals,
+        "chart_transitions": tr.chart_transitions,
+        "max_constraint_residual": tr.residual.iter().copied().fold(0.0, f64::max),
+        "energy_drift": if conservative { serde_json::json!(tr.energy_drift()) } else { serde_json::Value::Null },
+        "energy_drift_note": if conservative { "relative change of T + V (conservative forces only)" } else { "not meaningful: dissipative or non-conservative forces act" },
+        "final_kinetic_energy": tr.kinetic.last(),
+        "convergence": run.convergence.map(|(spec, d)| serde_json::json!({"refined_integrator": spec, "max_q_difference": d})),
+        "wall_time_s": tr.wall_time,
+    });
+    let p = dir.join("summary.json");
+    std::fs::write(
+        &p,
+        serde_json::to_string_pretty(&summary).unwrap_or_default(),
+    )
+    .map_err(|source| Error::Io {
+        path: p.clone(),
+        source,
+    })?;
+    Ok(())
+}
+
+/// The `compound simulate` command: load, run (with a progress bar on a terminal
+/// unless `quiet`), write the outputs to `out` (default `out/<name>`), summarise
+/// on stderr.
+pub fn simulate_command(
+    scenario: &Path,
+    out: Option<PathBuf>,
+    formulation: Option<FormulationKind>,
+    no_convergence_check: bool,
+    quiet: bool,
+) -> Result<()> {
+    use std::io::IsTerminal;
+    let mut scn = load_scenario(scenario)?;
+    if let Some(f) = formulation {
+        scn.options.formulation = f;
+    }
+    if no_convergence_check {
+        scn.convergence_check = false;
+    }
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&scn.name));
+    let show = !quiet && std::io::stderr().is_terminal();
+    let bar = if show {
+        let b = indicatif::ProgressBar::new(1000);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% ({elapsed})")
+        {
+            b.set_style(style);
+        }
+        b.set_message(format!("{} ({:?})", scn.name, scn.options.formulation));
+        Some(b)
+    } else {
+        None
+    };
+    let duration = scn.options.duration;
+    let run = scn.run(&mut |t| {
+        if let Some(b) = &bar {
+            b.set_position((1000.0 * t / duration) as u64);
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    write_outputs(&scn, &run, &dir)?;
+    if !quiet {
+        let tr = &run.trajectory;
+        eprintln!(
+            "{}: {:?}, {} steps ({} rejected), {} chart transitions, max |Phi| = {:.2e}, wall {:.3} s{}",
+            scn.name,
+            scn.options.formulation,
+            tr.stats.steps,
+            tr.stats.rejected,
+            tr.chart_transitions,
+            tr.residual.iter().copied().fold(0.0, f64::max),
+            tr.wall_time,
+            run.convergence.map(|(_, d)| format!(", convergence check max |dq| = {d:.2e}")).unwrap_or_default()
+        );
+        eprintln!(
+            "wrote {}/trajectory.csv and {}/summary.json",
+            dir.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
