@@ -36,8 +36,9 @@ pub struct Chart {
 }
 
 impl Chart {
-    /// Build a chart at `q_bar`, which must satisfy Φ(q̄) = 0 (to about 1e-9) and be a
-    /// regular configuration (rank Λ_q = k − (n − m), Eq. 4.10).
+    /// Build a chart at `q_bar`, which must satisfy Φ(q̄) = 0 (to about 1e-9) and where
+    /// Λ_q must have full rank k − (n − m) (the inverse-kinematics condition of
+    /// Eq. 4.10). Ω_q is not checked: a chart is valid at an input singularity.
     pub fn new(model: &Model, q_bar: &[f64]) -> Result<Chart> {
         let (k, nc, m, nv) = (model.nq(), model.nc(), model.nz(), model.nv());
         let p = nc + m;
@@ -191,6 +192,8 @@ pub struct ChartEvaluator {
     t2: DMatrix<f64>,
     ub: DMatrix<f64>,
     ubv: DMatrix<f64>,
+    u_saved: DVector<f64>,
+    b_saved: DMatrix<f64>,
     du: DVector<f64>,
     tmp_p: DVector<f64>,
     lu: LuWorkspace,
@@ -225,6 +228,8 @@ impl ChartEvaluator {
             t2: DMatrix::zeros(p, p),
             ub: DMatrix::zeros(k, p),
             ubv: DMatrix::zeros(k, nv),
+            u_saved: DVector::zeros(p),
+            b_saved: DMatrix::zeros(p, p),
             du: DVector::zeros(p),
             tmp_p: DVector::zeros(p),
             lu: LuWorkspace::new(p),
@@ -310,6 +315,33 @@ impl ChartEvaluator {
     /// from the previous call, then B(q, z) by Newton–Schulz (Eq. 4.38) at the
     /// solution. On return `self.q` is q(w) and `self.data` holds its Jacobians.
     pub fn solve(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
+        // On failure, restore the warm start so that the next call starts from the
+        // last good solution.
+        self.u_saved.copy_from(&self.u);
+        self.b_saved.copy_from(&self.b);
+        let r = self.solve_inner(model, chart, z, v);
+        if r.is_err() {
+            self.u.copy_from(&self.u_saved);
+            self.b.copy_from(&self.b_saved);
+            self.set_q_from_u_at(chart);
+            self.valid = true;
+        }
+        r
+    }
+
+    fn set_q_from_u_at(&mut self, chart: &Chart) {
+        // q at the restored (z, v): base from the last good v.
+        self.base.copy_from(&chart.q_bar);
+        for j in 0..self.v.len() {
+            let dv = self.v[j] - chart.v_bar[j];
+            for i in 0..self.base.len() {
+                self.base[i] += chart.v_mat[(i, j)] * dv;
+            }
+        }
+        self.set_q_from_u(chart);
+    }
+
+    fn solve_inner(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
         let nc = model.nc();
         let m = model.nz();
         // base = q̄ + V (v − v̄)

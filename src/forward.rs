@@ -75,6 +75,16 @@ impl ForwardKinematics {
     /// Solve Ω(q, y) = 0 from the current warm start. On success `self.q` is f(y)
     /// and `self.data` holds Jacobians at it; returns the Newton iterations used.
     pub fn solve(&mut self, model: &Model, y: &[f64]) -> Result<usize> {
+        if self.lu.tolerance() != self.opts.singular_tol {
+            self.lu.set_tolerance(self.opts.singular_tol).map_err(|e| {
+                Error::numerical(
+                    "forward kinematics",
+                    e.to_string(),
+                    vec![],
+                    Some("singular_tol must be positive and finite".into()),
+                )
+            })?;
+        }
         let nc = model.nc();
         let n = model.ny();
         for it in 0..=self.opts.max_iter {

@@ -4,8 +4,13 @@
 //! A configuration is regular when Φ_q has full row rank, Ω_q = [Φ_q; r_q] is
 //! nonsingular (the inputs determine the configuration: no *input* or actuator
 //! singularity) and Λ_q = [Φ_q; s_q] has rank k − (n − m) (no *task* singularity).
-//! Along a path the smallest singular values are monitored; the path stops with an
-//! error naming the failing condition before Newton diverges or jumps branches.
+//! Along a path the smallest singular value of the matrix that path depends on is
+//! monitored — Ω_q for forward kinematics ([`forward_path`], input singularities),
+//! Λ_q for inverse kinematics ([`inverse_path`], task singularities) — and the path
+//! stops with an error before Newton diverges or jumps branches. A suspected branch
+//! jump (a Newton correction much larger than the predicted step) is reported the
+//! same way. Constraint singularities (Φ_q losing rank) are classified by
+//! [`regularity`] at a configuration.
 
 use crate::check::min_singular_value;
 use crate::data::Data;
@@ -184,6 +189,7 @@ pub fn forward_path(
             }
             let corr = (&fk.q - &predicted).norm();
             if corr > guard.max_correction_ratio * pred_len.max(1e-300) && corr > 1e-8 {
+                fk.data.omega_q_into(&mut om);
                 let s = min_singular_value(&om);
                 return Err(singular_approach_error(
                     model,

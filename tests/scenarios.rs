@@ -1,0 +1,184 @@
+//! Shipped scenarios: settings converged (halving the step or tightening the
+//! tolerance tenfold changes no recorded q by more than 1e-7), outputs written,
+//! scenario-file errors located; the four-bar conserves energy.
+
+mod common;
+use common::*;
+use compound::forces::Forces;
+use compound::formulation::FormulationKind;
+use compound::scenario::{compile_scenario, load_scenario, write_outputs, ScenarioSpec};
+use compound::simulation::{simulate, IntegratorSpec, SimulationOptions};
+use std::path::PathBuf;
+
+fn scenario_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name)
+}
+
+#[test]
+fn shipped_scenarios_are_converged_in_every_formulation() {
+    for name in ["loader_conservative.yaml", "loader_free_fall.yaml"] {
+        for f in [
+            FormulationKind::Baumgarte,
+            FormulationKind::InputSpace,
+            FormulationKind::OperationalSpace,
+        ] {
+            let mut scn =
+                load_scenario(scenario_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+            scn.options.formulation = f;
+            let run = scn
+                .run(&mut |_| {})
+                .unwrap_or_else(|e| panic!("{name} {f:?}: {e}"));
+            let (_, d) = run.convergence.expect("convergence check is on by default");
+            eprintln!("{name} {f:?}: refined-run max |Δq| = {d:.3e}");
+            assert!(d < 1e-7, "{name} {f:?}: not converged, max |Δq| = {d:e}");
+        }
+    }
+}
+
+#[test]
+fn outputs_have_the_documented_columns() {
+    let mut scn = load_scenario(scenario_path("loader_conservative.yaml")).unwrap();
+    scn.convergence_check = false;
+    let run = scn.run(&mut |_| {}).unwrap();
+    let dir = std::env::temp_dir().join(format!("compound_test_out_{}", std::process::id()));
+    write_outputs(&scn, &run, &dir).unwrap();
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    let expect = "t,q1,q2,q3,q4,q5,q6,q7,q1_dot,q2_dot,q3_dot,q4_dot,q5_dot,q6_dot,q7_dot,kinetic_energy,potential_energy,constraint_residual";
+    assert_eq!(header, expect);
+    assert_eq!(csv.lines().count(), 1 + 101, "0.5 s at 5 ms: 101 rows");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "steps",
+        "rejected_steps",
+        "chart_transitions",
+        "max_constraint_residual",
+        "energy_drift",
+        "wall_time_s",
+    ] {
+        assert!(
+            summary.get(key).is_some(),
+            "summary.json lacks {key}: {summary}"
+        );
+    }
+    assert!(summary["energy_drift"].as_f64().unwrap() < 1e-9);
+    // the initial velocity of scenario 1 reached the inputs
+    let row1: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let ydot = [row1[8], row1[9], row1[10], row1[12], row1[13]];
+    for (a, b) in ydot.iter().zip([0.3, 0.5, -0.4, 0.2, 0.1]) {
+        assert!((a - b).abs() < 1e-12, "ẏ(0) = {ydot:?}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn four_bar_released_under_gravity_conserves_energy() {
+    let model = load("four_bar.yaml");
+    let forces = Forces::default();
+    let q0 = compound::assembly::assemble_initial(&model).unwrap().0;
+    let o = SimulationOptions {
+        formulation: FormulationKind::Baumgarte,
+        integrator: IntegratorSpec::Dopri54 {
+            rtol: 1e-11,
+            atol: 1e-11,
+            h_max: None,
+        },
+        duration: 3.0,
+        record_dt: 0.01,
+        alpha: 100.0,
+        beta: 20.0,
+        project: false,
+    };
+    let tr = simulate(
+        &model,
+        &forces,
+        &q0,
+        &vec![0.0; model.nq()],
+        &o,
+        &mut |_| {},
+    )
+    .unwrap();
+    let drift = tr.energy_drift();
+    let tmax = tr.kinetic.iter().copied().fold(0.0, f64::max);
+    eprintln!(
+        "four-bar: energy drift {drift:.3e} over 3 s (max T = {tmax:.3} J), {} steps",
+        tr.stats.steps
+    );
+    assert!(
+        tmax > 0.01,
+        "the four-bar must actually swing (max T = {tmax})"
+    );
+    assert!(drift < 1e-9, "four-bar energy drift {drift:e}");
+}
+
+fn scenario_err(text: &str) -> String {
+    let (spec, src): (ScenarioSpec, _) = match compound::compile::parse_yaml(text, "scn.yaml") {
+        Ok(x) => x,
+        Err(e) => return e.to_string(),
+    };
+    let base = scenario_path("");
+    match compile_scenario(&spec, &src, &base) {
+        Ok(_) => panic!("expected an error for:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+const BASE: &str =
+    "model: ../models/material_loader.yaml\nduration: 1.0\nintegrator: {method: rk4, dt: 1.0e-3}\n";
+
+#[test]
+fn scenario_errors_are_located() {
+    let e = scenario_err(&format!("{BASE}durration: 2\n"));
+    assert!(
+        e.contains("unknown field") && e.contains("scn.yaml:4:1"),
+        "{e}"
+    );
+    let e = scenario_err(
+        "model: ../models/nope.yaml\nduration: 1.0\nintegrator: {method: rk4, dt: 1.0e-3}\n",
+    );
+    assert!(e.contains("not found") && e.contains("scn.yaml:1:8"), "{e}");
+    let e = scenario_err(&format!(
+        "{BASE}forces:\n  - {{type: viscous, coordinate: q44, c: 1}}\n"
+    ));
+    assert!(
+        e.contains("unknown coordinate 'q44'") && e.contains("did you mean"),
+        "{e}"
+    );
+    let e = scenario_err(&format!("{BASE}record: {{dt: 0.0015}}\n"));
+    assert!(e.contains("not a multiple"), "{e}");
+    let e = scenario_err(&format!(
+        "{BASE}forces:\n  - {{type: input, input: q1, value: \"sin(w*t)\"}}\n"
+    ));
+    assert!(
+        e.contains("cannot be evaluated") && e.contains("scn.yaml:5"),
+        "{e}"
+    );
+    let e = scenario_err(&format!(
+        "{BASE}forces:\n  - {{type: input, input: q4, value: 1}}\n"
+    ));
+    assert!(e.contains("not an input"), "{e}");
+    let e = scenario_err(&format!(
+        "{BASE}forces:\n  - {{type: kinetic_damping, c: 1, coordinate: q1}}\n"
+    ));
+    assert!(e.contains("does not apply"), "{e}");
+    let e = scenario_err("model: ../models/material_loader.yaml\nduration: 1.0\nintegrator: {method: euler, dt: 1.0e-3}\n");
+    assert!(e.contains("euler") && e.contains("scn.yaml:3"), "{e}");
+    let e = scenario_err(&format!("{BASE}initial: {{ydot: [1, 2]}}\n"));
+    assert!(e.contains("needs 5 numbers"), "{e}");
+    let e = scenario_err(&format!(
+        "{BASE}forces:\n  - {{type: task, output: x_B3, value: 1}}\n"
+    ));
+    assert!(
+        e.contains("unknown output 'x_B3'") && e.contains("did you mean 'x_B2'"),
+        "{e}"
+    );
+}
