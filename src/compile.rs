@@ -113,6 +113,32 @@ fn yaml_help(msg: &str) -> Option<String> {
     }
 }
 
+/// The character offset of byte `byte` of `s` (expression errors count bytes).
+fn char_offset(s: &str, byte: usize) -> usize {
+    s.get(..byte).map(|t| t.chars().count()).unwrap_or(byte)
+}
+
+/// Whether `s` is an identifier `[A-Za-z_][A-Za-z0-9_]*` (usable in expressions).
+fn is_identifier(s: &str) -> bool {
+    let mut c = s.chars();
+    c.next()
+        .is_some_and(|f| f.is_ascii_alphabetic() || f == '_')
+        && c.all(|x| x.is_ascii_alphanumeric() || x == '_')
+}
+
+/// Position of a top-level key `key:` found by searching the source text (for
+/// values that carry no position of their own, such as an empty list).
+fn key_pos(src: &Source, key: &str) -> Option<Pos> {
+    src.text.lines().enumerate().find_map(|(i, line)| {
+        let rest = line.strip_prefix(key)?;
+        rest.trim_start().starts_with(':').then_some(Pos {
+            line: i as u64 + 1,
+            column: 1,
+            len: key.chars().count() as u64,
+        })
+    })
+}
+
 pub(crate) fn pos<T>(s: &Spanned<T>) -> Pos {
     Pos::from_location(&s.referenced)
 }
@@ -152,6 +178,12 @@ impl<'a> Ctx<'a> {
     }
 
     pub fn num(&self, n: &Num, element: &str) -> Result<f64> {
+        self.num_in(n, element, None)
+    }
+
+    /// Evaluate `n`; `declared` are all parameter names of the file (for "did you
+    /// mean" while the parameters are still being resolved), default the resolved ones.
+    fn num_in(&self, n: &Num, element: &str, declared: Option<&[&str]>) -> Result<f64> {
         let p = pos(n);
         match &n.value {
             NumSpec::Value(v) => {
@@ -164,31 +196,56 @@ impl<'a> Ctx<'a> {
             NumSpec::Expr(s) => {
                 let e = Expr::parse(s).map_err(|e| {
                     self.err(
-                        self.expr_pos(p, e.offset),
+                        self.expr_pos(p, char_offset(s, e.offset)),
                         element,
                         format!("bad expression \"{s}\": {}", e.message),
                         None,
                     )
                 })?;
-                e.eval(&|name| self.params.get(name).copied()).map_err(|e| {
-                    let mut known: Vec<&str> = self.params.keys().map(|s| s.as_str()).collect();
+                e.eval(&|name| self.params.get(name).copied()).map_err(|err| {
+                    let at = self.expr_pos(p, char_offset(s, err.offset));
+                    let mut vars = Vec::new();
+                    e.variables(&mut vars);
+                    let unknown = vars
+                        .into_iter()
+                        .find(|(v, o)| *o == err.offset && !self.params.contains_key(v))
+                        .map(|(v, _)| v)
+                        .filter(|_| err.message.starts_with("unknown parameter"));
+                    let Some(name) = unknown else {
+                        return self.err(
+                            at,
+                            element,
+                            format!("bad expression \"{s}\": {}", err.message),
+                            None,
+                        );
+                    };
+                    let mut known: Vec<&str> = match declared {
+                        Some(d) => d.to_vec(),
+                        None => self.params.keys().map(|s| s.as_str()).collect(),
+                    };
                     known.sort();
-                    let help = if e.message.starts_with("unknown parameter") {
-                        let name = s[e.offset..]
-                            .chars()
-                            .take_while(|c| c.is_alphanumeric() || *c == '_')
-                            .collect::<String>();
-                        did_you_mean(&name, known.iter().copied())
-                            .map(|d| format!("did you mean '{d}'?"))
-                            .or(Some("define it under `parameters:`".into()))
+                    known.dedup();
+                    let help = if let Some(d) = did_you_mean(&name, known.iter().copied()) {
+                        format!("did you mean '{d}'?")
+                    } else if known.is_empty() {
+                        format!(
+                            "no parameters are declared: add `parameters: {{{name}: VALUE}}` at the top level of the file"
+                        )
                     } else {
-                        None
+                        format!(
+                            "add `{name}: VALUE` under `parameters:`, or use one of the declared parameters: {}",
+                            known.join(", ")
+                        )
+                    };
+                    let at = Pos {
+                        len: name.chars().count().max(1) as u64,
+                        ..at
                     };
                     self.err(
-                        self.expr_pos(p, e.offset),
+                        at,
                         element,
-                        format!("bad expression \"{s}\": {}", e.message),
-                        help,
+                        format!("bad expression \"{s}\": unknown parameter '{name}'"),
+                        Some(help),
                     )
                 })
             }
@@ -232,7 +289,7 @@ impl<'a> Ctx<'a> {
     }
 }
 
-/// Resolve `parameters` in dependency order; detect unknown names and cycles.
+/// Resolve `parameters` in dependency order; detect bad names, unknown names and cycles.
 pub(crate) fn resolve_parameters<'a>(
     src: &'a Source,
     params: &HashMap<Name, Num>,
@@ -245,7 +302,20 @@ pub(crate) fn resolve_parameters<'a>(
         .iter()
         .map(|(k, v)| (k.value.as_str(), (k, v)))
         .collect();
-    for (k, _) in params.iter() {
+    let mut keys: Vec<&Name> = params.keys().collect();
+    keys.sort_by_key(|k| (k.referenced.line(), k.referenced.column(), k.value.clone()));
+    for k in keys {
+        if !is_identifier(&k.value) {
+            return Err(ctx.err(
+                pos(k),
+                format!("parameter '{}'", k.value),
+                "a parameter name must be an identifier (a letter or '_', then letters, digits or '_'), otherwise expressions cannot refer to it",
+                Some(match suggest_identifier(&k.value) {
+                    Some(n) => format!("rename it, e.g. to '{n}', and update the expressions that use it"),
+                    None => "rename it, e.g. to 'width_1'".into(),
+                }),
+            ));
+        }
         if k.value == "pi" || crate::expr::Expr::parse(&format!("{}(1)", k.value)).is_ok() {
             return Err(ctx.err(
                 pos(k),
@@ -260,6 +330,7 @@ pub(crate) fn resolve_parameters<'a>(
     fn visit<'b>(
         name: &'b str,
         by_name: &HashMap<&'b str, (&'b Name, &'b Num)>,
+        declared: &[&str],
         ctx: &mut Ctx,
         stack: &mut Vec<&'b str>,
     ) -> Result<()> {
@@ -267,14 +338,15 @@ pub(crate) fn resolve_parameters<'a>(
             return Ok(());
         }
         let (k, v) = by_name[name];
-        if stack.contains(&name) {
-            stack.push(name);
+        if let Some(start) = stack.iter().position(|s| *s == name) {
+            let mut cycle = stack[start..].to_vec();
+            cycle.push(name);
             return Err(ctx.err(
                 pos(k),
                 format!("parameter '{name}'"),
                 format!(
                     "parameters depend on each other in a cycle: {}",
-                    stack.join(" -> ")
+                    cycle.join(" -> ")
                 ),
                 Some("define one of them by a number".into()),
             ));
@@ -286,21 +358,33 @@ pub(crate) fn resolve_parameters<'a>(
                 e.variables(&mut vars);
                 for (dep, _) in vars {
                     if let Some((dk, _)) = by_name.get_key_value(dep.as_str()) {
-                        visit(dk, by_name, ctx, stack)?;
+                        visit(dk, by_name, declared, ctx, stack)?;
                     }
                 }
             }
         }
         stack.pop();
-        let val = ctx.num(v, &format!("parameter '{name}'"))?;
+        let val = ctx.num_in(v, &format!("parameter '{name}'"), Some(declared))?;
         ctx.params.insert(name.to_string(), val);
         Ok(())
     }
-    for n in names {
+    for n in &names {
         let mut stack = Vec::new();
-        visit(n, &by_name, &mut ctx, &mut stack)?;
+        visit(n, &by_name, &names, &mut ctx, &mut stack)?;
     }
     Ok(ctx)
+}
+
+/// `w-1` → `w_1`: a valid identifier close to `s`, if there is an obvious one.
+fn suggest_identifier(s: &str) -> Option<String> {
+    let mut t: String = s
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if t.starts_with(|c: char| c.is_ascii_digit()) {
+        t.insert(0, '_');
+    }
+    (is_identifier(&t) && t.chars().any(|c| c.is_ascii_alphanumeric())).then_some(t)
 }
 
 struct CoordDecl {
@@ -707,11 +791,39 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
             ));
         }
         let limits = match &a.limits {
-            Some(l) => Some(limits_pair(&ctx, l, &el)?),
+            Some(l) => {
+                let (lo, hi) = limits_pair(&ctx, l, &el)?;
+                if lo <= 0.0 {
+                    let at = l
+                        .value
+                        .first()
+                        .map(pos)
+                        .filter(|q| q.is_known())
+                        .unwrap_or(pos(l));
+                    return Err(ctx.err(
+                        at,
+                        &el,
+                        format!("the lower length limit must be positive, got {lo}"),
+                        Some("an actuator length is the distance between its end points; give `limits: [shortest, longest]` in m with 0 < shortest < longest".into()),
+                    ));
+                }
+                Some((lo, hi))
+            }
             None => None,
         };
         let initial = match &a.initial {
-            Some(n) => Some(ctx.num(n, &el)?),
+            Some(n) => {
+                let v = ctx.num(n, &el)?;
+                if v <= 0.0 {
+                    return Err(ctx.err(
+                        pos(n),
+                        &el,
+                        format!("the initial length must be positive, got {v}"),
+                        Some("an actuator length is the distance between its end points: give it in m (> 0), or leave `initial` out to take it from the geometry of the initial guess".into()),
+                    ));
+                }
+                Some(v)
+            }
             None => None,
         };
         coord_decls.push(CoordDecl {
@@ -844,6 +956,7 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
             &mut constraints,
         );
     }
+    let mut constraint_names: Vec<(String, Option<Pos>)> = Vec::new();
     for (ci, c) in spec.constraints.iter().enumerate() {
         let name = c
             .name
@@ -870,26 +983,57 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
                 )),
             }
         };
-        let forbid = |ctx: &Ctx, present: bool, field: &str| -> Result<()> {
-            if present {
-                Err(ctx.err(
-                    p,
-                    &el,
-                    format!("field `{field}` does not apply to this constraint type"),
-                    Some("remove it".into()),
-                ))
-            } else {
-                Ok(())
-            }
+        // Names, given or default, must be unique (they identify the rows in messages).
+        let name_pos = c.name.as_ref().map(pos).unwrap_or(p);
+        if let Some((_, first)) = constraint_names.iter().find(|(n, _)| *n == name) {
+            let first = match first {
+                Some(fp) => format!("first used at line {}", fp.line),
+                None => format!("the default name of the unnamed constraint {name}"),
+            };
+            return Err(ctx.err(
+                name_pos,
+                &el,
+                format!("duplicate constraint name '{name}' ({first})"),
+                Some("give every constraint a distinct `name:` (or leave it out to get the default `#N`)".into()),
+            ));
+        }
+        constraint_names.push((name.clone(), c.name.as_ref().map(pos)));
+        // Every field that does not belong to the type is an error, never ignored.
+        let (type_name, allowed): (&str, &[&str]) = match c.kind.value {
+            ConstraintType::Distance => ("distance", &["a", "b", "length"]),
+            ConstraintType::Coincident => ("coincident", &["a", "b", "planar", "normal"]),
+            ConstraintType::Mimic => ("mimic", &["coordinate", "leader", "ratio", "offset"]),
         };
+        let known = |q: Pos| if q.is_known() { q } else { p };
+        let present: [(&str, Option<Pos>); 9] = [
+            ("a", c.a.as_ref().map(|r| known(pos(&r.body)))),
+            ("b", c.b.as_ref().map(|r| known(pos(&r.body)))),
+            ("length", c.length.as_ref().map(|n| known(pos(n)))),
+            ("planar", c.planar.map(|_| p)),
+            ("normal", c.normal.as_ref().map(|n| known(pos(n)))),
+            ("coordinate", c.coordinate.as_ref().map(|n| known(pos(n)))),
+            ("leader", c.leader.as_ref().map(|n| known(pos(n)))),
+            ("ratio", c.ratio.as_ref().map(|n| known(pos(n)))),
+            ("offset", c.offset.as_ref().map(|n| known(pos(n)))),
+        ];
+        for (field, at) in present {
+            if let Some(at) = at {
+                if !allowed.contains(&field) {
+                    let list: Vec<String> = allowed.iter().map(|f| format!("`{f}`")).collect();
+                    return Err(ctx.err(
+                        at,
+                        &el,
+                        format!("field `{field}` does not apply to a {type_name} constraint"),
+                        Some(format!(
+                            "remove `{field}`; a {type_name} constraint takes {} (and an optional `name`)",
+                            list.join(", ")
+                        )),
+                    ));
+                }
+            }
+        }
         let cons = match c.kind.value {
             ConstraintType::Distance => {
-                forbid(&ctx, c.planar.is_some(), "planar")?;
-                forbid(
-                    &ctx,
-                    c.coordinate.is_some() || c.leader.is_some(),
-                    "coordinate/leader",
-                )?;
                 let (a, b) = need_pts(&ctx)?;
                 let Some(l) = &c.length else {
                     return Err(ctx.err(p, &el, "a distance constraint needs `length`", None));
@@ -906,27 +1050,24 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
                 Constraint::Distance { a, b, length }
             }
             ConstraintType::Coincident => {
-                forbid(&ctx, c.length.is_some(), "length")?;
-                forbid(
-                    &ctx,
-                    c.coordinate.is_some() || c.leader.is_some(),
-                    "coordinate/leader",
-                )?;
                 let (a, b) = need_pts(&ctx)?;
                 let components = if c.planar == Some(true) {
                     let n = c.normal.as_ref().map(|n| n.value.index()).unwrap_or(2);
                     (0..3).filter(|&i| i != n).collect()
                 } else {
                     if let Some(n) = &c.normal {
-                        return Err(ctx.err(pos(n), &el, "`normal` needs `planar: true`", None));
+                        return Err(ctx.err(
+                            pos(n),
+                            &el,
+                            "`normal` needs `planar: true`",
+                            Some("add `planar: true` for a 2-equation (planar) coincidence, or remove `normal` for the 3D one".into()),
+                        ));
                     }
                     vec![0, 1, 2]
                 };
                 Constraint::Coincident { a, b, components }
             }
             ConstraintType::Mimic => {
-                forbid(&ctx, c.a.is_some() || c.b.is_some(), "a/b")?;
-                forbid(&ctx, c.length.is_some(), "length")?;
                 let (Some(f), Some(l)) = (&c.coordinate, &c.leader) else {
                     return Err(ctx.err(
                         p,
@@ -960,14 +1101,6 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
                 }
             }
         };
-        if c.kind.value != ConstraintType::Mimic && (c.ratio.is_some() || c.offset.is_some()) {
-            return Err(ctx.err(
-                p,
-                &el,
-                "`ratio`/`offset` apply only to mimic constraints",
-                None,
-            ));
-        }
         push(el, cons, &mut constraints);
     }
     for (ji, j) in joints.iter().enumerate() {
@@ -1007,14 +1140,10 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         .iter()
         .filter(|x| **x)
         .count();
-        let p = o.name.as_ref().map(pos).unwrap_or_else(|| {
-            o.point
-                .as_ref()
-                .map(|r| pos(&r.body))
-                .or(o.coordinate.as_ref().map(pos))
-                .or(o.rotation.as_ref().map(|r| pos(&r.body)))
-                .unwrap_or_default()
-        });
+        let p = Some(output_pos(o))
+            .filter(|q| q.is_known())
+            .or_else(|| key_pos(ctx.src, "outputs"))
+            .unwrap_or_default();
         if given != 1 {
             return Err(ctx.err(p, &el, "an output needs exactly one of `point` (with `component`), `coordinate` or `rotation`", Some("e.g. `{point: {body: bucket, point: B2}, component: x}`".into())));
         }
@@ -1093,7 +1222,9 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     }
 
     // ---- initial configuration
-    for (k, v) in &spec.initial {
+    let mut initial_map: Vec<_> = spec.initial.iter().collect();
+    initial_map.sort_by_key(|(k, _)| (k.referenced.line(), k.referenced.column()));
+    for (k, v) in initial_map {
         let c = find_coord(k, "initial")?;
         if initial[c.0].is_some() {
             return Err(ctx.err(
@@ -1106,7 +1237,21 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
                 Some("give it in one place only".into()),
             ));
         }
-        initial[c.0] = Some(ctx.num(v, "initial")?);
+        let value = ctx.num(v, "initial")?;
+        if let CoordinateKind::ActuatorLength { actuator } = coordinates[c.0].kind {
+            if value <= 0.0 {
+                return Err(ctx.err(
+                    pos(v),
+                    "initial",
+                    format!(
+                        "coordinate '{}' is the length of actuator '{}' and must be positive, got {value}",
+                        k.value, actuators[actuator].name
+                    ),
+                    Some("give the distance between the actuator's end points in m (> 0), or leave it out to take it from the geometry of the initial guess".into()),
+                ));
+            }
+        }
+        initial[c.0] = Some(value);
     }
     let mut q_guess: Vec<f64> = initial.iter().map(|v| v.unwrap_or(0.0)).collect();
     for j in &joints {
@@ -1216,7 +1361,24 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
 
 fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
     let (k, n, m, nc) = (model.nq(), model.ny(), model.nz(), model.nc());
-    let first_input = spec.inputs.first().map(pos).unwrap_or_default();
+    // The first input; with none, the `inputs:` key, else the first coordinate's
+    // joint or actuator, else the first constraint.
+    let first_input = spec
+        .inputs
+        .first()
+        .map(pos)
+        .filter(|q| q.is_known())
+        .or_else(|| key_pos(ctx.src, "inputs"))
+        .or_else(|| {
+            spec.joints
+                .iter()
+                .find(|j| j.kind.value != JointType::Fixed)
+                .map(|j| pos(&j.name))
+        })
+        .or_else(|| spec.actuators.first().map(|a| pos(&a.name)))
+        .or_else(|| spec.constraints.first().map(|c| pos(&c.kind)))
+        .or_else(|| spec.joints.first().map(|j| pos(&j.name)))
+        .unwrap_or_default();
     if nc + n != k {
         let list: Vec<String> = model
             .constraints
@@ -1225,6 +1387,8 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
             .collect();
         let help = if nc + n > k {
             format!("remove {} input(s) or constraint equation(s); with k = {k} coordinates the inputs and constraints together must number k", nc + n - k)
+        } else if n == 0 {
+            format!("list the {} actuated coordinate(s) under `inputs: [..]` (or add constraint equations); every coordinate must be either driven or determined by a constraint", k - nc)
         } else {
             format!("add {} input(s) (actuated coordinates) or constraint equation(s); every coordinate must be either driven or determined by a constraint", k - nc - n)
         };
@@ -1243,13 +1407,9 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
         let p = spec
             .outputs
             .first()
-            .and_then(|o| {
-                o.name
-                    .as_ref()
-                    .map(pos)
-                    .or(o.coordinate.as_ref().map(pos))
-                    .or(o.point.as_ref().map(|p| pos(&p.body)))
-            })
+            .map(output_pos)
+            .filter(|q| q.is_known())
+            .or_else(|| key_pos(ctx.src, "outputs"))
             .unwrap_or_default();
         return Err(ctx.err(
             p,
@@ -1257,10 +1417,25 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
             format!(
                 "m = {m} outputs exceed n = {n} inputs: the task cannot be achieved by the inputs"
             ),
-            Some("remove outputs or add inputs".into()),
+            Some(format!(
+                "remove {} output(s) or add input(s); the m outputs must be achievable by the n inputs (m ≤ n)",
+                m - n
+            )),
         ));
     }
     Ok(())
+}
+
+/// Position of an output: its name, else its point, coordinate or rotation body.
+fn output_pos(o: &OutputSpec) -> Pos {
+    o.name.as_ref().map(pos).unwrap_or_else(|| {
+        o.point
+            .as_ref()
+            .map(|r| pos(&r.body))
+            .or(o.coordinate.as_ref().map(pos))
+            .or(o.rotation.as_ref().map(|r| pos(&r.body)))
+            .unwrap_or_default()
+    })
 }
 
 fn limits_pair(ctx: &Ctx, l: &NumList, el: &str) -> Result<(f64, f64)> {
@@ -1351,13 +1526,36 @@ fn compile_inertia(ctx: &Ctx, spec: &Option<InertiaSpec>, el: &str, at: Pos) -> 
         }
         return Ok(m);
     }
+    // Where the tensor is written: the matrix, the principal list or the first component.
+    let form_at = s
+        .matrix
+        .as_ref()
+        .map(pos)
+        .or(s.principal.as_ref().map(pos))
+        .or(comps.iter().find_map(|c| c.as_ref().map(pos)))
+        .filter(|q| q.is_known())
+        .unwrap_or(at);
     let e = sym_eigenvalues(&m);
     if e[0] <= 0.0 {
         return Err(ctx.err(
-            at,
+            form_at,
             el,
             format!("the inertia is not positive definite (eigenvalues {:.6e}, {:.6e}, {:.6e})", e[0], e[1], e[2]),
             Some("inertia about the centre of mass must have positive principal moments; check signs of the products of inertia".into()),
+        ));
+    }
+    // Triangle inequality of the principal moments: each is at most the sum of the
+    // other two (equality for a flat plate), up to a relative rounding tolerance.
+    let trace = e[0] + e[1] + e[2];
+    if e[2] > e[0] + e[1] + 1e-9 * trace {
+        return Err(ctx.err(
+            form_at,
+            el,
+            format!(
+                "the principal moments of inertia {:.6e}, {:.6e}, {:.6e} violate the triangle inequality: the largest, {:.6e}, exceeds the sum of the other two, {:.6e}",
+                e[0], e[1], e[2], e[2], e[0] + e[1]
+            ),
+            Some("no rigid body has these moments (each principal moment must be at most the sum of the other two); check the values, their units and which axis is which; for a planar model give `izz` alone".into()),
         ));
     }
     Ok(m)
@@ -1382,6 +1580,47 @@ fn compile_shapes(ctx: &Ctx, geo: &[GeometrySpec], el: &str) -> Result<Vec<Shape
             }
             Ok(v)
         };
+        // Fields that do not belong to the shape are errors, never ignored.
+        let (shape_name, allowed): (&str, &[&str]) = match g.shape.value {
+            ShapeType::Box => ("box", &["size", "origin"]),
+            ShapeType::Sphere => ("sphere", &["radius", "origin"]),
+            ShapeType::Cylinder => ("cylinder", &["radius", "length", "origin"]),
+            ShapeType::Capsule => ("capsule", &["from", "to", "radius"]),
+        };
+        let known = |q: Pos| if q.is_known() { q } else { p };
+        let origin_pos = g.origin.as_ref().map(|o| {
+            o.xyz
+                .as_ref()
+                .or(o.rpy.as_ref())
+                .map(|l| known(pos(l)))
+                .unwrap_or(p)
+        });
+        let present: [(&str, Option<Pos>); 6] = [
+            ("size", g.size.as_ref().map(|l| known(pos(l)))),
+            ("radius", g.radius.as_ref().map(|n| known(pos(n)))),
+            ("length", g.length.as_ref().map(|n| known(pos(n)))),
+            ("from", g.from.as_ref().map(|l| known(pos(l)))),
+            ("to", g.to.as_ref().map(|l| known(pos(l)))),
+            ("origin", origin_pos),
+        ];
+        for (field, at) in present {
+            if let Some(at) = at {
+                if !allowed.contains(&field) {
+                    let list: Vec<String> = allowed.iter().map(|f| format!("`{f}`")).collect();
+                    let help = if g.shape.value == ShapeType::Capsule && field == "origin" {
+                        "a capsule is placed by `from`/`to`; remove `origin` and give the segment end points in the body frame".to_string()
+                    } else {
+                        format!("remove `{field}`; a {shape_name} takes {}", list.join(", "))
+                    };
+                    return Err(ctx.err(
+                        at,
+                        el,
+                        format!("field `{field}` does not apply to a {shape_name}"),
+                        Some(help),
+                    ));
+                }
+            }
+        }
         let shape = match g.shape.value {
             ShapeType::Box => {
                 let Some(s) = &g.size else {
@@ -1414,14 +1653,6 @@ fn compile_shapes(ctx: &Ctx, geo: &[GeometrySpec], el: &str) -> Result<Vec<Shape
                         None,
                     ));
                 };
-                if g.origin.is_some() {
-                    return Err(ctx.err(
-                        p,
-                        el,
-                        "a capsule is placed by `from`/`to`; remove `origin`",
-                        None,
-                    ));
-                }
                 Shape::Capsule {
                     a: ctx.vec3(a, el, "from")?,
                     b: ctx.vec3(b, el, "to")?,

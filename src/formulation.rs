@@ -119,7 +119,6 @@ fn force_err(e: crate::forces::ForceError, model: &Model, q: &[f64]) -> Error {
 // ---------------------------------------------------------------------------
 
 /// The Baumgarte-stabilised DAE plant in q (§5.1).
-#[derive(Debug, Clone)]
 pub struct BaumgarteSystem<'a> {
     model: &'a Model,
     forces: &'a Forces,
@@ -137,6 +136,10 @@ pub struct BaumgarteSystem<'a> {
     pub p: DVector<f64>,
     /// Constraint multipliers λ of the last evaluation.
     pub lambda: DVector<f64>,
+    /// A controller whose force P^q is added to the applied forces.
+    pub controller: Option<Box<dyn crate::control::Controller + 'a>>,
+    /// The controller's P^q at the last evaluation.
+    pub control: DVector<f64>,
     kkt: DMatrix<f64>,
     rhs: DVector<f64>,
     lu: LuWorkspace,
@@ -160,6 +163,8 @@ impl<'a> BaumgarteSystem<'a> {
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
             lambda: DVector::zeros(nc),
+            controller: None,
+            control: DVector::zeros(k),
             kkt: DMatrix::zeros(k + nc, k + nc),
             rhs: DVector::zeros(k + nc),
             lu: LuWorkspace::new(k + nc),
@@ -185,6 +190,18 @@ impl<'a> BaumgarteSystem<'a> {
         self.forces
             .generalized(model, t, q, qd, &self.data, &self.dynamics, &mut self.p)
             .map_err(|e| force_err(e, model, q))?;
+        if let Some(c) = self.controller.as_mut() {
+            c.control(
+                model,
+                t,
+                q,
+                qd,
+                &self.data,
+                &self.dynamics,
+                &mut self.control,
+            )?;
+            self.p += &self.control;
+        }
         self.kkt.fill(0.0);
         for i in 0..k {
             for j in 0..k {
@@ -233,8 +250,12 @@ impl OdeSystem for BaumgarteSystem<'_> {
         self.acceleration(t, q, qd, qdd)
     }
     fn after_step(&mut self, _t: f64, x: &mut [f64]) -> Result<bool> {
+        let mut changed = false;
+        if let Some(c) = self.controller.as_mut() {
+            changed = c.after_step(self.model, &x[..self.model.nq()])?;
+        }
         if !self.project || self.model.nc() == 0 {
-            return Ok(false);
+            return Ok(changed);
         }
         let (k, nc) = (self.model.nq(), self.model.nc());
         let model = self.model;

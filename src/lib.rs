@@ -26,6 +26,7 @@ pub mod assembly;
 pub mod chart;
 pub mod check;
 pub mod compile;
+pub mod control;
 pub mod data;
 pub mod dynamics;
 pub mod error;

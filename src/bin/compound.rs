@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use compound::{Error, Model, Result};
 use serde_json::json;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -95,6 +96,24 @@ enum Cmd {
     },
 }
 
+/// Why a command failed: the library's error, or writing to stdout failed.
+enum Failure {
+    Compound(Error),
+    Stdout(std::io::Error),
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure::Compound(e)
+    }
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Failure::Stdout(e)
+    }
+}
+
 fn usage(msg: impl Into<String>) -> Error {
     Error::numerical("command line", msg, vec![], None)
 }
@@ -126,13 +145,18 @@ fn named(names: &[String], v: &[f64]) -> serde_json::Value {
     )
 }
 
-fn print_named(title: &str, names: &[String], v: &[f64]) {
+fn print_named(
+    w: &mut impl Write,
+    title: &str,
+    names: &[String],
+    v: &[f64],
+) -> std::io::Result<()> {
     let parts: Vec<String> = names
         .iter()
         .zip(v)
         .map(|(n, x)| format!("{n} = {x:.12}"))
         .collect();
-    println!("{title}: {}", parts.join(", "));
+    writeln!(w, "{title}: {}", parts.join(", "))
 }
 
 fn input_names(m: &Model) -> Vec<String> {
@@ -146,19 +170,22 @@ fn output_names(m: &Model) -> Vec<String> {
     m.outputs.iter().map(|o| o.name.clone()).collect()
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli, stdout: &mut impl Write) -> std::result::Result<(), Failure> {
     match cli.cmd {
         Cmd::Check { model, json } => {
             let m = compound::load_model(&model)?;
             let (q0, assembled) = compound::check::initial_configuration(&m)?;
-            let report = compound::check::check_report(&m, &q0, assembled);
+            // Only report an assembly when it actually moved the configuration.
+            let changed = assembled && q0 != m.q_guess;
+            let report = compound::check::check_report(&m, &q0, changed);
             if json {
-                println!(
+                writeln!(
+                    stdout,
                     "{}",
                     serde_json::to_string_pretty(&report).unwrap_or_default()
-                );
+                )?;
             } else {
-                println!("{}", report.to_text());
+                writeln!(stdout, "{}", report.to_text())?;
             }
         }
         Cmd::Fk {
@@ -186,14 +213,15 @@ fn run(cli: Cli) -> Result<()> {
             d.update_values(&m, &q);
             let z: Vec<f64> = d.s.iter().copied().collect();
             if json {
-                println!(
+                writeln!(
+                    stdout,
                     "{}",
                     json!({"q": named(&m.coordinate_names(), &q), "z": named(&output_names(&m), &z), "constraint_residual": d.phi.norm()})
-                );
+                )?;
             } else {
-                print_named("q", &m.coordinate_names(), &q);
-                print_named("z", &output_names(&m), &z);
-                println!("|Phi| = {:.3e}", d.phi.norm());
+                print_named(stdout, "q", &m.coordinate_names(), &q)?;
+                print_named(stdout, "z", &output_names(&m), &z)?;
+                writeln!(stdout, "|Phi| = {:.3e}", d.phi.norm())?;
             }
         }
         Cmd::Ik {
@@ -216,17 +244,19 @@ fn run(cli: Cli) -> Result<()> {
             let q: Vec<f64> = eval.q.iter().copied().collect();
             let y: Vec<f64> = m.inputs.iter().map(|c| q[c.0]).collect();
             if json {
-                println!(
+                writeln!(
+                    stdout,
                     "{}",
                     json!({"q": named(&m.coordinate_names(), &q), "y": named(&input_names(&m), &y), "v": v, "v_bar": chart.v_bar.iter().collect::<Vec<_>>()})
-                );
+                )?;
             } else {
-                print_named("q", &m.coordinate_names(), &q);
-                print_named("y", &input_names(&m), &y);
-                println!(
+                print_named(stdout, "q", &m.coordinate_names(), &q)?;
+                print_named(stdout, "y", &input_names(&m), &y)?;
+                writeln!(
+                    stdout,
                     "v = {v:?} on the chart at q0 (v_bar = {:?})",
                     chart.v_bar.iter().collect::<Vec<_>>()
-                );
+                )?;
             }
         }
         Cmd::Simulate {
@@ -268,7 +298,8 @@ fn run(cli: Cli) -> Result<()> {
                         ) else {
                             return Err(usage(format!(
                                 "--v-range: expected lo:hi per coordinate, got '{p}'"
-                            )));
+                            ))
+                            .into());
                         };
                         r.push((a, b));
                     }
@@ -297,7 +328,8 @@ fn run(cli: Cli) -> Result<()> {
                 path: out.clone(),
                 source,
             })?;
-            eprintln!(
+            let _ = writeln!(
+                std::io::stderr(),
                 "wrote {} points to {}{}",
                 pts.len(),
                 out.display(),
@@ -309,14 +341,23 @@ fn run(cli: Cli) -> Result<()> {
             );
         }
     }
+    stdout.flush()?;
     Ok(())
 }
 
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    let mut stdout = std::io::stdout().lock();
+    match run(cli, &mut stdout) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("{e}");
+        // The reader went away (`compound check m.yaml | head -1`): not an error.
+        Err(Failure::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(Failure::Stdout(e)) => {
+            let _ = writeln!(std::io::stderr(), "error: writing to stdout: {e}");
+            ExitCode::FAILURE
+        }
+        Err(Failure::Compound(e)) => {
+            let _ = writeln!(std::io::stderr(), "{e}");
             ExitCode::FAILURE
         }
     }
