@@ -13,6 +13,7 @@ use crate::formulation::{qdot_from_input_velocity, FormulationKind};
 use crate::model::Model;
 use crate::simulation::{simulate, IntegratorSpec, SimulationOptions, Trajectory};
 use crate::spec::{Name, Num, NumList, NumSpec, Spanned};
+use crate::trajectory::Reference;
 use serde::Deserialize;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -49,6 +50,241 @@ pub struct ScenarioSpec {
     /// largest difference in q (default true).
     #[serde(default)]
     pub convergence_check: Option<bool>,
+    /// A task-space controller acting on the plant.
+    #[serde(default)]
+    pub controller: Option<ControllerSpec>,
+}
+
+/// Controller types.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerType {
+    /// Traditional constrained operational space control (§5.2.1).
+    TraditionalOsc,
+    /// Extended operational space control (§5.2.2, §5.4).
+    ExtendedOsc,
+}
+
+/// PD gains.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GainsSpec {
+    /// kp (default 100).
+    #[serde(default)]
+    pub kp: Option<Num>,
+    /// kd (default 20).
+    #[serde(default)]
+    pub kd: Option<Num>,
+}
+
+/// Controller-side joint-limit avoidance springs.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitAvoidanceSpec {
+    /// Distance inside the structural limits (default 0.05).
+    #[serde(default)]
+    pub margin: Option<Num>,
+    /// K (default 100).
+    #[serde(default)]
+    pub stiffness: Option<Num>,
+    /// δ (default 0.01).
+    #[serde(default)]
+    pub delta: Option<Num>,
+}
+
+/// Reference interpolation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReferenceType {
+    /// C² cubic spline, zero end velocities.
+    CubicSpline,
+    /// Minimum-jerk segments (rest at every waypoint).
+    MinimumJerk,
+}
+
+/// Task reference z_d(t) through time-stamped waypoints.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// Interpolation (default cubic_spline).
+    #[serde(rename = "type", default)]
+    pub kind: Option<Spanned<ReferenceType>>,
+    /// Waypoint times (increasing).
+    pub times: NumList,
+    /// Waypoint values, one list of m outputs per time.
+    pub values: Spanned<Vec<NumList>>,
+}
+
+/// One sinusoid term.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TermSpec {
+    /// Amplitude.
+    pub amplitude: Num,
+    /// Period (s).
+    pub period: Num,
+    /// Phase (rad), default 0.
+    #[serde(default)]
+    pub phase: Option<Num>,
+}
+
+/// Self-motion reference v_d(t) = offset + Σ a sin(2πt/T + φ) per coordinate, on the
+/// chart at the initial configuration (extended control only).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SelfMotionSpec {
+    /// Gains (default 100/20).
+    #[serde(default)]
+    pub gains: Option<GainsSpec>,
+    /// Offsets; default v(0) on the chart at q0.
+    #[serde(default)]
+    pub offset: Option<NumList>,
+    /// Terms per self-motion coordinate.
+    pub terms: Spanned<Vec<Vec<TermSpec>>>,
+}
+
+/// A task-space controller.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Type.
+    #[serde(rename = "type")]
+    pub kind: Spanned<ControllerType>,
+    /// Task gains.
+    #[serde(default)]
+    pub gains: Option<GainsSpec>,
+    /// c of the −c M q̇ null-space / self-motion term (default 10).
+    #[serde(default)]
+    pub kinetic_damping: Option<Num>,
+    /// Joint-limit avoidance (omit for none).
+    #[serde(default)]
+    pub limit_avoidance: Option<LimitAvoidanceSpec>,
+    /// Task reference.
+    pub reference: ReferenceSpec,
+    /// Self-motion reference (extended control).
+    #[serde(default)]
+    pub self_motion: Option<SelfMotionSpec>,
+}
+
+/// A compiled controller description (builds fresh controller instances).
+#[derive(Debug, Clone)]
+pub struct ControllerConfig {
+    /// Type.
+    pub kind: ControllerType,
+    /// Task gains.
+    pub gains: crate::control::Gains,
+    /// Null-space terms.
+    pub null_space: crate::control::NullSpaceTerms,
+    /// Interpolation.
+    pub reference_kind: ReferenceType,
+    /// Waypoint times.
+    pub times: Vec<f64>,
+    /// Waypoint values.
+    pub values: Vec<Vec<f64>>,
+    /// Self-motion: gains and components (offsets resolved).
+    pub self_motion: Option<(
+        crate::control::Gains,
+        Vec<crate::trajectory::SinusoidComponent>,
+    )>,
+}
+
+impl ControllerConfig {
+    fn task_reference(&self) -> Result<Box<dyn crate::trajectory::Reference>> {
+        let bad = |e: crate::trajectory::TrajectoryError| {
+            Error::numerical("reference", e.to_string(), vec![], None)
+        };
+        Ok(match self.reference_kind {
+            ReferenceType::CubicSpline => Box::new(
+                crate::trajectory::CubicSpline::new(&self.times, &self.values).map_err(bad)?,
+            ),
+            ReferenceType::MinimumJerk => Box::new(
+                crate::trajectory::MinimumJerk::new(&self.times, &self.values).map_err(bad)?,
+            ),
+        })
+    }
+
+    /// A fresh controller for a run from `q0`.
+    pub fn build(&self, model: &Model, q0: &[f64]) -> Result<Box<dyn crate::control::Controller>> {
+        let reference = self.task_reference()?;
+        Ok(match self.kind {
+            ControllerType::TraditionalOsc => Box::new(crate::control::TraditionalOsc::new(
+                model,
+                reference,
+                self.gains,
+                self.null_space.clone(),
+            )?),
+            ControllerType::ExtendedOsc => {
+                let sm = match &self.self_motion {
+                    Some((g, comps)) => Some(crate::control::SelfMotionReference {
+                        reference: Box::new(
+                            crate::trajectory::Sinusoid::new(comps.clone()).map_err(|e| {
+                                Error::numerical(
+                                    "self-motion reference",
+                                    e.to_string(),
+                                    vec![],
+                                    None,
+                                )
+                            })?,
+                        ),
+                        gains: *g,
+                    }),
+                    None => None,
+                };
+                Box::new(crate::control::ExtendedOsc::new(
+                    model,
+                    q0,
+                    reference,
+                    self.gains,
+                    self.null_space.clone(),
+                    sm,
+                )?)
+            }
+        })
+    }
+
+    /// Initial velocity consistent with the reference: q̇(0) = [s_q; Φ_q]⁺[ż_d(0); 0]
+    /// (§5.2), or H(q0)[ż_d(0); v̇_d(0)] when self-motion is tracked (§5.4).
+    pub fn initial_velocity(&self, model: &Model, q0: &[f64]) -> Result<Vec<f64>> {
+        let r = self.task_reference()?;
+        let m = model.nz();
+        let (mut p, mut v, mut a) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        r.eval(0.0, &mut p, &mut v, &mut a);
+        if let Some((_, comps)) = &self.self_motion {
+            let sm = crate::trajectory::Sinusoid::new(comps.clone()).map_err(|e| {
+                Error::numerical("self-motion reference", e.to_string(), vec![], None)
+            })?;
+            let nv = model.nv();
+            let (mut vp, mut vv, mut va) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+            sm.eval(0.0, &mut vp, &mut vv, &mut va);
+            let chart = crate::chart::Chart::new(model, q0)?;
+            let mut ev = crate::chart::ChartEvaluator::new(model, &chart);
+            let z: Vec<f64> = chart.z_bar.iter().copied().collect();
+            let vb: Vec<f64> = chart.v_bar.iter().copied().collect();
+            ev.solve(model, &chart, &z, &vb)?;
+            ev.compute_h(model, &chart);
+            let wd = nalgebra::DVector::from_iterator(m + nv, v.iter().chain(&vv).copied());
+            return Ok((&ev.h * wd).iter().copied().collect());
+        }
+        let mut d = crate::data::Data::new(model);
+        d.update_jacobians(model, q0);
+        let (k, nc) = (model.nq(), model.nc());
+        let mut j = nalgebra::DMatrix::zeros(m + nc, k);
+        j.rows_mut(0, m).copy_from(&d.s_q);
+        j.rows_mut(m, nc).copy_from(&d.phi_q);
+        let rhs = nalgebra::DVector::from_iterator(
+            m + nc,
+            v.iter().copied().chain(std::iter::repeat_n(0.0, nc)),
+        );
+        let pinv = j.pseudo_inverse(1e-12).map_err(|e| {
+            Error::numerical(
+                "initial velocity",
+                e.to_string(),
+                model.named_configuration(q0),
+                None,
+            )
+        })?;
+        Ok((pinv * rhs).iter().copied().collect())
+    }
 }
 
 /// Recording settings.
@@ -154,6 +390,8 @@ pub struct Scenario {
     pub qdot0: Vec<f64>,
     /// Whether to run the convergence check.
     pub convergence_check: bool,
+    /// Controller, if any.
+    pub controller: Option<ControllerConfig>,
 }
 
 fn located(src: &Source, p: Pos, el: &str, e: Error) -> Error {
@@ -459,6 +697,26 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         .as_ref()
         .map(|f| f.value)
         .unwrap_or(FormulationKind::Baumgarte);
+    let controller = match &spec.controller {
+        Some(c) => Some(compile_controller(&ctx, c, &model, &q0)?),
+        None => None,
+    };
+    if controller.is_some() && formulation != FormulationKind::Baumgarte {
+        let p = spec.formulation.as_ref().map(pos).unwrap_or_default();
+        return Err(ctx.err(
+            p,
+            "formulation",
+            "controllers act on the Baumgarte DAE plant",
+            Some("use `formulation: baumgarte` (the default) with a controller".into()),
+        ));
+    }
+    let qdot0 = match (
+        &controller,
+        spec.initial.as_ref().and_then(|i| i.ydot.as_ref()),
+    ) {
+        (Some(c), None) => c.initial_velocity(&model, &q0)?,
+        _ => qdot0,
+    };
     Ok(Scenario {
         name: spec.name.clone().unwrap_or_else(|| {
             Path::new(&src.name)
@@ -481,7 +739,179 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         q0,
         qdot0,
         convergence_check: spec.convergence_check.unwrap_or(true),
+        controller,
     })
+}
+
+fn compile_gains(ctx: &Ctx, g: &Option<GainsSpec>, el: &str) -> Result<crate::control::Gains> {
+    let mut out = crate::control::Gains::default();
+    if let Some(g) = g {
+        if let Some(n) = &g.kp {
+            out.kp = ctx.num(n, el)?;
+        }
+        if let Some(n) = &g.kd {
+            out.kd = ctx.num(n, el)?;
+        }
+    }
+    Ok(out)
+}
+
+fn compile_controller(
+    ctx: &Ctx,
+    c: &ControllerSpec,
+    model: &Model,
+    q0: &[f64],
+) -> Result<ControllerConfig> {
+    let el = "controller";
+    let gains = compile_gains(ctx, &c.gains, el)?;
+    let kd = c
+        .kinetic_damping
+        .as_ref()
+        .map(|n| ctx.num(n, el))
+        .transpose()?
+        .unwrap_or(10.0);
+    let null_space = match &c.limit_avoidance {
+        Some(l) => {
+            let margin = l
+                .margin
+                .as_ref()
+                .map(|n| ctx.num(n, el))
+                .transpose()?
+                .unwrap_or(0.05);
+            let k = l
+                .stiffness
+                .as_ref()
+                .map(|n| ctx.num(n, el))
+                .transpose()?
+                .unwrap_or(100.0);
+            let d = l
+                .delta
+                .as_ref()
+                .map(|n| ctx.num(n, el))
+                .transpose()?
+                .unwrap_or(0.01);
+            if margin < 0.0 || k <= 0.0 || d <= 0.0 {
+                return Err(ctx.err(
+                    pos(&c.kind),
+                    el,
+                    "limit_avoidance: margin must be ≥ 0, stiffness and delta > 0",
+                    None,
+                ));
+            }
+            crate::control::NullSpaceTerms::avoidance_from_model(model, margin, k, d, kd)
+        }
+        None => crate::control::NullSpaceTerms {
+            limits: vec![],
+            kinetic_damping: kd,
+        },
+    };
+    let m = model.nz();
+    let times: Vec<f64> = c
+        .reference
+        .times
+        .value
+        .iter()
+        .map(|n| ctx.num(n, el))
+        .collect::<Result<_>>()?;
+    if c.reference.values.value.len() != times.len() {
+        return Err(ctx.err(
+            pos(&c.reference.values),
+            el,
+            format!(
+                "{} waypoint values for {} times",
+                c.reference.values.value.len(),
+                times.len()
+            ),
+            Some("give one list of outputs per time".into()),
+        ));
+    }
+    let values: Vec<Vec<f64>> = c
+        .reference
+        .values
+        .value
+        .iter()
+        .map(|l| ctx.list(l, m, el, "reference value"))
+        .collect::<Result<_>>()?;
+    let reference_kind = c
+        .reference
+        .kind
+        .as_ref()
+        .map(|k| k.value)
+        .unwrap_or(ReferenceType::CubicSpline);
+    let self_motion = match &c.self_motion {
+        None => None,
+        Some(sm) => {
+            if c.kind.value != ControllerType::ExtendedOsc {
+                return Err(ctx.err(
+                    pos(&sm.terms),
+                    el,
+                    "self-motion tracking needs `type: extended_osc`",
+                    Some(
+                        "traditional operational space control has no self-motion coordinates"
+                            .into(),
+                    ),
+                ));
+            }
+            let nv = model.nv();
+            if sm.terms.value.len() != nv {
+                return Err(ctx.err(
+                    pos(&sm.terms),
+                    el,
+                    format!(
+                        "`terms` needs one list per self-motion coordinate (n − m = {nv}), got {}",
+                        sm.terms.value.len()
+                    ),
+                    None,
+                ));
+            }
+            let offsets: Vec<f64> = match &sm.offset {
+                Some(l) => ctx.list(l, nv, el, "offset")?,
+                None => crate::chart::Chart::new(model, q0)?
+                    .v_bar
+                    .iter()
+                    .copied()
+                    .collect(),
+            };
+            let mut comps = Vec::new();
+            for (i, terms) in sm.terms.value.iter().enumerate() {
+                let mut ts = Vec::new();
+                for t in terms {
+                    let period = ctx.num(&t.period, el)?;
+                    if period <= 0.0 {
+                        return Err(ctx.err(pos(&t.period), el, "period must be positive", None));
+                    }
+                    ts.push(crate::trajectory::SinusoidTerm {
+                        amplitude: ctx.num(&t.amplitude, el)?,
+                        period,
+                        phase: t
+                            .phase
+                            .as_ref()
+                            .map(|n| ctx.num(n, el))
+                            .transpose()?
+                            .unwrap_or(0.0),
+                    });
+                }
+                comps.push(crate::trajectory::SinusoidComponent {
+                    offset: offsets[i],
+                    terms: ts,
+                });
+            }
+            Some((compile_gains(ctx, &sm.gains, el)?, comps))
+        }
+    };
+    let cfg = ControllerConfig {
+        kind: c.kind.value,
+        gains,
+        null_space,
+        reference_kind,
+        times,
+        values,
+        self_motion,
+    };
+    // Build once to validate the reference (increasing times etc.).
+    cfg.task_reference()
+        .map_err(|e| located(ctx.src, pos(&c.reference.times), el, e))?;
+    Ok(cfg)
 }
 
 /// A finished run with its convergence estimate.
@@ -489,6 +919,8 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
 pub struct Run {
     /// The trajectory.
     pub trajectory: Trajectory,
+    /// The control record of a controlled run.
+    pub control: Option<crate::simulation::ControlRecord>,
     /// max |q − q_refined| over the recording, if checked.
     pub convergence: Option<(IntegratorSpec, f64)>,
 }
@@ -496,31 +928,49 @@ pub struct Run {
 impl Scenario {
     /// Run it (and the refined run when `convergence_check`).
     pub fn run(&self, progress: &mut dyn FnMut(f64)) -> Result<Run> {
-        let trajectory = simulate(
-            &self.model,
-            &self.forces,
-            &self.q0,
-            &self.qdot0,
-            &self.options,
-            progress,
-        )?;
+        let once = |o: &SimulationOptions,
+                    progress: &mut dyn FnMut(f64)|
+         -> Result<(Trajectory, Option<crate::simulation::ControlRecord>)> {
+            match &self.controller {
+                None => Ok((
+                    simulate(
+                        &self.model,
+                        &self.forces,
+                        &self.q0,
+                        &self.qdot0,
+                        o,
+                        progress,
+                    )?,
+                    None,
+                )),
+                Some(c) => {
+                    let ctrl = c.build(&self.model, &self.q0)?;
+                    let (t, r) = crate::simulation::simulate_controlled(
+                        &self.model,
+                        &self.forces,
+                        ctrl,
+                        c.self_motion.is_some(),
+                        &self.q0,
+                        &self.qdot0,
+                        o,
+                        progress,
+                    )?;
+                    Ok((t, Some(r)))
+                }
+            }
+        };
+        let (trajectory, control) = once(&self.options, progress)?;
         let convergence = if self.convergence_check {
             let mut o = self.options;
             o.integrator = o.integrator.refined();
-            let fine = simulate(
-                &self.model,
-                &self.forces,
-                &self.q0,
-                &self.qdot0,
-                &o,
-                &mut |_| {},
-            )?;
+            let (fine, _) = once(&o, &mut |_| {})?;
             Some((o.integrator, trajectory.max_q_difference(&fine)))
         } else {
             None
         };
         Ok(Run {
             trajectory,
+            control,
             convergence,
         })
     }
@@ -539,6 +989,21 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
     header.extend(names.iter().cloned());
     header.extend(names.iter().map(|n| format!("{n}_dot")));
     header.extend(["kinetic_energy", "potential_energy", "constraint_residual"].map(String::from));
+    let outs: Vec<String> = scn.model.outputs.iter().map(|o| o.name.clone()).collect();
+    if let Some(c) = &run.control {
+        for o in &outs {
+            header.push(format!("z_{o}"));
+            header.push(format!("z_{o}_d"));
+        }
+        header.extend(names.iter().map(|n| format!("P_{n}")));
+        header.push("power".into());
+        if c.tracks_self_motion {
+            for i in 0..scn.model.nv() {
+                header.push(format!("v{}", i + 1));
+                header.push(format!("v{}_d", i + 1));
+            }
+        }
+    }
     csv.push_str(&header.join(","));
     csv.push('\n');
     for i in 0..tr.t.len() {
@@ -546,6 +1011,20 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
         row.extend(tr.q[i].iter().map(|v| format!("{v:.15e}")));
         row.extend(tr.qdot[i].iter().map(|v| format!("{v:.15e}")));
         row.extend([tr.kinetic[i], tr.potential[i], tr.residual[i]].map(|v| format!("{v:.15e}")));
+        if let Some(c) = &run.control {
+            for j in 0..outs.len() {
+                row.push(format!("{:.15e}", c.z[i][j]));
+                row.push(format!("{:.15e}", c.z_d[i][j]));
+            }
+            row.extend(c.p[i].iter().map(|v| format!("{v:.15e}")));
+            row.push(format!("{:.15e}", c.power[i]));
+            if c.tracks_self_motion {
+                for j in 0..scn.model.nv() {
+                    row.push(format!("{:.15e}", c.v0[i][j]));
+                    row.push(format!("{:.15e}", c.v_d[i][j]));
+                }
+            }
+        }
         csv.push_str(&row.join(","));
         csv.push('\n');
     }
@@ -582,7 +1061,99 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
         path: p.clone(),
         source,
     })?;
+    if run.control.is_some() {
+        let m = compute_metrics(scn, run)?;
+        let p = dir.join("metrics.json");
+        std::fs::write(&p, serde_json::to_string_pretty(&m).unwrap_or_default()).map_err(
+            |source| Error::Io {
+                path: p.clone(),
+                source,
+            },
+        )?;
+    }
     Ok(())
+}
+
+/// The metrics of §5.3 for a controlled run: kinetic energy and power means,
+/// tracking error (RMS and max, positions and angles separately), time beyond a
+/// structural limit, peak forces, sample entropy of each q_i over the whole run
+/// (SampEn(2, 0.2σ) on 1000 equally spaced samples, as in the paper) and its
+/// cumulative curve on prefixes 100, 200, …, 1000.
+pub fn compute_metrics(scn: &Scenario, run: &Run) -> Result<serde_json::Value> {
+    use crate::metrics::*;
+    let merr = |e: MetricsError| Error::numerical("metrics", e.to_string(), vec![], None);
+    let tr = &run.trajectory;
+    let Some(c) = &run.control else {
+        return Ok(serde_json::Value::Null);
+    };
+    let model = &scn.model;
+    let names = model.coordinate_names();
+    let mut te = RunningMean::new();
+    let mut pm = RunningMean::new();
+    let mask: Vec<bool> = model.outputs.iter().map(|o| o.is_angle).collect();
+    let mut track = TrackingError::new(mask).map_err(merr)?;
+    let lo: Vec<f64> = model
+        .coordinates
+        .iter()
+        .map(|c| c.limits.map_or(f64::NEG_INFINITY, |l| l.0))
+        .collect();
+    let hi: Vec<f64> = model
+        .coordinates
+        .iter()
+        .map(|c| c.limits.map_or(f64::INFINITY, |l| l.1))
+        .collect();
+    let mut lim = LimitTime::new(lo, hi).map_err(merr)?;
+    let mut peak = PeakTracker::new(model.nq()).map_err(merr)?;
+    let mut err = vec![0.0; model.nz()];
+    for i in 0..tr.t.len() {
+        let t = tr.t[i];
+        te.push(t, tr.kinetic[i]).map_err(merr)?;
+        pm.push(t, c.power[i]).map_err(merr)?;
+        for j in 0..model.nz() {
+            err[j] = c.z[i][j] - c.z_d[i][j];
+        }
+        track.push(t, &err).map_err(merr)?;
+        lim.push(t, &tr.q[i]).map_err(merr)?;
+        peak.push(&c.p[i]).map_err(merr)?;
+    }
+    let ts = track.summary();
+    let mut sampen = serde_json::Map::new();
+    let mut cumulative = serde_json::Map::new();
+    let mut at_limit = serde_json::Map::new();
+    let mut peaks = serde_json::Map::new();
+    for (i, n) in names.iter().enumerate() {
+        let x: Vec<f64> = tr.q.iter().map(|q| q[i]).collect();
+        let xs = resample_uniform(&tr.t, &x, 1000).map_err(merr)?;
+        sampen.insert(n.clone(), sample_entropy_default(&xs).ok().into());
+        let cum = cumulative_sample_entropy(&xs, 2, 0.2, 100, 100)
+            .map(|v| {
+                v.into_iter()
+                    .map(|(len, r)| serde_json::json!([len, r.ok()]))
+                    .collect::<Vec<_>>()
+            })
+            .unwrap_or_default();
+        cumulative.insert(n.clone(), cum.into());
+        if model.coordinates[i].limits.is_some() {
+            at_limit.insert(n.clone(), lim.time_beyond()[i].into());
+        }
+        peaks.insert(n.clone(), peak.peaks()[i].into());
+    }
+    Ok(serde_json::json!({
+        "controller": c.controller,
+        "scenario": scn.name,
+        "duration": tr.t.last(),
+        "kinetic_energy_mean": te.mean(),
+        "power_mean": pm.mean(),
+        "energy_input": pm.integral(),
+        "tracking_error_rms": {"position": ts.as_ref().map(|s| s.position_rms_time_weighted), "angle": ts.as_ref().map(|s| s.angle_rms_time_weighted)},
+        "tracking_error_max": {"position": ts.as_ref().map(|s| s.position_max), "angle": ts.as_ref().map(|s| s.angle_max)},
+        "time_at_limit": at_limit,
+        "time_at_any_limit": lim.any_time_beyond(),
+        "sample_entropy": sampen,
+        "cumulative_sample_entropy": cumulative,
+        "peak_force": peaks,
+        "controller_chart_transitions": c.chart_transitions,
+    }))
 }
 
 /// The `compound simulate` command: load, run (with a progress bar on a terminal

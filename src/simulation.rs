@@ -247,3 +247,125 @@ pub fn simulate(
         }
     }
 }
+
+/// What a controlled run records besides the plant state.
+#[derive(Debug, Clone, Default)]
+pub struct ControlRecord {
+    /// Controller name.
+    pub controller: String,
+    /// z(t).
+    pub z: Vec<Vec<f64>>,
+    /// z_d(t).
+    pub z_d: Vec<Vec<f64>>,
+    /// The controller's generalized force P^q(t).
+    pub p: Vec<Vec<f64>>,
+    /// Non-regenerative power P̄ = Σ max(P_i q̇_i, 0) (§5.3).
+    pub power: Vec<f64>,
+    /// v₀ = V₀ᵀq on the controller's first chart (extended control).
+    pub v0: Vec<Vec<f64>>,
+    /// v_d(t) (when self-motion is tracked).
+    pub v_d: Vec<Vec<f64>>,
+    /// Whether self-motion was tracked.
+    pub tracks_self_motion: bool,
+    /// Controller chart transitions.
+    pub chart_transitions: usize,
+}
+
+/// Simulate the Baumgarte plant (structural forces `forces`) under `controller`
+/// from (q0, q̇0). Returns the trajectory and the control record.
+pub fn simulate_controlled(
+    model: &Model,
+    forces: &Forces,
+    controller: Box<dyn crate::control::Controller + '_>,
+    tracks_self_motion: bool,
+    q0: &[f64],
+    qdot0: &[f64],
+    opts: &SimulationOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(Trajectory, ControlRecord)> {
+    if opts.formulation != FormulationKind::Baumgarte {
+        return Err(Error::numerical(
+            "simulation",
+            "controllers act on the Baumgarte DAE plant",
+            vec![],
+            Some("use `formulation: baumgarte` with a controller".into()),
+        ));
+    }
+    let k = model.nq();
+    let mut sys = BaumgarteSystem::new(model, forces);
+    sys.alpha = opts.alpha;
+    sys.beta = opts.beta;
+    sys.project = opts.project;
+    sys.controller = Some(controller);
+    let x0 = sys.initial_state(q0, qdot0);
+    let mut integ = opts.integrator.build(x0.len())?;
+    let mut traj = Trajectory::default();
+    let mut rec = ControlRecord {
+        tracks_self_motion,
+        ..Default::default()
+    };
+    let mut meter = EnergyMeter::new(model);
+    let mut qdd = vec![0.0; k];
+    let start = std::time::Instant::now();
+    let res = integrate_with(
+        &mut sys,
+        &mut integ,
+        0.0,
+        &x0,
+        opts.duration,
+        opts.record_dt,
+        |sys: &mut BaumgarteSystem, t, x| {
+            let (q, qd) = x.split_at(k);
+            // Refresh the controller at the recorded state.
+            sys.acceleration(t, q, qd, &mut qdd)?;
+            let e = meter.measure(model, forces, q, qd);
+            traj.t.push(t);
+            traj.q.push(q.to_vec());
+            traj.qdot.push(qd.to_vec());
+            traj.kinetic.push(e.kinetic);
+            traj.potential.push(e.potential);
+            traj.residual.push(e.constraint_residual);
+            let c = sys.controller.as_ref().expect("controller set");
+            let st = c.state();
+            rec.controller = c.name().to_string();
+            rec.z.push(st.z.clone());
+            rec.z_d.push(st.z_d.clone());
+            rec.p.push(sys.control.iter().copied().collect());
+            rec.power.push(
+                sys.control
+                    .iter()
+                    .zip(qd)
+                    .map(|(p, v)| (p * v).max(0.0))
+                    .sum(),
+            );
+            rec.v0.push(st.v0.clone());
+            rec.v_d.push(st.v_d.clone());
+            rec.chart_transitions = st.chart_transitions;
+            progress(t);
+            Ok(())
+        },
+    );
+    traj.wall_time = start.elapsed().as_secs_f64();
+    match res {
+        Ok(stats) => {
+            traj.stats = stats;
+            traj.chart_transitions = rec.chart_transitions;
+            Ok((traj, rec))
+        }
+        Err(IntegrateError::System { t, source }) => Err(match source {
+            Error::Numerical(mut n) => {
+                n.message = format!("{} (at t = {t:.6} s)", n.message);
+                Error::Numerical(n)
+            }
+            e => e,
+        }),
+        Err(e) => Err(Error::numerical(
+            "integration",
+            e.to_string(),
+            model.named_configuration(traj.q.last().map(|v| v.as_slice()).unwrap_or(&[])),
+            Some(
+                "reduce the step or tighten the tolerances; check the forces for stiffness".into(),
+            ),
+        )),
+    }
+}
