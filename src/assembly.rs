@@ -179,5 +179,6 @@ pub fn assemble_initial(model: &Model) -> Result<(Vec<f64>, bool)> {
         return Ok((model.q_guess.clone(), false));
     }
     let a = assemble(model, &model.q_guess, &held, &AssemblyOptions::default())?;
-    Ok((a.q, true))
+    let changed = a.q.iter().zip(&model.q_guess).any(|(x, y)| x != y);
+    Ok((a.q, changed))
 }

@@ -54,6 +54,11 @@ fn random_state(model: &Model, rng: &mut Lcg) -> (Vec<f64>, Vec<f64>) {
     (q, qd)
 }
 
+/// (z̈, P*, q̈, control force, v₀) of one closed-loop evaluation.
+type ClosedLoop = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+/// (t, z, z_d, v₀, v_d) of one recorded sample.
+type Sample = (f64, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// Apply the controller in the plant (no other forces, α = β = 0) and return
 /// (z̈, w-space acceleration on a chart V: Vᵀq̈, q̈, control force).
 fn closed_loop(
@@ -62,7 +67,7 @@ fn closed_loop(
     t: f64,
     q: &[f64],
     qd: &[f64],
-) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+) -> ClosedLoop {
     let forces = Forces::default();
     let mut plant = BaumgarteSystem::new(model, &forces);
     plant.alpha = 0.0;
@@ -176,7 +181,7 @@ fn simulate_loop(
     q0: &[f64],
     qd0: &[f64],
     t_end: f64,
-) -> Vec<(f64, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+) -> Vec<Sample> {
     let forces = Forces::default();
     let mut plant = BaumgarteSystem::new(model, &forces);
     plant.controller = Some(ctrl);
@@ -232,7 +237,7 @@ fn task_error_is_critically_damped() {
                 ExtendedOsc::new(&model, &q0, constant(&zd), Gains::default(), ns, None).unwrap(),
             )
         };
-        let samples = simulate_loop(&model, ctrl, &q0, &vec![0.0; 7], 1.0);
+        let samples = simulate_loop(&model, ctrl, &q0, &[0.0; 7], 1.0);
         for (t, z, zd, _, _) in &samples {
             for i in 0..3 {
                 let e = z[i] - zd[i];
@@ -270,7 +275,7 @@ fn self_motion_error_is_critically_damped() {
         Some(sm),
     )
     .unwrap();
-    let samples = simulate_loop(&model, Box::new(ctrl), &q0, &vec![0.0; 7], 1.0);
+    let samples = simulate_loop(&model, Box::new(ctrl), &q0, &[0.0; 7], 1.0);
     for (t, _, _, v0, vdd) in &samples {
         for c in 0..2 {
             let e = v0[c] - vdd[c];

@@ -182,3 +182,56 @@ fn scenario_errors_are_located() {
         "{e}"
     );
 }
+
+#[test]
+fn controlled_scenarios_write_metrics() {
+    for name in [
+        "loader_tracking_osc.yaml",
+        "loader_tracking_eos.yaml",
+        "loader_selfmotion_eos.yaml",
+    ] {
+        let mut scn = load_scenario(scenario_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        scn.convergence_check = false;
+        scn.options.duration = 2.0;
+        let run = scn
+            .run(&mut |_| {})
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let dir = std::env::temp_dir().join(format!("compound_ctl_{}_{name}", std::process::id()));
+        write_outputs(&scn, &run, &dir).unwrap();
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap())
+                .unwrap();
+        for key in [
+            "kinetic_energy_mean",
+            "power_mean",
+            "tracking_error_rms",
+            "tracking_error_max",
+            "time_at_limit",
+            "sample_entropy",
+            "cumulative_sample_entropy",
+            "peak_force",
+        ] {
+            assert!(m.get(key).is_some(), "{name}: metrics.json lacks {key}");
+        }
+        assert!(m["sample_entropy"].as_object().unwrap().contains_key("q4"));
+        // The task is tracked: position error below 2 mm, angle below 5 mrad.
+        let ep = m["tracking_error_max"]["position"].as_f64().unwrap();
+        let ea = m["tracking_error_max"]["angle"].as_f64().unwrap();
+        assert!(
+            ep < 2e-3 && ea < 5e-3,
+            "{name}: max tracking error {ep} m, {ea} rad"
+        );
+        let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+        let header = csv.lines().next().unwrap();
+        for col in ["z_x_B2", "z_x_B2_d", "z_q7_d", "P_q1", "P_q4", "power"] {
+            assert!(
+                header.split(',').any(|c| c == col),
+                "{name}: no column {col} in {header}"
+            );
+        }
+        if name.contains("selfmotion") {
+            assert!(header.contains(",v1,v1_d,v2,v2_d"), "{header}");
+        }
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
