@@ -199,10 +199,22 @@ impl Forces {
                 ForceElement::Viscous { coord, c } => out[*coord] -= c * qdot[*coord],
             }
         }
-        if out.iter().any(|x| !x.is_finite()) {
+        if let Some(i) = out.iter().position(|x| !x.is_finite()) {
+            // Find the element responsible by re-evaluating the elements one at a time.
+            let index = self.elements.iter().position(|e| match e {
+                ForceElement::Limits(springs) => {
+                    springs.iter().any(|s| !s.force(q[s.coord]).is_finite())
+                }
+                ForceElement::Input { value, .. }
+                | ForceElement::Task { value, .. }
+                | ForceElement::Coordinate { value, .. } => {
+                    value.eval(t).map(|v| !v.is_finite()).unwrap_or(true)
+                }
+                _ => false,
+            });
             return Err(ForceError {
-                index: 0,
-                message: format!("a generalized force is not finite at t = {t} (a limit spring far beyond its limit?)"),
+                index: index.unwrap_or(0),
+                message: format!("the generalized force on coordinate {i} is not finite at t = {t} (a limit spring far beyond its limit, or a non-finite state?)"),
             });
         }
         Ok(())

@@ -2,8 +2,8 @@
 //! duration, force elements, recording), with the same error standards as the model
 //! format (file, line and column; unknown fields and duplicate keys rejected).
 //!
-//! See `docs/dynamics.md` for the reference. The runner writes `trajectory.csv` and
-//! `summary.json` (see [`write_outputs`]).
+//! See `docs/dynamics.md` for the reference. The runner writes `trajectory.csv`,
+//! `summary.json` and, for controlled runs, `metrics.json` (see [`write_outputs`]).
 
 use crate::compile::{parse_yaml, pos, Ctx};
 use crate::error::{did_you_mean, Error, Pos, Result, Source};
@@ -535,7 +535,17 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
     let mut forces = Forces::default();
     for f in &spec.forces {
         let p = pos(&f.kind);
-        let el = format!("force '{:?}'", f.kind.value).to_lowercase();
+        let el = format!(
+            "force '{}'",
+            match f.kind.value {
+                ForceType::JointLimits => "joint_limits",
+                ForceType::KineticDamping => "kinetic_damping",
+                ForceType::Viscous => "viscous",
+                ForceType::Input => "input",
+                ForceType::Task => "task",
+                ForceType::Coordinate => "coordinate",
+            }
+        );
         let allowed: &[&str] = match f.kind.value {
             ForceType::JointLimits => &["stiffness", "delta"],
             ForceType::KineticDamping => &["c"],
@@ -1033,7 +1043,7 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
         path: p.clone(),
         source,
     })?;
-    let conservative = scn.forces.is_conservative();
+    let conservative = scn.forces.is_conservative() && scn.controller.is_none();
     let summary = serde_json::json!({
         "scenario": scn.name,
         "model": scn.model_path.display().to_string(),
