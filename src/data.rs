@@ -60,6 +60,9 @@ pub struct Data {
     pub v_com: Vec<Vec3<f64>>,
     /// Angular velocity J_ω a per body (world).
     pub omega: Vec<Vec3<f64>>,
+    /// Per body, the coordinates its pose depends on (those of the joints on its
+    /// path to ground), sorted: the structural sparsity of J_v and J_ω.
+    pub body_coords: Vec<Vec<usize>>,
     // scratch
     q8: Vec<D8>,
     poses8: Vec<Pose<D8>>,
@@ -97,6 +100,22 @@ fn mul_tr(a: &Mat3<f64>, b: &Mat3<f64>) -> Mat3<f64> {
     w
 }
 
+/// The coordinates each body's pose depends on (structural sparsity).
+pub fn body_coordinates(model: &Model) -> Vec<Vec<usize>> {
+    let mut out = vec![Vec::new(); model.bodies.len()];
+    for (b, slot) in out.iter_mut().enumerate() {
+        let mut cur = model.bodies[b].parent_joint;
+        while let Some(j) = cur {
+            let joint = &model.joints[j.0];
+            slot.extend(joint.coords.iter().map(|c| c.0));
+            cur = model.bodies[joint.parent.0].parent_joint;
+        }
+        slot.sort_unstable();
+        slot.dedup();
+    }
+    out
+}
+
 impl Data {
     /// Allocate for `model`.
     pub fn new(model: &Model) -> Data {
@@ -130,6 +149,7 @@ impl Data {
             jw_dot_a: vec![[0.0; 3]; nb],
             v_com: vec![[0.0; 3]; nb],
             omega: vec![[0.0; 3]; nb],
+            body_coords: body_coordinates(model),
             q8: vec![D8::constant(0.0); k],
             poses8: vec![Pose::identity(); nb],
             out8: vec![D8::constant(0.0); tot],
@@ -200,7 +220,10 @@ impl Data {
                 let pose = &self.poses8[b];
                 let c = com_position(model, &self.poses8, b);
                 let rre = pose.rot.map(|r| r.map(|x| x.re));
-                for col in start..end {
+                for &col in &self.body_coords[b] {
+                    if col < start || col >= end {
+                        continue;
+                    }
                     let i = col - start;
                     for a in 0..3 {
                         self.jv[(3 * b + a, col)] = eps(&c[a], i);

@@ -97,7 +97,9 @@ impl Dynamics {
                 -(iwa[1] + gyro[1]),
                 -(iwa[2] + gyro[2]),
             ];
-            for i in 0..k {
+            // Only the coordinates this body depends on have nonzero Jacobian columns.
+            let deps = &d.body_coords[b];
+            for (ii, &i) in deps.iter().enumerate() {
                 let (jv0, jv1, jv2) = (d.jv[(rv, i)], d.jv[(rv + 1, i)], d.jv[(rv + 2, i)]);
                 let (jw0, jw1, jw2) = (d.jw[(rv, i)], d.jw[(rv + 1, i)], d.jw[(rv + 2, i)]);
                 self.qa[i] += mass * (jv0 * g[0] + jv1 * g[1] + jv2 * g[2]);
@@ -111,7 +113,7 @@ impl Dynamics {
                     iw[1][0] * jw0 + iw[1][1] * jw1 + iw[1][2] * jw2,
                     iw[2][0] * jw0 + iw[2][1] * jw1 + iw[2][2] * jw2,
                 ];
-                for j in i..k {
+                for &j in &deps[ii..] {
                     let v = mass
                         * (jv0 * d.jv[(rv, j)] + jv1 * d.jv[(rv + 1, j)] + jv2 * d.jv[(rv + 2, j)])
                         + iwj[0] * d.jw[(rv, j)]
