@@ -23,14 +23,7 @@ pub fn load_model(path: impl AsRef<Path>) -> Result<Model> {
     })?;
     let name = path.display().to_string();
     if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
-        return Err(Error::Model(Box::new(crate::error::Diagnostic {
-            file: name,
-            pos: Pos::default(),
-            element: String::new(),
-            message: "URDF import is not available in this version of compound".into(),
-            help: Some("describe the model in the YAML format (docs/format.md)".into()),
-            source_line: None,
-        })));
+        return crate::urdf::compile_urdf_str(&text, &name, path.parent());
     }
     compile_str(&text, &name)
 }

@@ -98,6 +98,10 @@ pub enum ForceElement {
         /// Coefficient c (1/s).
         c: f64,
     },
+    /// The proximity limits declared in the model (`proximity:` pairs): an
+    /// exponential repulsion along the contact normal at the witness points,
+    /// mapped through the point Jacobians (`crate::geometry`).
+    Proximity,
     /// Viscous damping −c q̇_i on one coordinate.
     Viscous {
         /// Coordinate index.
@@ -197,6 +201,9 @@ impl Forces {
                     }
                 }
                 ForceElement::Viscous { coord, c } => out[*coord] -= c * qdot[*coord],
+                ForceElement::Proximity => {
+                    crate::geometry::add_proximity_generalized_forces(model, data, out);
+                }
             }
         }
         if let Some(i) = out.iter().position(|x| !x.is_finite()) {
@@ -220,14 +227,19 @@ impl Forces {
         Ok(())
     }
 
-    /// Potential energy of the conservative elements (limit springs).
-    pub fn potential(&self, q: &[f64]) -> f64 {
+    /// Potential energy of the conservative elements (limit springs, proximity
+    /// limits); `data` must hold the configuration q (values, for proximity).
+    pub fn potential(&self, model: &Model, q: &[f64], data: &Data) -> f64 {
         let mut v = 0.0;
         for e in &self.elements {
-            if let ForceElement::Limits(springs) = e {
-                for s in springs {
-                    v += s.potential(q[s.coord]);
+            match e {
+                ForceElement::Limits(springs) => {
+                    for s in springs {
+                        v += s.potential(q[s.coord]);
+                    }
                 }
+                ForceElement::Proximity => v += crate::geometry::proximity_potential(model, data),
+                _ => {}
             }
         }
         v
@@ -237,6 +249,6 @@ impl Forces {
     pub fn is_conservative(&self) -> bool {
         self.elements
             .iter()
-            .all(|e| matches!(e, ForceElement::Limits(_)))
+            .all(|e| matches!(e, ForceElement::Limits(_) | ForceElement::Proximity))
     }
 }

@@ -96,7 +96,7 @@ impl EnergyMeter {
         self.dynamics.update(model, &mut self.data, q, qdot);
         Energies {
             kinetic: self.dynamics.kinetic_energy(),
-            potential: potential_energy(model, &self.data) + forces.potential(q),
+            potential: potential_energy(model, &self.data) + forces.potential(model, q, &self.data),
             constraint_residual: self.data.phi.norm(),
         }
     }

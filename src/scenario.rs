@@ -339,6 +339,8 @@ pub enum ForceType {
     Task,
     /// Generalized force on a coordinate.
     Coordinate,
+    /// The model's proximity limits (`proximity:` pairs).
+    Proximity,
 }
 
 /// A force element.
@@ -544,6 +546,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
                 ForceType::Input => "input",
                 ForceType::Task => "task",
                 ForceType::Coordinate => "coordinate",
+                ForceType::Proximity => "proximity",
             }
         );
         let allowed: &[&str] = match f.kind.value {
@@ -553,6 +556,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
             ForceType::Input => &["input", "value"],
             ForceType::Task => &["output", "value"],
             ForceType::Coordinate => &["coordinate", "value"],
+            ForceType::Proximity => &[],
         };
         let present = [
             ("stiffness", f.stiffness.is_some()),
@@ -638,6 +642,20 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
                     ));
                 }
                 Forces::limits_from_model(&model, k, d)
+            }
+            ForceType::Proximity => {
+                if model.proximity.is_empty() {
+                    return Err(ctx.err(
+                        p,
+                        &el,
+                        "the model declares no proximity pairs",
+                        Some(
+                            "add `proximity: [{a: BODY, b: BODY, margin: 0.05}]` to the model"
+                                .into(),
+                        ),
+                    ));
+                }
+                ForceElement::Proximity
             }
             ForceType::KineticDamping => ForceElement::KineticDamping {
                 c: need(&f.c, "c")?,
@@ -1046,7 +1064,7 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
     let conservative = scn.forces.is_conservative() && scn.controller.is_none();
     let summary = serde_json::json!({
         "scenario": scn.name,
-        "model": scn.model_path.display().to_string(),
+        "model": std::fs::canonicalize(&scn.model_path).unwrap_or_else(|_| scn.model_path.clone()).display().to_string(),
         "formulation": scn.options.formulation,
         "integrator": scn.options.integrator,
         "duration": scn.options.duration,
@@ -1208,7 +1226,13 @@ pub fn simulate_command(
         b.finish_and_clear();
     }
     write_outputs(&scn, &run, &dir)?;
+    let plots = crate::plot::plot_run(&dir)?;
     if !quiet {
+        eprintln!(
+            "wrote {} plot files to {}",
+            plots.len(),
+            dir.join("plots").display()
+        );
         let tr = &run.trajectory;
         eprintln!(
             "{}: {:?}, {} steps ({} rejected), {} chart transitions, max |Phi| = {:.2e}, wall {:.3} s{}",

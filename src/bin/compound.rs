@@ -76,6 +76,21 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// Plot a run directory written by `simulate`: PNG and SVG files in DIR/plots/.
+    Plot {
+        /// Run directory (with trajectory.csv and summary.json).
+        dir: PathBuf,
+    },
+    /// Compare two run directories: print a table of their metrics and write overlay plots.
+    Compare {
+        /// First run directory (A).
+        a: PathBuf,
+        /// Second run directory (B).
+        b: PathBuf,
+        /// Directory for the overlay plots (default out/compare_<A>_vs_<B>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Sample the self-motion manifold SMM(z) over a grid of v (Eq. 4.18).
     Selfmotion {
         /// Model file.
@@ -273,6 +288,32 @@ fn run(cli: Cli, stdout: &mut impl Write) -> std::result::Result<(), Failure> {
                 no_convergence_check,
                 quiet,
             )?;
+        }
+        Cmd::Plot { dir } => {
+            let files = compound::plot::plot_run(&dir)?;
+            let _ = writeln!(
+                std::io::stderr(),
+                "wrote {} files to {}",
+                files.len(),
+                dir.join("plots").display()
+            );
+        }
+        Cmd::Compare { a, b, out } => {
+            let name = |p: &PathBuf| {
+                p.file_name()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "run".into())
+            };
+            let out = out.unwrap_or_else(|| {
+                PathBuf::from("out").join(format!("compare_{}_vs_{}", name(&a), name(&b)))
+            });
+            let table = compound::plot::compare_runs(&a, &b, &out)?;
+            write!(stdout, "{table}")?;
+            let _ = writeln!(
+                std::io::stderr(),
+                "wrote overlay plots to {}",
+                out.display()
+            );
         }
         Cmd::Selfmotion {
             model,

@@ -1,0 +1,429 @@
+//! Plots and run comparison: synthetic run directories of the material loader
+//! (a real forward-kinematics path, so the snapshots show a consistent machine),
+//! every plot written as PNG and SVG, and located errors for bad directories.
+
+use compound::plot::{compare_runs, plot_run};
+use std::path::{Path, PathBuf};
+
+fn model_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models/material_loader.yaml")
+}
+
+fn fresh_dir(tag: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("plot_test_{tag}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A loader run: inputs y(t) moving smoothly, q from forward kinematics.
+/// `controlled` adds z, z_d, P, power, v columns and metrics.json; `style`
+/// changes the motion and metrics between the two runs of a comparison.
+fn write_run(dir: &Path, scenario: &str, controlled: bool, style: f64) {
+    let model = compound::load_model(model_path()).unwrap();
+    let (q0, _) = compound::check::initial_configuration(&model).unwrap();
+    let y0: Vec<f64> = model.inputs.iter().map(|c| q0[c.0]).collect();
+    let n: usize = 61;
+    let duration = 3.0;
+    let ts: Vec<f64> = (0..n)
+        .map(|i| duration * i as f64 / (n - 1) as f64)
+        .collect();
+    let ys: Vec<Vec<f64>> = ts
+        .iter()
+        .map(|&t| {
+            let s = t / duration;
+            let w = std::f64::consts::PI * s;
+            vec![
+                y0[0] + 0.3 * style * w.sin(),
+                y0[1] + 0.5 * s,
+                y0[2] - 0.35 * s,
+                y0[3] + 0.4 * s,
+                y0[4] - 0.2 * style * (1.0 - (2.0 * w).cos()) / 2.0,
+            ]
+        })
+        .collect();
+    let qs = compound::singularity::forward_path(&model, &q0, &ys, &Default::default()).unwrap();
+    let names = model.coordinate_names();
+    let outs: Vec<String> = model.outputs.iter().map(|o| o.name.clone()).collect();
+    let mut header = vec!["t".to_string()];
+    header.extend(names.iter().cloned());
+    header.extend(names.iter().map(|c| format!("{c}_dot")));
+    header.extend(["kinetic_energy", "potential_energy", "constraint_residual"].map(String::from));
+    if controlled {
+        for o in &outs {
+            header.push(format!("z_{o}"));
+            header.push(format!("z_{o}_d"));
+        }
+        header.extend(names.iter().map(|c| format!("P_{c}")));
+        header.push("power".into());
+        header.extend(["v1", "v1_d", "v2", "v2_d"].map(String::from));
+    }
+    let mut csv = header.join(",") + "\n";
+    let mut data = compound::Data::new(&model);
+    let dt = ts[1] - ts[0];
+    for i in 0..n {
+        let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+        let qd: Vec<f64> = (0..model.nq())
+            .map(|k| (qs[b][k] - qs[a][k]) / ((b - a) as f64 * dt))
+            .collect();
+        let ke: f64 = 0.5 * qd.iter().map(|v| 10.0 * v * v).sum::<f64>();
+        data.update_values(&model, &qs[i]);
+        let mut row: Vec<String> = vec![format!("{:.6}", ts[i])];
+        row.extend(qs[i].iter().map(|v| format!("{v:.12e}")));
+        row.extend(qd.iter().map(|v| format!("{v:.12e}")));
+        row.extend([ke, 300.0 + qs[i][1] * 100.0, 1e-12].map(|v| format!("{v:.12e}")));
+        if controlled {
+            let t = ts[i];
+            for j in 0..outs.len() {
+                let z = data.s[j];
+                let zd = z + 0.01 * style * (3.0 * t).sin() * (-t).exp();
+                row.push(format!("{z:.12e}"));
+                row.push(format!("{zd:.12e}"));
+            }
+            let p: Vec<f64> = (0..model.nq())
+                .map(|k| {
+                    if model.coordinates[k].is_input {
+                        100.0 * style * ((k as f64 + 1.0) * t).sin() + 50.0 * k as f64
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let power: f64 = p.iter().zip(&qd).map(|(p, v)| (p * v).max(0.0)).sum();
+            row.extend(p.iter().map(|v| format!("{v:.12e}")));
+            row.push(format!("{power:.12e}"));
+            for v in [0.1 * t, 0.1 * t + 0.01, -0.2 * t, -0.2 * t - 0.005] {
+                row.push(format!("{v:.12e}"));
+            }
+        }
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    std::fs::write(dir.join("trajectory.csv"), csv).unwrap();
+    let summary = serde_json::json!({
+        "scenario": scenario,
+        "model": model_path().display().to_string(),
+        "formulation": "operational_space",
+        "integrator": {"method": "rk4", "dt": 0.001},
+        "duration": duration,
+        "max_constraint_residual": 1e-12,
+        "steps": 3000,
+    });
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary).unwrap(),
+    )
+    .unwrap();
+    if controlled {
+        let mut se = serde_json::Map::new();
+        let mut cum = serde_json::Map::new();
+        let mut peak = serde_json::Map::new();
+        for (k, c) in names.iter().enumerate() {
+            let v = 0.05 + 0.02 * k as f64 * style;
+            se.insert(
+                c.clone(),
+                if k == 3 {
+                    serde_json::Value::Null
+                } else {
+                    v.into()
+                },
+            );
+            let curve: Vec<serde_json::Value> = (1..=10)
+                .map(|j| {
+                    if k == 3 && j < 4 {
+                        serde_json::json!([100 * j, null])
+                    } else {
+                        serde_json::json!([100 * j, v * (1.0 + 0.3 / j as f64)])
+                    }
+                })
+                .collect();
+            cum.insert(c.clone(), curve.into());
+            peak.insert(c.clone(), (1000.0 * style + k as f64).into());
+        }
+        let metrics = serde_json::json!({
+            "controller": if style > 1.0 { "extended_osc" } else { "traditional_osc" },
+            "scenario": scenario,
+            "duration": duration,
+            "kinetic_energy_mean": 2.0 * style,
+            "power_mean": 40.0 * style,
+            "tracking_error_rms": {"position": 0.001 * style, "angle": 0.002},
+            "tracking_error_max": {"position": 0.004 * style, "angle": null},
+            "time_at_limit": {"q1": 0.0, "q2": 0.1 * style, "q3": 0.0, "q5": 0.0, "q6": 0.0},
+            "sample_entropy": se,
+            "peak_force": peak,
+            "cumulative_sample_entropy": cum,
+        });
+        std::fs::write(
+            dir.join("metrics.json"),
+            serde_json::to_string_pretty(&metrics).unwrap(),
+        )
+        .unwrap();
+    }
+}
+
+/// PNG signature and the IHDR width and height.
+fn png_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap();
+    assert!(b.len() > 1000, "{}: only {} bytes", path.display(), b.len());
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    assert_eq!(&b[12..16], b"IHDR", "{}", path.display());
+    let w = u32::from_be_bytes([b[16], b[17], b[18], b[19]]);
+    let h = u32::from_be_bytes([b[20], b[21], b[22], b[23]]);
+    (w, h)
+}
+
+fn check_pair(dir: &Path, stem: &str) {
+    let png = dir.join(format!("{stem}.png"));
+    let svg = dir.join(format!("{stem}.svg"));
+    let (w, h) = png_size(&png);
+    assert!(
+        (400..=5000).contains(&w) && (300..=5000).contains(&h),
+        "{}: {w}x{h}",
+        png.display()
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg"), "{}", svg.display());
+    assert!(text.len() > 1000, "{}", svg.display());
+}
+
+fn stems(files: &[PathBuf]) -> Vec<String> {
+    let mut v: Vec<String> = files
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn controlled_run_gives_every_plot() {
+    let dir = fresh_dir("controlled");
+    write_run(&dir, "loader_tracking_eos", true, 1.0);
+    let files = plot_run(&dir).unwrap();
+    assert_eq!(files.len(), 14, "{files:?}");
+    assert_eq!(
+        stems(&files),
+        [
+            "forces",
+            "kinetic_energy",
+            "power",
+            "q",
+            "sample_entropy",
+            "snapshots",
+            "tracking"
+        ]
+    );
+    for f in &files {
+        assert!(f.starts_with(dir.join("plots")), "{}", f.display());
+        assert!(f.exists(), "{}", f.display());
+    }
+    for s in stems(&files) {
+        check_pair(&dir.join("plots"), &s);
+    }
+    // The snapshot composite is drawn with equal aspect: a loader is about as tall as wide.
+    let (w, h) = png_size(&dir.join("plots/snapshots.png"));
+    assert!(
+        h as f64 > 0.4 * w as f64 && (h as f64) < 1.2 * w as f64,
+        "{w}x{h}"
+    );
+    let svg = std::fs::read_to_string(dir.join("plots/snapshots.svg")).unwrap();
+    assert!(svg.contains("10 frames"), "title names the frame count");
+}
+
+#[test]
+fn uncontrolled_run_gives_q_energy_and_snapshots() {
+    let dir = fresh_dir("free");
+    write_run(&dir, "loader_free_fall", false, 1.0);
+    let files = plot_run(&dir).unwrap();
+    assert_eq!(stems(&files), ["kinetic_energy", "q", "snapshots"]);
+    for s in stems(&files) {
+        check_pair(&dir.join("plots"), &s);
+    }
+}
+
+#[test]
+fn comparison_table_and_overlays() {
+    let a = fresh_dir("cmp_a");
+    let b = fresh_dir("cmp_b");
+    let out = fresh_dir("cmp_out");
+    write_run(&a, "loader_tracking_osc", true, 1.0);
+    write_run(&b, "loader_tracking_eos", true, 2.0);
+    let table = compare_runs(&a, &b, &out).unwrap();
+    println!("{table}");
+    assert!(table.contains("loader_tracking_osc") && table.contains("loader_tracking_eos"));
+    assert!(table.contains("ratio B/A"));
+    let row = |name: &str| -> Vec<String> {
+        table
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .unwrap_or_else(|| panic!("no row {name} in\n{table}"))
+            .split_whitespace()
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(
+        row("kinetic_energy_mean"),
+        ["kinetic_energy_mean", "2", "4", "2.000"]
+    );
+    assert_eq!(row("power_mean")[3], "2.000");
+    assert_eq!(
+        row("controller"),
+        ["controller", "traditional_osc", "extended_osc"]
+    );
+    assert_eq!(
+        row("tracking_error_max.angle"),
+        ["tracking_error_max.angle", "-", "-", "-"]
+    );
+    assert_eq!(
+        row("sample_entropy.q4"),
+        ["sample_entropy.q4", "-", "-", "-"]
+    );
+    assert!(table.contains("time_at_limit.q2"));
+    assert!(table.contains("peak_force.q7"));
+    // Metric rows follow the coordinate order.
+    let p1 = table.find("sample_entropy.q1").unwrap();
+    let p7 = table.find("sample_entropy.q7").unwrap();
+    assert!(p1 < p7);
+    for s in [
+        "kinetic_energy",
+        "power",
+        "tracking_error",
+        "sample_entropy",
+        "sample_entropy_cumulative",
+    ] {
+        check_pair(&out, s);
+    }
+    assert_eq!(
+        std::fs::read_to_string(out.join("comparison.txt")).unwrap(),
+        table
+    );
+    // Comparing uncontrolled runs works on what they have.
+    let c = fresh_dir("cmp_c");
+    let d = fresh_dir("cmp_d");
+    write_run(&c, "loader_free_fall", false, 1.0);
+    write_run(&d, "loader_free_fall", false, 1.5);
+    let out2 = fresh_dir("cmp_out2");
+    let table = compare_runs(&c, &d, &out2).unwrap();
+    assert!(table.contains("loader_free_fall (A)") && table.contains("loader_free_fall (B)"));
+    check_pair(&out2, "kinetic_energy");
+    assert!(!out2.join("power.png").exists());
+}
+
+fn err_of(dir: &Path) -> String {
+    match plot_run(dir) {
+        Ok(f) => panic!("expected an error for {}, got {f:?}", dir.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_directories_give_errors_naming_the_file() {
+    // Not a directory at all.
+    let missing = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("plot_test_no_such_dir");
+    let e = err_of(&missing);
+    assert!(e.contains("plot_test_no_such_dir"), "{e}");
+    assert!(compare_runs(&missing, &missing, &missing).is_err());
+
+    // No trajectory.csv.
+    let dir = fresh_dir("bad");
+    let e = err_of(&dir);
+    assert!(e.contains("trajectory.csv"), "{e}");
+
+    // A field that is not a number.
+    write_run(&dir, "bad", true, 1.0);
+    let good = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines: Vec<String> = good.lines().map(String::from).collect();
+    let mut fields: Vec<&str> = lines[2].split(',').collect();
+    fields[3] = "oops";
+    lines[2] = fields.join(",");
+    std::fs::write(dir.join("trajectory.csv"), lines.join("\n")).unwrap();
+    let e = err_of(&dir);
+    assert!(
+        e.contains("trajectory.csv")
+            && e.contains("line 3")
+            && e.contains("'oops'")
+            && e.contains("q3"),
+        "{e}"
+    );
+
+    // A short row.
+    let mut lines: Vec<String> = good.lines().map(String::from).collect();
+    lines[5] = lines[5].split(',').take(4).collect::<Vec<_>>().join(",");
+    std::fs::write(dir.join("trajectory.csv"), lines.join("\n")).unwrap();
+    let e = err_of(&dir);
+    assert!(e.contains("trajectory.csv") && e.contains("line 6"), "{e}");
+
+    // Header only.
+    std::fs::write(dir.join("trajectory.csv"), good.lines().next().unwrap()).unwrap();
+    let e = err_of(&dir);
+    assert!(
+        e.contains("trajectory.csv") && e.contains("no data rows"),
+        "{e}"
+    );
+
+    // No time column.
+    std::fs::write(dir.join("trajectory.csv"), good.replacen("t,", "time,", 1)).unwrap();
+    let e = err_of(&dir);
+    assert!(e.contains("trajectory.csv") && e.contains("'t'"), "{e}");
+
+    // A coordinate of the model missing from the trajectory.
+    std::fs::write(dir.join("trajectory.csv"), good.replacen(",q7,", ",q8,", 1)).unwrap();
+    let e = err_of(&dir);
+    assert!(e.contains("trajectory.csv") && e.contains("q7"), "{e}");
+    std::fs::write(dir.join("trajectory.csv"), &good).unwrap();
+
+    // Malformed summary.json.
+    let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    std::fs::write(dir.join("summary.json"), "{\"scenario\": ").unwrap();
+    let e = err_of(&dir);
+    assert!(e.contains("summary.json") && e.contains("JSON"), "{e}");
+
+    // summary.json without a model, and with a model that does not exist.
+    std::fs::write(dir.join("summary.json"), "{\"scenario\": \"x\"}").unwrap();
+    let e = err_of(&dir);
+    assert!(e.contains("summary.json") && e.contains("model"), "{e}");
+    std::fs::write(
+        dir.join("summary.json"),
+        "{\"scenario\": \"x\", \"model\": \"/nonexistent/loader.yaml\"}",
+    )
+    .unwrap();
+    let e = err_of(&dir);
+    assert!(e.contains("/nonexistent/loader.yaml"), "{e}");
+    // A relative model path is also looked up from the run directory.
+    std::fs::copy(model_path(), dir.join("loader_copy.yaml")).unwrap();
+    std::fs::write(
+        dir.join("summary.json"),
+        "{\"scenario\": \"x\", \"model\": \"loader_copy.yaml\"}",
+    )
+    .unwrap();
+    assert!(plot_run(&dir).is_ok());
+    std::fs::write(
+        dir.join("summary.json"),
+        "{\"scenario\": \"x\", \"model\": \"no_such_model_here.yaml\"}",
+    )
+    .unwrap();
+    let e = err_of(&dir);
+    assert!(
+        e.contains("summary.json") && e.contains("no_such_model_here.yaml"),
+        "{e}"
+    );
+    std::fs::write(dir.join("summary.json"), &summary).unwrap();
+
+    // Malformed metrics.json content.
+    std::fs::write(
+        dir.join("metrics.json"),
+        "{\"cumulative_sample_entropy\": {\"q1\": [[100, \"high\"]]}}",
+    )
+    .unwrap();
+    let e = err_of(&dir);
+    assert!(e.contains("metrics.json") && e.contains("q1"), "{e}");
+    let out = fresh_dir("bad_out");
+    let e = compare_runs(&dir, &dir, &out).unwrap_err().to_string();
+    assert!(e.contains("metrics.json"), "{e}");
+
+    // With everything repaired the directory plots again.
+    write_run(&dir, "bad", true, 1.0);
+    assert!(plot_run(&dir).is_ok());
+}
