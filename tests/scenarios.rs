@@ -235,3 +235,49 @@ fn controlled_scenarios_write_metrics() {
         let _ = std::fs::remove_dir_all(dir);
     }
 }
+
+#[test]
+fn proximity_limit_keeps_the_bucket_off_the_carriage() {
+    // scenarios/loader_proximity.yaml swings the boom down over the carriage. With
+    // the model's proximity pair (bucket–carriage, 5 cm margin) acting in the plant
+    // there is no contact; without it the bucket enters the carriage.
+    let mut scn = load_scenario(scenario_path("loader_proximity.yaml")).unwrap();
+    scn.convergence_check = false;
+    let with = scn.run(&mut |_| {}).unwrap().trajectory;
+    let mut without = scn.clone();
+    without
+        .forces
+        .elements
+        .retain(|e| !matches!(e, compound::forces::ForceElement::Proximity));
+    assert_eq!(without.forces.elements.len() + 1, scn.forces.elements.len());
+    let free = without.run(&mut |_| {}).unwrap().trajectory;
+    let model = &scn.model;
+    let (a, b) = (model.proximity[0].a, model.proximity[0].b);
+    let min_distance = |tr: &compound::simulation::Trajectory| {
+        tr.q.iter()
+            .map(|q| {
+                compound::geometry::proximity_at(model, q, a, b)
+                    .map_or(f64::INFINITY, |p| p.distance)
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (d_with, d_free) = (min_distance(&with), min_distance(&free));
+    eprintln!("closest bucket–carriage distance: {d_with:.4} m with the proximity limit, {d_free:.4} m without");
+    assert!(
+        d_with > 0.0 && d_with < model.proximity[0].margin,
+        "with the limit: {d_with}"
+    );
+    assert!(
+        d_free < -0.05,
+        "without the limit the bucket must enter the carriage: {d_free}"
+    );
+    assert!(
+        compound::geometry::check_collisions(model, &with.t, &with.q)
+            .unwrap()
+            .is_none()
+    );
+    let c = compound::geometry::check_collisions(model, &free.t, &free.q)
+        .unwrap()
+        .expect("a collision without the limit");
+    assert!(c.t > 0.5 && c.t < 1.5, "first contact at t = {}", c.t);
+}
