@@ -100,6 +100,8 @@ pub enum ReferenceType {
     CubicSpline,
     /// Minimum-jerk segments (rest at every waypoint).
     MinimumJerk,
+    /// Sinusoids: `offset` + Σ amplitude sin(2πt/period + phase) per output.
+    Sinusoid,
 }
 
 /// Task reference z_d(t) through time-stamped waypoints.
@@ -109,10 +111,18 @@ pub struct ReferenceSpec {
     /// Interpolation (default cubic_spline).
     #[serde(rename = "type", default)]
     pub kind: Option<Spanned<ReferenceType>>,
-    /// Waypoint times (increasing).
-    pub times: NumList,
-    /// Waypoint values, one list of m outputs per time.
-    pub values: Spanned<Vec<NumList>>,
+    /// Waypoint times (increasing) (spline, minimum jerk).
+    #[serde(default)]
+    pub times: Option<NumList>,
+    /// Waypoint values, one list of m outputs per time (spline, minimum jerk).
+    #[serde(default)]
+    pub values: Option<Spanned<Vec<NumList>>>,
+    /// Offsets, one per output (sinusoid; default z(q0)).
+    #[serde(default)]
+    pub offset: Option<NumList>,
+    /// Terms per output (sinusoid).
+    #[serde(default)]
+    pub terms: Option<Spanned<Vec<Vec<TermSpec>>>>,
 }
 
 /// One sinusoid term.
@@ -181,6 +191,8 @@ pub struct ControllerConfig {
     pub times: Vec<f64>,
     /// Waypoint values.
     pub values: Vec<Vec<f64>>,
+    /// Sinusoid components (type sinusoid).
+    pub sinusoid: Vec<crate::trajectory::SinusoidComponent>,
     /// Self-motion: gains and components (offsets resolved).
     pub self_motion: Option<(
         crate::control::Gains,
@@ -200,6 +212,9 @@ impl ControllerConfig {
             ReferenceType::MinimumJerk => Box::new(
                 crate::trajectory::MinimumJerk::new(&self.times, &self.values).map_err(bad)?,
             ),
+            ReferenceType::Sinusoid => {
+                Box::new(crate::trajectory::Sinusoid::new(self.sinusoid.clone()).map_err(bad)?)
+            }
         })
     }
 
@@ -771,6 +786,39 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
     })
 }
 
+fn compile_terms(
+    ctx: &Ctx,
+    terms: &[Vec<TermSpec>],
+    offsets: &[f64],
+    el: &str,
+) -> Result<Vec<crate::trajectory::SinusoidComponent>> {
+    let mut comps = Vec::new();
+    for (i, terms) in terms.iter().enumerate() {
+        let mut ts = Vec::new();
+        for t in terms {
+            let period = ctx.num(&t.period, el)?;
+            if period <= 0.0 {
+                return Err(ctx.err(pos(&t.period), el, "period must be positive", None));
+            }
+            ts.push(crate::trajectory::SinusoidTerm {
+                amplitude: ctx.num(&t.amplitude, el)?,
+                period,
+                phase: t
+                    .phase
+                    .as_ref()
+                    .map(|n| ctx.num(n, el))
+                    .transpose()?
+                    .unwrap_or(0.0),
+            });
+        }
+        comps.push(crate::trajectory::SinusoidComponent {
+            offset: offsets[i],
+            terms: ts,
+        });
+    }
+    Ok(comps)
+}
+
 fn compile_gains(ctx: &Ctx, g: &Option<GainsSpec>, el: &str) -> Result<crate::control::Gains> {
     let mut out = crate::control::Gains::default();
     if let Some(g) = g {
@@ -834,38 +882,94 @@ fn compile_controller(
         },
     };
     let m = model.nz();
-    let times: Vec<f64> = c
-        .reference
-        .times
-        .value
-        .iter()
-        .map(|n| ctx.num(n, el))
-        .collect::<Result<_>>()?;
-    if c.reference.values.value.len() != times.len() {
-        return Err(ctx.err(
-            pos(&c.reference.values),
-            el,
-            format!(
-                "{} waypoint values for {} times",
-                c.reference.values.value.len(),
-                times.len()
-            ),
-            Some("give one list of outputs per time".into()),
-        ));
-    }
-    let values: Vec<Vec<f64>> = c
-        .reference
-        .values
-        .value
-        .iter()
-        .map(|l| ctx.list(l, m, el, "reference value"))
-        .collect::<Result<_>>()?;
     let reference_kind = c
         .reference
         .kind
         .as_ref()
         .map(|k| k.value)
         .unwrap_or(ReferenceType::CubicSpline);
+    let rp = c
+        .reference
+        .kind
+        .as_ref()
+        .map(pos)
+        .unwrap_or_else(|| pos(&c.kind));
+    let (mut times, mut values, mut sinusoid) = (Vec::new(), Vec::new(), Vec::new());
+    match reference_kind {
+        ReferenceType::CubicSpline | ReferenceType::MinimumJerk => {
+            let (Some(tl), Some(vl)) = (&c.reference.times, &c.reference.values) else {
+                return Err(ctx.err(
+                    rp,
+                    el,
+                    "a waypoint reference needs `times` and `values`",
+                    None,
+                ));
+            };
+            if c.reference.terms.is_some() || c.reference.offset.is_some() {
+                return Err(ctx.err(rp, el, "`terms`/`offset` belong to `type: sinusoid`", None));
+            }
+            times = tl
+                .value
+                .iter()
+                .map(|n| ctx.num(n, el))
+                .collect::<Result<_>>()?;
+            if vl.value.len() != times.len() {
+                return Err(ctx.err(
+                    pos(vl),
+                    el,
+                    format!(
+                        "{} waypoint values for {} times",
+                        vl.value.len(),
+                        times.len()
+                    ),
+                    Some("give one list of outputs per time".into()),
+                ));
+            }
+            values = vl
+                .value
+                .iter()
+                .map(|l| ctx.list(l, m, el, "reference value"))
+                .collect::<Result<_>>()?;
+        }
+        ReferenceType::Sinusoid => {
+            let Some(terms) = &c.reference.terms else {
+                return Err(ctx.err(
+                    rp,
+                    el,
+                    "a sinusoid reference needs `terms` (one list per output)",
+                    None,
+                ));
+            };
+            if c.reference.times.is_some() || c.reference.values.is_some() {
+                return Err(ctx.err(
+                    rp,
+                    el,
+                    "`times`/`values` belong to waypoint references",
+                    None,
+                ));
+            }
+            if terms.value.len() != m {
+                return Err(ctx.err(
+                    pos(terms),
+                    el,
+                    format!(
+                        "`terms` needs one list per output (m = {m}), got {}",
+                        terms.value.len()
+                    ),
+                    None,
+                ));
+            }
+            let offsets: Vec<f64> = match &c.reference.offset {
+                Some(l) => ctx.list(l, m, el, "offset")?,
+                None => {
+                    let mut d = crate::data::Data::new(model);
+                    d.update_values(model, q0);
+                    d.s.iter().copied().collect()
+                }
+            };
+            sinusoid = compile_terms(ctx, &terms.value, &offsets, el)?;
+        }
+    }
     let self_motion = match &c.self_motion {
         None => None,
         Some(sm) => {
@@ -900,30 +1004,7 @@ fn compile_controller(
                     .copied()
                     .collect(),
             };
-            let mut comps = Vec::new();
-            for (i, terms) in sm.terms.value.iter().enumerate() {
-                let mut ts = Vec::new();
-                for t in terms {
-                    let period = ctx.num(&t.period, el)?;
-                    if period <= 0.0 {
-                        return Err(ctx.err(pos(&t.period), el, "period must be positive", None));
-                    }
-                    ts.push(crate::trajectory::SinusoidTerm {
-                        amplitude: ctx.num(&t.amplitude, el)?,
-                        period,
-                        phase: t
-                            .phase
-                            .as_ref()
-                            .map(|n| ctx.num(n, el))
-                            .transpose()?
-                            .unwrap_or(0.0),
-                    });
-                }
-                comps.push(crate::trajectory::SinusoidComponent {
-                    offset: offsets[i],
-                    terms: ts,
-                });
-            }
+            let comps = compile_terms(ctx, &sm.terms.value, &offsets, el)?;
             Some((compile_gains(ctx, &sm.gains, el)?, comps))
         }
     };
@@ -934,11 +1015,12 @@ fn compile_controller(
         reference_kind,
         times,
         values,
+        sinusoid,
         self_motion,
     };
     // Build once to validate the reference (increasing times etc.).
     cfg.task_reference()
-        .map_err(|e| located(ctx.src, pos(&c.reference.times), el, e))?;
+        .map_err(|e| located(ctx.src, rp, el, e))?;
     Ok(cfg)
 }
 

@@ -281,3 +281,34 @@ fn proximity_limit_keeps_the_bucket_off_the_carriage() {
         .expect("a collision without the limit");
     assert!(c.t > 0.5 && c.t < 1.5, "first contact at t = {}", c.t);
 }
+
+#[test]
+fn sinusoid_task_reference_in_a_scenario() {
+    let text = format!(
+        "{BASE}forces:\n  - {{type: joint_limits}}\ncontroller:\n  type: extended_osc\n  reference:\n    type: sinusoid\n    terms:\n      - [{{amplitude: 0.05, period: 2}}]\n      - [{{amplitude: 0.03, period: 2, phase: 1.5707963267948966}}]\n      - []\n"
+    );
+    let (spec, src): (ScenarioSpec, _) = compound::compile::parse_yaml(&text, "scn.yaml").unwrap();
+    let mut scn = compile_scenario(&spec, &src, &scenario_path("")).unwrap();
+    scn.convergence_check = false;
+    let run = scn.run(&mut |_| {}).unwrap();
+    let c = run.control.unwrap();
+    // offsets default to z(q0) = (2.5, 2.0, 0); at t = 0.5 s the x reference is 2.5 + 0.05 sin(π/2)
+    let i = run
+        .trajectory
+        .t
+        .iter()
+        .position(|t| (t - 0.5).abs() < 1e-9)
+        .unwrap();
+    assert!((c.z_d[i][0] - 2.55).abs() < 1e-12, "{:?}", c.z_d[i]);
+    let worst =
+        c.z.iter()
+            .zip(&c.z_d)
+            .map(|(z, d)| (z[0] - d[0]).abs().max((z[1] - d[1]).abs()))
+            .fold(0.0, f64::max);
+    assert!(worst < 0.03, "tracking error {worst}");
+    let e = scenario_err(&format!("{BASE}controller:\n  type: extended_osc\n  reference:\n    type: sinusoid\n    times: [0, 1]\n"));
+    assert!(
+        e.contains("needs `terms`") || e.contains("belong to waypoint"),
+        "{e}"
+    );
+}
