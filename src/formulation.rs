@@ -353,6 +353,74 @@ impl Formulation for BaumgarteSystem<'_> {
     }
 }
 
+/// The reduced equations of motion shared by the input-space (4.23) and
+/// operational-space (4.35) ODEs: with T the k × n velocity map (f' or H) and c the
+/// velocity-product acceleration (K or E), q̇ = T ẋ, q̈ = T ẍ + c and
+/// Tᵀ M T ẍ = Tᵀ (S + Q^A + P − M c). Preallocated scratch; no allocation.
+#[derive(Debug, Clone)]
+struct ReducedEquations {
+    g: DVector<f64>,
+    mt: DMatrix<f64>,
+    mbar: DMatrix<f64>,
+    rhs: DVector<f64>,
+    chol: CholeskyWorkspace,
+}
+
+impl ReducedEquations {
+    fn new(k: usize, n: usize) -> Self {
+        ReducedEquations {
+            g: DVector::zeros(k),
+            mt: DMatrix::zeros(k, n),
+            mbar: DMatrix::zeros(n, n),
+            rhs: DVector::zeros(n),
+            chol: CholeskyWorkspace::new(n),
+        }
+    }
+
+    /// Solve for ẍ (left in `self.rhs`); false if Tᵀ M T is not positive definite.
+    fn solve(
+        &mut self,
+        dy: &Dynamics,
+        p: &DVector<f64>,
+        t: &DMatrix<f64>,
+        c: &DVector<f64>,
+    ) -> bool {
+        let (k, n) = t.shape();
+        for i in 0..k {
+            let mut mc = 0.0;
+            for j in 0..k {
+                mc += dy.m[(i, j)] * c[j];
+            }
+            self.g[i] = dy.s[i] + dy.qa[i] + p[i] - mc;
+        }
+        for i in 0..k {
+            for col in 0..n {
+                let mut v = 0.0;
+                for j in 0..k {
+                    v += dy.m[(i, j)] * t[(j, col)];
+                }
+                self.mt[(i, col)] = v;
+            }
+        }
+        for a in 0..n {
+            let mut r = 0.0;
+            for i in 0..k {
+                r += t[(i, a)] * self.g[i];
+            }
+            self.rhs[a] = r;
+            for b in 0..n {
+                let mut v = 0.0;
+                for i in 0..k {
+                    v += t[(i, a)] * self.mt[(i, b)];
+                }
+                self.mbar[(a, b)] = v;
+            }
+        }
+        self.chol.factor(&self.mbar).is_ok()
+            && self.chol.solve_in_place(self.rhs.as_mut_slice()).is_ok()
+    }
+}
+
 // ---------------------------------------------------------------------------
 
 /// The input-space ODE (4.23): f'ᵀMf' ÿ + f'ᵀ(MK − S − Q^A − P) = 0, q = f(y).
@@ -369,11 +437,7 @@ pub struct InputSpaceSystem<'a> {
     fp: DMatrix<f64>,
     qdot: DVector<f64>,
     kterm: DVector<f64>,
-    g: DVector<f64>,
-    mf: DMatrix<f64>,
-    mbar: DMatrix<f64>,
-    rhs: DVector<f64>,
-    chol: CholeskyWorkspace,
+    reduced: ReducedEquations,
 }
 
 impl<'a> InputSpaceSystem<'a> {
@@ -389,11 +453,7 @@ impl<'a> InputSpaceSystem<'a> {
             fp: DMatrix::zeros(k, n),
             qdot: DVector::zeros(k),
             kterm: DVector::zeros(k),
-            g: DVector::zeros(k),
-            mf: DMatrix::zeros(k, n),
-            mbar: DMatrix::zeros(n, n),
-            rhs: DVector::zeros(n),
-            chol: CholeskyWorkspace::new(n),
+            reduced: ReducedEquations::new(k, n),
         }
     }
 
@@ -420,7 +480,7 @@ impl OdeSystem for InputSpaceSystem<'_> {
         2 * self.model.ny()
     }
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<()> {
-        let (k, n) = (self.model.nq(), self.model.ny());
+        let n = self.model.ny();
         let model = self.model;
         self.kinematics(x)?;
         self.dynamics
@@ -436,40 +496,9 @@ impl OdeSystem for InputSpaceSystem<'_> {
                 &mut self.p,
             )
             .map_err(|e| force_err(e, model, self.fk.q.as_slice()))?;
-        // g = S + Q^A + P − M K
-        for i in 0..k {
-            let mut mk = 0.0;
-            for j in 0..k {
-                mk += self.dynamics.m[(i, j)] * self.kterm[j];
-            }
-            self.g[i] = self.dynamics.s[i] + self.dynamics.qa[i] + self.p[i] - mk;
-        }
-        // M f', f'ᵀ M f', f'ᵀ g
-        for i in 0..k {
-            for c in 0..n {
-                let mut v = 0.0;
-                for j in 0..k {
-                    v += self.dynamics.m[(i, j)] * self.fp[(j, c)];
-                }
-                self.mf[(i, c)] = v;
-            }
-        }
-        for a in 0..n {
-            let mut r = 0.0;
-            for i in 0..k {
-                r += self.fp[(i, a)] * self.g[i];
-            }
-            self.rhs[a] = r;
-            for b in 0..n {
-                let mut v = 0.0;
-                for i in 0..k {
-                    v += self.fp[(i, a)] * self.mf[(i, b)];
-                }
-                self.mbar[(a, b)] = v;
-            }
-        }
-        if self.chol.factor(&self.mbar).is_err()
-            || self.chol.solve_in_place(self.rhs.as_mut_slice()).is_err()
+        if !self
+            .reduced
+            .solve(&self.dynamics, &self.p, &self.fp, &self.kterm)
         {
             return Err(Error::numerical(
                 "input-space ODE",
@@ -479,7 +508,7 @@ impl OdeSystem for InputSpaceSystem<'_> {
             ));
         }
         dxdt[..n].copy_from_slice(&x[n..]);
-        dxdt[n..].copy_from_slice(self.rhs.as_slice());
+        dxdt[n..].copy_from_slice(self.reduced.rhs.as_slice());
         Ok(())
     }
 }
@@ -519,11 +548,7 @@ pub struct OperationalSpaceSystem<'a> {
     pub dynamics: Dynamics,
     /// Generalized applied force P of the last evaluation.
     pub p: DVector<f64>,
-    g: DVector<f64>,
-    mh: DMatrix<f64>,
-    hmh: DMatrix<f64>,
-    rhs: DVector<f64>,
-    chol: CholeskyWorkspace,
+    reduced: ReducedEquations,
 }
 
 impl<'a> OperationalSpaceSystem<'a> {
@@ -536,11 +561,7 @@ impl<'a> OperationalSpaceSystem<'a> {
             tracker: ChartTracker::new(model, q0)?,
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
-            g: DVector::zeros(k),
-            mh: DMatrix::zeros(k, n),
-            hmh: DMatrix::zeros(n, n),
-            rhs: DVector::zeros(n),
-            chol: CholeskyWorkspace::new(n),
+            reduced: ReducedEquations::new(k, n),
         })
     }
 
@@ -576,7 +597,7 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
         2 * self.model.ny()
     }
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<()> {
-        let (k, n) = (self.model.nq(), self.model.ny());
+        let n = self.model.ny();
         let model = self.model;
         self.kinematics(x)?;
         let ev = &self.tracker.eval;
@@ -593,40 +614,7 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
             )
             .map_err(|e| force_err(e, model, ev.q.as_slice()))?;
         let ev = &self.tracker.eval;
-        // g = S + Q^A + P − M E
-        for i in 0..k {
-            let mut me = 0.0;
-            for j in 0..k {
-                me += self.dynamics.m[(i, j)] * ev.e[j];
-            }
-            self.g[i] = self.dynamics.s[i] + self.dynamics.qa[i] + self.p[i] - me;
-        }
-        for i in 0..k {
-            for c in 0..n {
-                let mut v = 0.0;
-                for j in 0..k {
-                    v += self.dynamics.m[(i, j)] * ev.h[(j, c)];
-                }
-                self.mh[(i, c)] = v;
-            }
-        }
-        for a in 0..n {
-            let mut r = 0.0;
-            for i in 0..k {
-                r += ev.h[(i, a)] * self.g[i];
-            }
-            self.rhs[a] = r;
-            for b in 0..n {
-                let mut v = 0.0;
-                for i in 0..k {
-                    v += ev.h[(i, a)] * self.mh[(i, b)];
-                }
-                self.hmh[(a, b)] = v;
-            }
-        }
-        if self.chol.factor(&self.hmh).is_err()
-            || self.chol.solve_in_place(self.rhs.as_mut_slice()).is_err()
-        {
+        if !self.reduced.solve(&self.dynamics, &self.p, &ev.h, &ev.e) {
             return Err(Error::numerical(
                 "operational-space ODE",
                 format!("HᵀMH is not positive definite at t = {t}"),
@@ -635,7 +623,7 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
             ));
         }
         dxdt[..n].copy_from_slice(&x[n..]);
-        dxdt[n..].copy_from_slice(self.rhs.as_slice());
+        dxdt[n..].copy_from_slice(self.reduced.rhs.as_slice());
         Ok(())
     }
 

@@ -198,21 +198,29 @@ fn run_system<F: Formulation>(
             traj.chart_transitions = sys.chart_transitions();
             Ok(traj)
         }
-        Err(IntegrateError::System { t, source }) => Err(match source {
+        Err(e) => Err(integration_error(model, e, traj.q.last())),
+    }
+}
+
+/// An integration failure as a crate error: system errors keep their message with
+/// the time appended; integrator errors name the last recorded configuration.
+fn integration_error(model: &Model, e: IntegrateError<Error>, last_q: Option<&Vec<f64>>) -> Error {
+    match e {
+        IntegrateError::System { t, source } => match source {
             Error::Numerical(mut n) => {
                 n.message = format!("{} (at t = {t:.6} s)", n.message);
                 Error::Numerical(n)
             }
             e => e,
-        }),
-        Err(e) => Err(Error::numerical(
+        },
+        e => Error::numerical(
             "integration",
             e.to_string(),
-            model.named_configuration(traj.q.last().map(|v| v.as_slice()).unwrap_or(&[])),
+            model.named_configuration(last_q.map(|v| v.as_slice()).unwrap_or(&[])),
             Some(
                 "reduce the step or tighten the tolerances; check the forces for stiffness".into(),
             ),
-        )),
+        ),
     }
 }
 
@@ -352,20 +360,6 @@ pub fn simulate_controlled(
             traj.chart_transitions = rec.chart_transitions;
             Ok((traj, rec))
         }
-        Err(IntegrateError::System { t, source }) => Err(match source {
-            Error::Numerical(mut n) => {
-                n.message = format!("{} (at t = {t:.6} s)", n.message);
-                Error::Numerical(n)
-            }
-            e => e,
-        }),
-        Err(e) => Err(Error::numerical(
-            "integration",
-            e.to_string(),
-            model.named_configuration(traj.q.last().map(|v| v.as_slice()).unwrap_or(&[])),
-            Some(
-                "reduce the step or tighten the tolerances; check the forces for stiffness".into(),
-            ),
-        )),
+        Err(e) => Err(integration_error(model, e, traj.q.last())),
     }
 }
