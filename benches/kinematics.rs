@@ -33,11 +33,16 @@ fn time_per_call(mut f: impl FnMut(), n: usize) -> f64 {
     for _ in 0..n / 10 {
         f();
     }
-    let t = Instant::now();
-    for _ in 0..n {
-        f();
+    // Best of 5 batches: robust against other processes on the machine.
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t = Instant::now();
+        for _ in 0..n / 5 {
+            f();
+        }
+        best = best.min(t.elapsed().as_secs_f64() * 1e9 / (n / 5) as f64);
     }
-    t.elapsed().as_secs_f64() * 1e9 / n as f64
+    best
 }
 
 /// Scenario 3 of the reference: the task spline through the waypoints.

@@ -79,6 +79,19 @@ fn eps(x: &D8, i: usize) -> f64 {
     x.eps[i]
 }
 
+/// Component-wise f64 view of a dual matrix, read by reference (no copies of the
+/// dual entries).
+#[inline]
+fn map3<T>(m: &Mat3<T>, f: impl Fn(&T) -> f64) -> Mat3<f64> {
+    let mut out = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            out[i][j] = f(&m[i][j]);
+        }
+    }
+    out
+}
+
 #[inline]
 fn vee_skew(w: &Mat3<f64>) -> Vec3<f64> {
     [
@@ -219,7 +232,7 @@ impl Data {
             for b in 0..if bodies { nb } else { 0 } {
                 let pose = &self.poses8[b];
                 let c = com_position(model, &self.poses8, b);
-                let rre = pose.rot.map(|r| r.map(|x| x.re));
+                let rre = map3(&pose.rot, |x| x.re);
                 for &col in &self.body_coords[b] {
                     if col < start || col >= end {
                         continue;
@@ -228,7 +241,7 @@ impl Data {
                     for a in 0..3 {
                         self.jv[(3 * b + a, col)] = eps(&c[a], i);
                     }
-                    let dr = pose.rot.map(|r| r.map(|x| eps(&x, i)));
+                    let dr = map3(&pose.rot, |x| x.eps[i]);
                     let w = vee_skew(&mul_tr(&dr, &rre));
                     for a in 0..3 {
                         self.jw[(3 * b + a, col)] = w[a];
@@ -278,9 +291,9 @@ impl Data {
             let c = com_position(model, &self.poses2, b);
             self.jv_dot_a[b] = c.map(|x| x.v2);
             self.v_com[b] = c.map(|x| x.v1);
-            let rre = pose.rot.map(|r| r.map(|x| x.re));
-            let r1 = pose.rot.map(|r| r.map(|x| x.v1));
-            let r2 = pose.rot.map(|r| r.map(|x| x.v2));
+            let rre = map3(&pose.rot, |x| x.re);
+            let r1 = map3(&pose.rot, |x| x.v1);
+            let r2 = map3(&pose.rot, |x| x.v2);
             self.omega[b] = vee_skew(&mul_tr(&r1, &rre));
             self.jw_dot_a[b] = vee_skew(&mul_tr(&r2, &rre));
         }

@@ -143,7 +143,7 @@ fn revolute_elementary<D: Real>(
     };
     let (s, c) = q[j.coords[0].0].sin_cos();
     let s = if sign < 0.0 { -s } else { s };
-    let base: Mat3<D> = if ground {
+    let mut rot: Mat3<D> = if ground {
         o.rot.map(|r| r.map(D::cst))
     } else if o_ident {
         poses[j.parent.0].rot
@@ -151,11 +151,10 @@ fn revolute_elementary<D: Real>(
         mat_mul_f(&poses[j.parent.0].rot, &o.rot)
     };
     let (ci, cj) = ((k + 1) % 3, (k + 2) % 3);
-    let mut rot = base;
-    for r in 0..3 {
-        let (a, b) = (base[r][ci], base[r][cj]);
-        rot[r][ci] = a * c + b * s;
-        rot[r][cj] = b * c - a * s;
+    for row in rot.iter_mut() {
+        let (a, b) = (row[ci], row[cj]);
+        row[ci] = a * c + b * s;
+        row[cj] = b * c - a * s;
     }
     let trans = if ground {
         o.trans.map(D::cst)
