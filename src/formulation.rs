@@ -13,7 +13,7 @@
 //!
 //! State layout of each: `[positions; velocities]`. No allocation per evaluation.
 
-use crate::chart::{ChartTracker, TransitionReason};
+use crate::chart::ChartTracker;
 use crate::data::Data;
 use crate::dynamics::{potential_energy, Dynamics};
 use crate::error::{Error, Result};
@@ -647,7 +647,6 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
         }
         // Prime the new chart's evaluator at the switched state.
         self.kinematics(x)?;
-        let _ = TransitionReason::Conditioning;
         Ok(true)
     }
 }

@@ -50,7 +50,7 @@ pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
         let o_ident = o.rot == Iso::IDENTITY.rot;
         let ground = j.parent == BodyId::GROUND;
         if coordinate_axis(&j.kind).is_some() {
-            revolute_elementary(model, j, q, poses, o_ident, ground);
+            revolute_elementary(j, q, poses, o_ident, ground);
             continue;
         }
         let (rj, tj): (Option<Mat3<D>>, Option<Vec3<D>>) = match j.kind {
@@ -129,14 +129,12 @@ pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
 /// products instead of the 27 of a general matrix product.
 #[inline]
 fn revolute_elementary<D: Real>(
-    model: &Model,
     j: &Joint,
     q: &[D],
     poses: &mut [Pose<D>],
     o_ident: bool,
     ground: bool,
 ) {
-    let _ = model;
     let o = &j.origin;
     let Some((k, sign)) = coordinate_axis(&j.kind) else {
         return;

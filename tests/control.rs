@@ -8,12 +8,11 @@ use compound::control::{
     Controller, ExtendedOsc, Gains, NullSpaceTerms, SelfMotionReference, TraditionalOsc,
 };
 use compound::forces::Forces;
-use compound::formulation::{BaumgarteSystem, FormulationKind};
+use compound::formulation::BaumgarteSystem;
 use compound::forward::ForwardKinematics;
 use compound::integrate::{integrate_with, DormandPrince54, Dp54Options};
 use compound::trajectory::{Reference, Sinusoid, SinusoidComponent};
 use compound::{Data, Model};
-use nalgebra::DVector;
 
 fn constant(v: &[f64]) -> Box<dyn Reference> {
     Box::new(Sinusoid::new(v.iter().map(|&x| SinusoidComponent::constant(x)).collect()).unwrap())
@@ -212,7 +211,6 @@ fn simulate_loop(
         },
     )
     .unwrap();
-    let _ = FormulationKind::Baumgarte;
     out
 }
 
@@ -286,5 +284,4 @@ fn self_motion_error_is_critically_damped() {
             );
         }
     }
-    let _ = DVector::<f64>::zeros(1);
 }
