@@ -182,6 +182,8 @@ pub struct TraditionalOsc {
     mreg: DMatrix<f64>,
     minv: DMatrix<f64>,
     g: DMatrix<f64>,
+    gl: DMatrix<f64>,
+    glv: DVector<f64>,
     l: DMatrix<f64>,
     a_nc: DMatrix<f64>,
     theta: DMatrix<f64>,
@@ -238,6 +240,8 @@ impl TraditionalOsc {
             mreg: DMatrix::zeros(k, k),
             minv: DMatrix::zeros(k, k),
             g: DMatrix::zeros(k, nc),
+            gl: DMatrix::zeros(k, nc),
+            glv: DVector::zeros(k),
             l: DMatrix::zeros(nc, nc),
             a_nc: DMatrix::zeros(nc, nc),
             theta: DMatrix::zeros(k, k),
@@ -339,13 +343,10 @@ impl Controller for TraditionalOsc {
                 q,
             )?;
         }
+        mm(&self.g, &self.l, &mut self.gl); // G L = M⁻¹Φ_qᵀL (k × nc)
         for i in 0..k {
             for j in 0..k {
-                let mut v = 0.0;
-                for a in 0..nc {
-                    let gl: f64 = (0..nc).map(|b| self.g[(i, b)] * self.l[(b, a)]).sum();
-                    v += gl * d.phi_q[(a, j)];
-                }
+                let v: f64 = (0..nc).map(|a| self.gl[(i, a)] * d.phi_q[(a, j)]).sum();
                 self.theta[(i, j)] = if i == j { 1.0 } else { 0.0 } - v;
             }
         }
@@ -378,11 +379,12 @@ impl Controller for TraditionalOsc {
         for a in 0..nc {
             self.vnc[a] = (0..nc).map(|b| self.l[(a, b)] * d.phi_dd[b]).sum();
         }
+        for j in 0..k {
+            self.glv[j] = (0..nc).map(|b| self.g[(j, b)] * self.vnc[b]).sum();
+        }
         for a in 0..m {
             let jtm: f64 = (0..k).map(|j| self.tj[(j, a)] * self.vk[j]).sum(); // (ΘM⁻¹Jᵀ)ᵀ(S+Q) = JM⁻¹Θᵀ(S+Q)
-            let jgl: f64 = (0..k)
-                .map(|j| d.s_q[(a, j)] * (0..nc).map(|b| self.g[(j, b)] * self.vnc[b]).sum::<f64>())
-                .sum();
+            let jgl: f64 = (0..k).map(|j| d.s_q[(a, j)] * self.glv[j]).sum();
             self.vm[a] = self.st.p_star[a] - jtm - (d.s_dd[a] - jgl);
         }
         for a in 0..m {
@@ -492,6 +494,7 @@ pub struct ExtendedOsc {
     v0_mat: DMatrix<f64>,
     st: ControlState,
     lam_q: DMatrix<f64>,
+    lam_q_v: DMatrix<f64>,
     pm: DMatrix<f64>,
     b: DMatrix<f64>,
     ub: DMatrix<f64>,
@@ -570,6 +573,7 @@ impl ExtendedOsc {
                 chart_transitions: 0,
             },
             lam_q: DMatrix::zeros(p, k),
+            lam_q_v: DMatrix::zeros(p, nv),
             pm: DMatrix::zeros(p, p),
             b: DMatrix::zeros(p, p),
             ub: DMatrix::zeros(k, p),
@@ -647,19 +651,14 @@ impl Controller for ExtendedOsc {
         }
         self.condition = self.pm.norm() * self.b.norm() / p.max(1) as f64;
         mm(&chart.u_mat, &self.b, &mut self.ub);
+        // D = V − U B (Λ_q V), with Λ_q V formed once.
+        mm(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
         for i in 0..k {
             for c in 0..m {
                 self.h[(i, c)] = self.ub[(i, nc + c)];
             }
             for c in 0..nv {
-                let lv: f64 = (0..p)
-                    .map(|r| {
-                        self.ub[(i, r)]
-                            * (0..k)
-                                .map(|j| self.lam_q[(r, j)] * chart.v_mat[(j, c)])
-                                .sum::<f64>()
-                    })
-                    .sum();
+                let lv: f64 = (0..p).map(|r| self.ub[(i, r)] * self.lam_q_v[(r, c)]).sum();
                 self.h[(i, m + c)] = chart.v_mat[(i, c)] - lv;
             }
         }

@@ -146,6 +146,7 @@ pub struct BaumgarteSystem<'a> {
     jjt: DMatrix<f64>,
     lu_c: LuWorkspace,
     tmp_c: DVector<f64>,
+    corr: DVector<f64>,
     qbuf: DVector<f64>,
 }
 
@@ -171,6 +172,7 @@ impl<'a> BaumgarteSystem<'a> {
             jjt: DMatrix::zeros(nc, nc),
             lu_c: LuWorkspace::new(nc),
             tmp_c: DVector::zeros(nc),
+            corr: DVector::zeros(k),
             qbuf: DVector::zeros(k),
         }
     }
@@ -237,6 +239,37 @@ impl<'a> BaumgarteSystem<'a> {
     }
 }
 
+impl BaumgarteSystem<'_> {
+    /// `corr` = Φ_qᵀ(Φ_qΦ_qᵀ)⁻¹ `tmp_c`: the minimum-norm correction that removes the
+    /// constraint violation `tmp_c` (Φ_q from `data`).
+    fn min_norm_correction(&mut self) -> Result<()> {
+        let (k, nc) = (self.model.nq(), self.model.nc());
+        for a in 0..nc {
+            for b in 0..nc {
+                self.jjt[(a, b)] = (0..k)
+                    .map(|j| self.data.phi_q[(a, j)] * self.data.phi_q[(b, j)])
+                    .sum();
+            }
+        }
+        if self.lu_c.factor(&self.jjt).is_err()
+            || self.lu_c.solve_in_place(self.tmp_c.as_mut_slice()).is_err()
+        {
+            return Err(Error::numerical(
+                "projection",
+                "Φ_q Φ_qᵀ is singular",
+                self.model.named_configuration(self.qbuf.as_slice()),
+                None,
+            ));
+        }
+        for j in 0..k {
+            self.corr[j] = (0..nc)
+                .map(|a| self.data.phi_q[(a, j)] * self.tmp_c[a])
+                .sum();
+        }
+        Ok(())
+    }
+}
+
 impl OdeSystem for BaumgarteSystem<'_> {
     type Error = Error;
     fn dim(&self) -> usize {
@@ -257,7 +290,7 @@ impl OdeSystem for BaumgarteSystem<'_> {
         if !self.project || self.model.nc() == 0 {
             return Ok(changed);
         }
-        let (k, nc) = (self.model.nq(), self.model.nc());
+        let k = self.model.nq();
         let model = self.model;
         // Positions: Gauss–Newton steps q ← q − Φ_qᵀ(Φ_qΦ_qᵀ)⁻¹Φ.
         self.qbuf.copy_from_slice(&x[..k]);
@@ -266,67 +299,21 @@ impl OdeSystem for BaumgarteSystem<'_> {
             if self.data.phi.norm() < 1e-14 {
                 break;
             }
-            for a in 0..nc {
-                for b in 0..nc {
-                    let mut v = 0.0;
-                    for j in 0..k {
-                        v += self.data.phi_q[(a, j)] * self.data.phi_q[(b, j)];
-                    }
-                    self.jjt[(a, b)] = v;
-                }
-            }
             self.tmp_c.copy_from(&self.data.phi);
-            if self.lu_c.factor(&self.jjt).is_err()
-                || self.lu_c.solve_in_place(self.tmp_c.as_mut_slice()).is_err()
-            {
-                return Err(Error::numerical(
-                    "projection",
-                    "Φ_q Φ_qᵀ is singular",
-                    model.named_configuration(self.qbuf.as_slice()),
-                    None,
-                ));
-            }
+            self.min_norm_correction()?;
             for j in 0..k {
-                let mut v = 0.0;
-                for a in 0..nc {
-                    v += self.data.phi_q[(a, j)] * self.tmp_c[a];
-                }
-                self.qbuf[j] -= v;
+                self.qbuf[j] -= self.corr[j];
             }
         }
         x[..k].copy_from_slice(self.qbuf.as_slice());
-        // Velocities: q̇ ← q̇ − Φ_qᵀ(Φ_qΦ_qᵀ)⁻¹Φ_q q̇ (Jacobian and factorisation at the new q).
+        // Velocities: q̇ ← q̇ − Φ_qᵀ(Φ_qΦ_qᵀ)⁻¹Φ_q q̇ (Jacobian at the new q).
         self.data.update_jacobians(model, self.qbuf.as_slice());
-        for a in 0..nc {
-            for b in 0..nc {
-                let mut v = 0.0;
-                for j in 0..k {
-                    v += self.data.phi_q[(a, j)] * self.data.phi_q[(b, j)];
-                }
-                self.jjt[(a, b)] = v;
-            }
-            let mut v = 0.0;
-            for j in 0..k {
-                v += self.data.phi_q[(a, j)] * x[k + j];
-            }
-            self.tmp_c[a] = v;
+        for a in 0..self.model.nc() {
+            self.tmp_c[a] = (0..k).map(|j| self.data.phi_q[(a, j)] * x[k + j]).sum();
         }
-        if self.lu_c.factor(&self.jjt).is_err()
-            || self.lu_c.solve_in_place(self.tmp_c.as_mut_slice()).is_err()
-        {
-            return Err(Error::numerical(
-                "projection",
-                "Φ_q Φ_qᵀ is singular",
-                model.named_configuration(self.qbuf.as_slice()),
-                None,
-            ));
-        }
+        self.min_norm_correction()?;
         for j in 0..k {
-            let mut v = 0.0;
-            for a in 0..nc {
-                v += self.data.phi_q[(a, j)] * self.tmp_c[a];
-            }
-            x[k + j] -= v;
+            x[k + j] -= self.corr[j];
         }
         Ok(true)
     }
@@ -632,10 +619,12 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
     /// v = v̄_new, v̇ = V_newᵀ q̇ (z and ż are unchanged).
     fn after_step(&mut self, _t: f64, x: &mut [f64]) -> Result<bool> {
         let (m, n) = (self.model.nz(), self.model.ny());
-        self.kinematics(x)?;
+        // The policy is checked on the evaluator's last state (the step's final
+        // stage, close to the accepted one); only a transition re-solves at x.
         let Some(reason) = self.tracker.check_policy() else {
             return Ok(false);
         };
+        self.kinematics(x)?;
         let q = self.tracker.eval.q.clone();
         let qd = self.tracker.eval.qdot.clone();
         self.tracker

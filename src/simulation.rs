@@ -122,6 +122,16 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// Append one recorded sample.
+    pub fn record(&mut self, t: f64, q: &[f64], qdot: &[f64], e: &crate::formulation::Energies) {
+        self.t.push(t);
+        self.q.push(q.to_vec());
+        self.qdot.push(qdot.to_vec());
+        self.kinetic.push(e.kinetic);
+        self.potential.push(e.potential);
+        self.residual.push(e.constraint_residual);
+    }
+
     /// max_t |q_A(t) − q_B(t)| over common recording times (∞ if they differ in length).
     pub fn max_q_difference(&self, other: &Trajectory) -> f64 {
         if self.t.len() != other.t.len() {
@@ -181,12 +191,7 @@ fn run_system<F: Formulation>(
         |sys: &mut F, t, x| {
             sys.configuration(x, &mut q, &mut qd)?;
             let e = meter.measure(model, forces, &q, &qd);
-            traj.t.push(t);
-            traj.q.push(q.clone());
-            traj.qdot.push(qd.clone());
-            traj.kinetic.push(e.kinetic);
-            traj.potential.push(e.potential);
-            traj.residual.push(e.constraint_residual);
+            traj.record(t, &q, &qd, &e);
             progress(t);
             Ok(())
         },
@@ -327,12 +332,7 @@ pub fn simulate_controlled(
             // Refresh the controller at the recorded state.
             sys.acceleration(t, q, qd, &mut qdd)?;
             let e = meter.measure(model, forces, q, qd);
-            traj.t.push(t);
-            traj.q.push(q.to_vec());
-            traj.qdot.push(qd.to_vec());
-            traj.kinetic.push(e.kinetic);
-            traj.potential.push(e.potential);
-            traj.residual.push(e.constraint_residual);
+            traj.record(t, q, qd, &e);
             let c = sys.controller.as_ref().expect("controller set");
             let st = c.state();
             rec.controller = c.name().to_string();
