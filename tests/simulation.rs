@@ -144,3 +144,25 @@ fn paper_scheme_converges_at_first_order() {
         "error ratios {r1}, {r2} (first order: 2)"
     );
 }
+
+#[test]
+fn baumgarte_projection_keeps_constraints_to_round_off() {
+    // With projection after each step, |Φ| stays at round-off and the motion agrees
+    // with the unprojected run (whose Baumgarte drift is ~1e-11 here).
+    let model = load("material_loader.yaml");
+    let forces = free_fall_forces(&model);
+    let qd0 = vec![0.0; model.nq()];
+    let mut o = opts(
+        FormulationKind::Baumgarte,
+        IntegratorSpec::Rk4 { dt: 1e-3 },
+        1.0,
+        0.01,
+    );
+    let plain = run(&model, &forces, &qd0, &o);
+    o.project = true;
+    let projected = run(&model, &forces, &qd0, &o);
+    let max_res = projected.residual.iter().copied().fold(0.0, f64::max);
+    assert!(max_res < 1e-13, "projected max |Φ| = {max_res:e}");
+    let d = plain.max_q_difference(&projected);
+    assert!(d < 1e-6, "projection changed the motion by {d:e}");
+}
