@@ -16,8 +16,8 @@
 //! operational-space evaluation ≤ 3x the hand-written one, four-bar Baumgarte
 //! evaluation ≤ 2 µs.
 
+use compound::dynamics::forces::{ForceElement, Forces};
 use compound::dynamics::Dynamics;
-use compound::forces::{ForceElement, Forces};
 use compound::formulation::{
     qdot_from_input_velocity, BaumgarteSystem, FormulationKind, InputSpaceSystem,
     OperationalSpaceSystem,
@@ -88,7 +88,7 @@ fn free_fall(model: &Model, forces: &Forces, integrator: IntegratorSpec) -> Traj
 
 // ---------------------------------------------------------------------------
 // Hand-written closed-form loader dynamics (reference data of
-// shared/reference/material_loader.md; q = (q1, …, q7) at indices 0…6).
+// docs/material_loader.md; q = (q1, …, q7) at indices 0…6).
 //
 // Planar machine, e = e(q4) = (cos q4, sin q4), e⊥ = (−sin q4, cos q4), A2 = (q1, q2).
 // Centres of mass and angles:
@@ -614,7 +614,7 @@ fn report() {
         }
     }
     let kkt_b: [f64; NK] = std::array::from_fn(|i| 1.0 + i as f64);
-    let mut lu = compound::linalg::LuWorkspace::new(NK);
+    let mut lu = compound::math::linalg::LuWorkspace::new(NK);
     let mut rhs = kkt_b;
     let t_lu = time_per_call(
         || {

@@ -10,8 +10,8 @@
 //! the f64 pass measured in the same run (target ≤ 4x) and the iterations per step
 //! (target ≤ 2).
 
-use compound::chart::{Chart, ChartEvaluator};
-use compound::trajectory::{CubicSpline, Reference};
+use compound::control::reference::{CubicSpline, Reference};
+use compound::kinematics::chart::{Chart, ChartEvaluator};
 use compound::{load_model, Data};
 use criterion::{criterion_group, Criterion};
 use std::hint::black_box;
@@ -62,7 +62,7 @@ fn scenario3() -> CubicSpline {
 fn tracking_iterations() -> (usize, usize, usize) {
     let model = loader();
     let q0 = model.q_guess.clone();
-    let mut tr = compound::chart::ChartTracker::new(&model, &q0).expect("chart");
+    let mut tr = compound::kinematics::chart::ChartTracker::new(&model, &q0).expect("chart");
     let sp = scenario3();
     let (mut p, mut v, mut a) = ([0.0; 3], [0.0; 3], [0.0; 3]);
     let steps = 8000;

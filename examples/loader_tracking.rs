@@ -3,15 +3,15 @@
 //! control, on the same Baumgarte plant with structural limits.
 //!
 //!     cargo run --release --example loader_tracking
+use compound::control::reference::CubicSpline;
 use compound::control::{Controller, ExtendedOsc, Gains, NullSpaceTerms, TraditionalOsc};
-use compound::forces::Forces;
+use compound::dynamics::forces::Forces;
 use compound::formulation::FormulationKind;
 use compound::simulation::{simulate_controlled, IntegratorSpec, SimulationOptions};
-use compound::trajectory::CubicSpline;
 
 fn main() -> compound::Result<()> {
     let model = compound::load_model("models/material_loader.yaml")?;
-    let (q0, _) = compound::assembly::assemble_initial(&model)?;
+    let (q0, _) = compound::kinematics::assembly::assemble_initial(&model)?;
     // Structural limits in the plant: exponential springs K = 100 N, δ = 0.01.
     let plant = Forces {
         elements: vec![Forces::limits_from_model(&model, 100.0, 0.01)],

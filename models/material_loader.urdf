@@ -3,7 +3,7 @@
   The redundant non-serial compound material loader of Haug & De Sapio (2025), §3,
   in URDF with compound: extension elements (docs/urdf.md). The same machine as
   models/material_loader.yaml, with the physical data of
-  shared/reference/material_loader.md: planar in the x-y plane, gravity along -y, SI units.
+  docs/material_loader.md: planar in the x-y plane, gravity along -y, SI units.
   k = 7 coordinates, n = 5 inputs, m = 3 outputs, n - m = 2 self-motion coordinates.
 
   The URDF tree carries the six bodies and their joints; the lift cylinder (a linear

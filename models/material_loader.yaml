@@ -1,5 +1,5 @@
 # The redundant non-serial compound material loader of Haug & De Sapio (2025), §3,
-# with the physical data of shared/reference/material_loader.md.
+# with the physical data of docs/material_loader.md.
 # Planar machine in the x-y plane; gravity along -y; SI units.
 # k = 7 coordinates, n = 5 inputs, m = 3 outputs, n - m = 2 self-motion coordinates.
 name: material_loader

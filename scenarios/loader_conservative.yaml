@@ -1,4 +1,4 @@
-# Scenario 1 of shared/reference/material_loader.md: the conservative check.
+# Scenario 1 of docs/material_loader.md: the conservative check.
 # Gravity only (no limits, no damping), start at q0 with input velocity
 # ydot(0) = (0.3, 0.5, -0.4, 0.2, 0.1); q4dot, q7dot follow from the constraints.
 # Total energy T + V must stay constant.

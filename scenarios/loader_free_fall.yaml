@@ -1,4 +1,4 @@
-# Scenario 2 of shared/reference/material_loader.md (paper §5.1): free fall.
+# Scenario 2 of docs/material_loader.md (paper §5.1): free fall.
 # Gravity, the structural limits (exponential springs K = 100 N, delta = 0.01),
 # the dissipative force -10 M qdot, start at rest at q0, 3 s, no actuator forces.
 name: loader_free_fall

@@ -1,4 +1,4 @@
-# Scenario 4 of shared/reference/material_loader.md (paper §5.4): as scenario 3
+# Scenario 4 of docs/material_loader.md (paper §5.4): as scenario 3
 # under extended operational space control, also tracking the self-motion
 # coordinates v_d(t) = v(0) + (0.15 sin(2 pi t/4), 0.10 sin(2 pi t/8)) on the
 # chart at q0 (v = V0^T q).

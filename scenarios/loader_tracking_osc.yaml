@@ -1,4 +1,4 @@
-# Scenario 3 of shared/reference/material_loader.md under traditional constrained operational space control (paper §5.2.1).
+# Scenario 3 of docs/material_loader.md under traditional constrained operational space control (paper §5.2.1).
 # The bucket pivot B2 and bucket angle q7 follow z_d(t) through the waypoints
 # (C2 cubic spline, zero end velocities); structural limits act in the plant;
 # controller gains 100/20, joint-limit avoidance and the -10 M qdot term as in the paper.

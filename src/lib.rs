@@ -6,10 +6,10 @@
 //! *Extended Operational Space Kinematics, Dynamics, and Control of Redundant
 //! Non-Serial Compound Robotic Manipulators* (2025).
 //!
-//! A model is described in YAML ([`spec`], `docs/format.md`), compiled into an
+//! A model is described in YAML ([`description::spec`], `docs/format.md`), compiled into an
 //! immutable [`Model`] ([`compile()`]), and evaluated into a preallocated [`Data`]:
 //! constraints Φ(q), inputs y = r(q), outputs z = s(q), their Jacobians and second
-//! directional derivatives, all from one generic implementation ([`kinematics`])
+//! directional derivatives, all from one generic implementation ([`kinematics::maps`])
 //! differentiated with dual numbers.
 //!
 //! ```
@@ -22,36 +22,21 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod assembly;
-pub mod chart;
-pub mod check;
+pub mod analysis;
 pub mod compile;
 pub mod control;
-pub mod data;
+pub mod description;
 pub mod dynamics;
 pub mod error;
-pub mod expr;
-pub mod forces;
 pub mod formulation;
-pub mod forward;
-pub mod geometry;
 pub mod integrate;
-pub mod jet;
 pub mod kinematics;
-pub mod linalg;
 pub mod math;
-pub mod metrics;
 pub mod model;
 pub mod plot;
-pub mod scenario;
-pub mod selfmotion;
 pub mod simulation;
-pub mod singularity;
-pub mod spec;
-pub mod trajectory;
-pub mod urdf;
 
 pub use compile::{compile, compile_str, load_model, parse_model};
-pub use data::Data;
 pub use error::{Error, Result};
+pub use model::data::Data;
 pub use model::Model;

@@ -3,9 +3,9 @@
 
 mod common;
 use common::*;
-use compound::assembly::assemble_initial;
-use compound::chart::{Chart, ChartEvaluator};
-use compound::forward::ForwardKinematics;
+use compound::kinematics::assembly::assemble_initial;
+use compound::kinematics::chart::{Chart, ChartEvaluator};
+use compound::kinematics::forward_kinematics::ForwardKinematics;
 use compound::{Data, Model};
 use nalgebra::{DMatrix, DVector};
 
@@ -149,7 +149,8 @@ fn long_self_motion_sweep_crosses_charts() {
         let mut d = Data::new(&model);
         d.update_values(&model, &q0);
         let z: Vec<f64> = d.s.iter().copied().collect();
-        let (pts, tracker) = compound::selfmotion::sweep(&model, &q0, &z, &dv, steps).unwrap();
+        let (pts, tracker) =
+            compound::kinematics::selfmotion::sweep(&model, &q0, &z, &dv, steps).unwrap();
         assert!(
             tracker.transitions >= 2,
             "{name}: only {} transitions",
@@ -295,7 +296,7 @@ fn singularity_detection_loader_cylinder_aligned_with_boom() {
             y
         })
         .collect();
-    let e = compound::singularity::forward_path(&model, &q0, &ys, &Default::default())
+    let e = compound::kinematics::singularity::forward_path(&model, &q0, &ys, &Default::default())
         .unwrap_err()
         .to_string();
     assert!(
@@ -310,13 +311,13 @@ fn singularity_detection_loader_cylinder_aligned_with_boom() {
     let mut qs = q0.clone();
     qs[2] = 3.0;
     qs[3] = std::f64::consts::FRAC_PI_2;
-    let reg = compound::singularity::regularity(&model, &qs, 1e-9);
+    let reg = compound::kinematics::singularity::regularity(&model, &qs, 1e-9);
     assert!(
         reg.failing
-            .contains(&compound::singularity::SingularityKind::Input),
+            .contains(&compound::kinematics::singularity::SingularityKind::Input),
         "{reg:?}"
     );
-    assert!(compound::singularity::regularity(&model, &q0, 1e-9).is_regular());
+    assert!(compound::kinematics::singularity::regularity(&model, &q0, 1e-9).is_regular());
 }
 
 #[test]
@@ -333,15 +334,15 @@ fn singularity_detection_four_bar_dead_centre() {
         "dead-centre configuration must be assembled: {}",
         d.phi.norm()
     );
-    let reg = compound::singularity::regularity(&model, &q_dead, 1e-9);
+    let reg = compound::kinematics::singularity::regularity(&model, &q_dead, 1e-9);
     assert!(
         reg.failing
-            .contains(&compound::singularity::SingularityKind::Task),
+            .contains(&compound::kinematics::singularity::SingularityKind::Task),
         "{reg:?}"
     );
     assert!(
         !reg.failing
-            .contains(&compound::singularity::SingularityKind::Input),
+            .contains(&compound::kinematics::singularity::SingularityKind::Input),
         "{reg:?}"
     );
     let e = Chart::new(&model, &q_dead).unwrap_err().to_string();
@@ -356,7 +357,13 @@ fn singularity_detection_four_bar_dead_centre() {
         .map(|i| vec![z0 + (z_end - z0) * i as f64 / 300.0])
         .collect();
     let vs = vec![vec![]; zs.len()];
-    let e = match compound::singularity::inverse_path(&model, &q0, &zs, &vs, &Default::default()) {
+    let e = match compound::kinematics::singularity::inverse_path(
+        &model,
+        &q0,
+        &zs,
+        &vs,
+        &Default::default(),
+    ) {
         Ok(p) => panic!(
             "the path through the dead centre must fail; it ended at {:?}",
             p.last()

@@ -4,14 +4,14 @@
 
 mod common;
 use common::*;
+use compound::control::reference::{Reference, Sinusoid, SinusoidComponent};
 use compound::control::{
     Controller, ExtendedOsc, Gains, NullSpaceTerms, SelfMotionReference, TraditionalOsc,
 };
-use compound::forces::Forces;
+use compound::dynamics::forces::Forces;
 use compound::formulation::BaumgarteSystem;
-use compound::forward::ForwardKinematics;
 use compound::integrate::{integrate_with, DormandPrince54, Dp54Options};
-use compound::trajectory::{Reference, Sinusoid, SinusoidComponent};
+use compound::kinematics::forward_kinematics::ForwardKinematics;
 use compound::{Data, Model};
 
 fn constant(v: &[f64]) -> Box<dyn Reference> {
@@ -39,7 +39,9 @@ fn wavy(v: &[f64]) -> Box<dyn Reference> {
 
 /// A random assembled state near q0: q = f(y), q̇ = f'(y) ẏ.
 fn random_state(model: &Model, rng: &mut Lcg) -> (Vec<f64>, Vec<f64>) {
-    let q0 = compound::assembly::assemble_initial(model).unwrap().0;
+    let q0 = compound::kinematics::assembly::assemble_initial(model)
+        .unwrap()
+        .0;
     let mut fk = ForwardKinematics::new(model, &q0);
     let y: Vec<f64> = model
         .inputs
@@ -124,7 +126,9 @@ fn traditional_osc_gives_commanded_task_acceleration() {
 #[test]
 fn extended_osc_gives_commanded_task_and_self_motion_acceleration() {
     let model = load("material_loader.yaml");
-    let q0 = compound::assembly::assemble_initial(&model).unwrap().0;
+    let q0 = compound::kinematics::assembly::assemble_initial(&model)
+        .unwrap()
+        .0;
     let mut rng = Lcg(9);
     for tracked in [false, true] {
         for _ in 0..20 {
@@ -133,7 +137,7 @@ fn extended_osc_gives_commanded_task_and_self_motion_acceleration() {
                 limits: vec![],
                 kinetic_damping: 10.0,
             };
-            let chart = compound::chart::Chart::new(&model, &q0).unwrap();
+            let chart = compound::kinematics::chart::Chart::new(&model, &q0).unwrap();
             let vbar: Vec<f64> = chart.v_bar.iter().copied().collect();
             let sm = tracked.then(|| SelfMotionReference {
                 reference: wavy(&vbar),
@@ -219,7 +223,9 @@ fn task_error_is_critically_damped() {
     // Start at rest at q0 with a constant target offset e0 from z(q0): the error
     // obeys ë + 20ė + 100e = 0, e(t) = e0 (1 + 10t) e^{−10t}.
     let model = load("material_loader.yaml");
-    let q0 = compound::assembly::assemble_initial(&model).unwrap().0;
+    let q0 = compound::kinematics::assembly::assemble_initial(&model)
+        .unwrap()
+        .0;
     let z0 = [2.5, 2.0, 0.0];
     let e0 = [-0.03, 0.02, 0.01];
     let zd: Vec<f64> = z0.iter().zip(&e0).map(|(a, b)| a - b).collect();
@@ -252,8 +258,10 @@ fn task_error_is_critically_damped() {
 #[test]
 fn self_motion_error_is_critically_damped() {
     let model = load("material_loader.yaml");
-    let q0 = compound::assembly::assemble_initial(&model).unwrap().0;
-    let chart = compound::chart::Chart::new(&model, &q0).unwrap();
+    let q0 = compound::kinematics::assembly::assemble_initial(&model)
+        .unwrap()
+        .0;
+    let chart = compound::kinematics::chart::Chart::new(&model, &q0).unwrap();
     let ev0 = [0.02, -0.015];
     let vd: Vec<f64> = chart.v_bar.iter().zip(&ev0).map(|(a, b)| a - b).collect();
     let ns = NullSpaceTerms {

@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use compound::kinematics::{body_poses, com_position, stacked};
+use compound::kinematics::maps::{body_poses, com_position, stacked};
 use compound::math::Pose;
 use compound::{Data, Model};
 use num_dual::{Dual64, HyperDual64};

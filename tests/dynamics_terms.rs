@@ -1,6 +1,6 @@
 //! The dynamics terms of `compound::dynamics` — the mass matrix M(q), the
 //! velocity-product force S(q, q̇) and the gravity force Q^A(q), sign convention
-//! M q̈ − S − Q^A = applied generalized force (NOTES.md) — against independent truths:
+//! M q̈ − S − Q^A = applied generalized force (docs/equations.md) — against independent truths:
 //!
 //! 1. M is symmetric and positive definite on ker Φ_q on every shipped model; the
 //!    material loader's M itself is singular (its cylinder length q3 carries no mass).
@@ -22,8 +22,8 @@
 
 mod common;
 use common::*;
-use compound::assembly::{assemble, AssemblyOptions};
 use compound::dynamics::{potential_energy, Dynamics};
+use compound::kinematics::assembly::{assemble, AssemblyOptions};
 use compound::model::{CoordId, JointKind};
 use compound::{Data, Model};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x4, Vector3, Vector4};

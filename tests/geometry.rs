@@ -4,8 +4,8 @@
 
 mod common;
 use common::*;
-use compound::forward::ForwardKinematics;
-use compound::geometry::*;
+use compound::dynamics::proximity::*;
+use compound::kinematics::forward_kinematics::ForwardKinematics;
 use compound::model::BodyId;
 use compound::{compile_str, Data, Model};
 use nalgebra::DVector;
@@ -399,7 +399,7 @@ fn loader_bucket_and_carriage() {
     // and it is −∂V/∂q
     check_fd(&m, &q);
     // The URDF loader gives the same force.
-    let u = compound::urdf::load_urdf(model_path("material_loader.urdf")).unwrap();
+    let u = compound::description::urdf::load_urdf(model_path("material_loader.urdf")).unwrap();
     let mut du = Data::new(&u);
     du.update_jacobians(&u, &q);
     let mut pu = DVector::zeros(u.nq());

@@ -1,5 +1,5 @@
 //! The loader's Φ, r, s and Φ_q against the closed form of Eqs. 3.1–3.3 as
-//! corrected in NOTES.md (boom direction e(q4) = (cos q4, sin q4); the lift
+//! corrected in docs/equations.md (boom direction e(q4) = (cos q4, sin q4); the lift
 //! cylinder runs A1–A3; inputs (q1, q2, q3, q5, q6)).
 
 mod common;

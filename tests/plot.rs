@@ -22,7 +22,7 @@ fn fresh_dir(tag: &str) -> PathBuf {
 /// changes the motion and metrics between the two runs of a comparison.
 fn write_run(dir: &Path, scenario: &str, controlled: bool, style: f64) {
     let model = compound::load_model(model_path()).unwrap();
-    let (q0, _) = compound::check::initial_configuration(&model).unwrap();
+    let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
     let y0: Vec<f64> = model.inputs.iter().map(|c| q0[c.0]).collect();
     let n: usize = 61;
     let duration = 3.0;
@@ -43,7 +43,8 @@ fn write_run(dir: &Path, scenario: &str, controlled: bool, style: f64) {
             ]
         })
         .collect();
-    let qs = compound::singularity::forward_path(&model, &q0, &ys, &Default::default()).unwrap();
+    let qs = compound::kinematics::singularity::forward_path(&model, &q0, &ys, &Default::default())
+        .unwrap();
     let names = model.coordinate_names();
     let outs: Vec<String> = model.outputs.iter().map(|o| o.name.clone()).collect();
     let mut header = vec!["t".to_string()];

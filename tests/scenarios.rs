@@ -4,9 +4,11 @@
 
 mod common;
 use common::*;
-use compound::forces::Forces;
+use compound::dynamics::forces::Forces;
 use compound::formulation::FormulationKind;
-use compound::scenario::{compile_scenario, load_scenario, write_outputs, ScenarioSpec};
+use compound::simulation::scenario::{
+    compile_scenario, load_scenario, write_outputs, ScenarioSpec,
+};
 use compound::simulation::{simulate, IntegratorSpec, SimulationOptions};
 use std::path::PathBuf;
 
@@ -84,7 +86,9 @@ fn outputs_have_the_documented_columns() {
 fn four_bar_released_under_gravity_conserves_energy() {
     let model = load("four_bar.yaml");
     let forces = Forces::default();
-    let q0 = compound::assembly::assemble_initial(&model).unwrap().0;
+    let q0 = compound::kinematics::assembly::assemble_initial(&model)
+        .unwrap()
+        .0;
     let o = SimulationOptions {
         formulation: FormulationKind::Baumgarte,
         integrator: IntegratorSpec::Dopri54 {
@@ -248,7 +252,7 @@ fn proximity_limit_keeps_the_bucket_off_the_carriage() {
     without
         .forces
         .elements
-        .retain(|e| !matches!(e, compound::forces::ForceElement::Proximity));
+        .retain(|e| !matches!(e, compound::dynamics::forces::ForceElement::Proximity));
     assert_eq!(without.forces.elements.len() + 1, scn.forces.elements.len());
     let free = without.run(&mut |_| {}).unwrap().trajectory;
     let model = &scn.model;
@@ -256,7 +260,7 @@ fn proximity_limit_keeps_the_bucket_off_the_carriage() {
     let min_distance = |tr: &compound::simulation::Trajectory| {
         tr.q.iter()
             .map(|q| {
-                compound::geometry::proximity_at(model, q, a, b)
+                compound::dynamics::proximity::proximity_at(model, q, a, b)
                     .map_or(f64::INFINITY, |p| p.distance)
             })
             .fold(f64::INFINITY, f64::min)
@@ -272,11 +276,11 @@ fn proximity_limit_keeps_the_bucket_off_the_carriage() {
         "without the limit the bucket must enter the carriage: {d_free}"
     );
     assert!(
-        compound::geometry::check_collisions(model, &with.t, &with.q)
+        compound::dynamics::proximity::check_collisions(model, &with.t, &with.q)
             .unwrap()
             .is_none()
     );
-    let c = compound::geometry::check_collisions(model, &free.t, &free.q)
+    let c = compound::dynamics::proximity::check_collisions(model, &free.t, &free.q)
         .unwrap()
         .expect("a collision without the limit");
     assert!(c.t > 0.5 && c.t < 1.5, "first contact at t = {}", c.t);

@@ -4,7 +4,7 @@
 
 mod common;
 use common::*;
-use compound::forces::{ForceElement, Forces};
+use compound::dynamics::forces::{ForceElement, Forces};
 use compound::formulation::{qdot_from_input_velocity, FormulationKind};
 use compound::simulation::{simulate, IntegratorSpec, SimulationOptions, Trajectory};
 use compound::Model;

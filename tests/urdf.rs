@@ -3,14 +3,15 @@
 
 mod common;
 use common::*;
+use compound::description::urdf::compile_urdf_str;
 use compound::dynamics::Dynamics;
 use compound::model::{Constraint, Shape};
-use compound::urdf::compile_urdf_str;
 use compound::{Data, Model};
 use nalgebra::{DMatrix, Matrix3, Rotation3, Unit, Vector3};
 
 fn load_urdf(name: &str) -> Model {
-    compound::urdf::load_urdf(model_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    compound::description::urdf::load_urdf(model_path(name))
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 fn max_abs(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
@@ -103,7 +104,7 @@ fn load_model_reads_urdf() {
     // Through compile::load_model, as `compound check` does.
     let m = compound::load_model(model_path("material_loader.urdf")).unwrap();
     assert_eq!((m.nq(), m.ny(), m.nz()), (7, 5, 3));
-    let report = compound::check::check_report(&m, &m.q_guess, false);
+    let report = compound::analysis::check::check_report(&m, &m.q_guess, false);
     assert!(report.constraint_residual < 1e-12);
 }
 

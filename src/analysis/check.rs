@@ -1,0 +1,214 @@
+//! The `compound check` report: dimensions, coordinates, constraints, and the
+//! conditioning of Ω_q and Λ_q at the initial configuration.
+
+use crate::model::data::Data;
+use crate::model::{CoordinateKind, Model};
+use nalgebra::DMatrix;
+use serde::Serialize;
+use std::fmt::Write;
+
+/// One coordinate in the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct CoordinateReport {
+    /// Name.
+    pub name: String,
+    /// `joint <name>` or `actuator <name>`.
+    pub kind: String,
+    /// `input` or `passive`.
+    pub role: String,
+    /// Value at the checked configuration.
+    pub value: f64,
+    /// Limits, if any.
+    pub limits: Option<(f64, f64)>,
+}
+
+/// The report of `compound check`.
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckReport {
+    /// Model name.
+    pub name: String,
+    /// k.
+    pub k: usize,
+    /// n.
+    pub n: usize,
+    /// m.
+    pub m: usize,
+    /// n − m.
+    pub self_motion_dim: usize,
+    /// Coordinate names in q order.
+    pub coordinates: Vec<String>,
+    /// Details per coordinate.
+    pub coordinate_details: Vec<CoordinateReport>,
+    /// Constraint blocks with their row counts.
+    pub constraints: Vec<(String, usize)>,
+    /// Input coordinate names.
+    pub inputs: Vec<String>,
+    /// Output names.
+    pub outputs: Vec<String>,
+    /// Configuration checked, in q order.
+    pub q0: Vec<f64>,
+    /// Whether q0 was completed by assembly.
+    pub assembled: bool,
+    /// |Φ(q0)|.
+    pub constraint_residual: f64,
+    /// Smallest singular value of Ω_q(q0) = [Φ_q; r_q] (k × k): zero means the
+    /// inputs do not determine the configuration (Eq. 4.10).
+    pub omega_q_min_singular_value: f64,
+    /// Smallest singular value of Λ_q(q0) = [Φ_q; s_q]: zero means the outputs are
+    /// dependent or the task is singular (Eq. 4.10).
+    pub lambda_q_min_singular_value: f64,
+    /// Smallest singular value of Φ_q(q0) (full row rank needed).
+    pub phi_q_min_singular_value: f64,
+    /// Outputs at q0.
+    pub z0: Vec<f64>,
+}
+
+/// Smallest singular value (0 for an empty matrix).
+pub fn min_singular_value(a: &DMatrix<f64>) -> f64 {
+    if a.nrows() == 0 || a.ncols() == 0 {
+        return f64::INFINITY;
+    }
+    let sv = a.clone().svd(false, false).singular_values;
+    sv.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+/// Build the report at configuration `q0`.
+pub fn check_report(model: &Model, q0: &[f64], assembled: bool) -> CheckReport {
+    let mut d = Data::new(model);
+    d.update_jacobians(model, q0);
+    let (k, nc, m) = (model.nq(), model.nc(), model.nz());
+    let mut om = DMatrix::zeros(k, k);
+    d.omega_q_into(&mut om);
+    let mut la = DMatrix::zeros(nc + m, k);
+    d.lambda_q_into(&mut la);
+    let coordinate_details = model
+        .coordinates
+        .iter()
+        .zip(q0)
+        .map(|(c, &v)| CoordinateReport {
+            name: c.name.clone(),
+            kind: match c.kind {
+                CoordinateKind::Joint { joint, .. } => {
+                    format!("joint {}", model.joints[joint.0].name)
+                }
+                CoordinateKind::ActuatorLength { actuator } => {
+                    format!("actuator {}", model.actuators[actuator].name)
+                }
+            },
+            role: if c.is_input { "input" } else { "passive" }.into(),
+            value: v,
+            limits: c.limits,
+        })
+        .collect();
+    CheckReport {
+        name: model.name.clone(),
+        k,
+        n: model.ny(),
+        m,
+        self_motion_dim: model.nv(),
+        coordinates: model.coordinate_names(),
+        coordinate_details,
+        constraints: model
+            .constraints
+            .iter()
+            .map(|c| (c.name.clone(), c.constraint.rows()))
+            .collect(),
+        inputs: model
+            .inputs
+            .iter()
+            .map(|c| model.coordinates[c.0].name.clone())
+            .collect(),
+        outputs: model.outputs.iter().map(|o| o.name.clone()).collect(),
+        q0: q0.to_vec(),
+        assembled,
+        constraint_residual: d.phi.norm(),
+        omega_q_min_singular_value: min_singular_value(&om),
+        lambda_q_min_singular_value: min_singular_value(&la),
+        phi_q_min_singular_value: min_singular_value(&d.phi_q),
+        z0: d.s.iter().copied().collect(),
+    }
+}
+
+impl CheckReport {
+    /// Human-readable text.
+    pub fn to_text(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "model {}", self.name);
+        let _ = writeln!(
+            s,
+            "  k = {} coordinates, n = {} inputs, m = {} outputs, k - n = {} constraint equations, n - m = {} self-motion coordinates",
+            self.k,
+            self.n,
+            self.m,
+            self.k - self.n,
+            self.self_motion_dim
+        );
+        let _ = writeln!(
+            s,
+            "coordinates (q order){}:",
+            if self.assembled {
+                ", passive ones assembled"
+            } else {
+                ""
+            }
+        );
+        for c in &self.coordinate_details {
+            let lim = c
+                .limits
+                .map(|(a, b)| format!("  limits [{a}, {b}]"))
+                .unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "  {:<10} {:<8} {:<28} q0 = {:>12.6}{lim}",
+                c.name, c.role, c.kind, c.value
+            );
+        }
+        let _ = writeln!(s, "constraints:");
+        for (n, r) in &self.constraints {
+            let _ = writeln!(s, "  {n} ({r} eq.)");
+        }
+        let _ = writeln!(s, "inputs:  {}", self.inputs.join(", "));
+        let _ = writeln!(s, "outputs: {}", self.outputs.join(", "));
+        let z: Vec<String> = self.z0.iter().map(|v| format!("{v:.6}")).collect();
+        let _ = writeln!(s, "z(q0) = [{}]", z.join(", "));
+        let _ = writeln!(s, "|Phi(q0)| = {:.3e}", self.constraint_residual);
+        let _ = writeln!(
+            s,
+            "min singular value of Phi_q(q0)    = {:.6e}",
+            self.phi_q_min_singular_value
+        );
+        let _ = writeln!(
+            s,
+            "min singular value of Omega_q(q0)  = {:.6e}",
+            self.omega_q_min_singular_value
+        );
+        let _ = write!(
+            s,
+            "min singular value of Lambda_q(q0) = {:.6e}",
+            self.lambda_q_min_singular_value
+        );
+        let warn = |s: &mut String, v: f64, what: &str| {
+            if v < 1e-8 {
+                let _ = write!(s, "\nwarning: {what} is singular at q0");
+            }
+        };
+        warn(
+            &mut s,
+            self.omega_q_min_singular_value,
+            "Omega_q (the inputs do not determine the configuration)",
+        );
+        warn(
+            &mut s,
+            self.lambda_q_min_singular_value,
+            "Lambda_q (the outputs are dependent or the task is singular)",
+        );
+        s
+    }
+}
+
+/// The configuration to check: the model's initial configuration if it is
+/// complete, else its guess completed by assembly (passive coordinates found
+/// with the given ones held).
+pub fn initial_configuration(model: &Model) -> crate::Result<(Vec<f64>, bool)> {
+    crate::kinematics::assembly::assemble_initial(model)
+}

@@ -1,0 +1,34 @@
+//! `compound check MODEL [--json]`: dimensions, constraints and conditioning at q0.
+
+use crate::util::Failure;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Compile a model and report its dimensions, constraints and conditioning at q0.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Model file (.yaml or .urdf).
+    model: PathBuf,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Run the command.
+pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
+    let m = compound::load_model(&a.model)?;
+    let (q0, assembled) = compound::analysis::check::initial_configuration(&m)?;
+    // Only report an assembly when it actually moved the configuration.
+    let changed = assembled && q0 != m.q_guess;
+    let report = compound::analysis::check::check_report(&m, &q0, changed);
+    if a.json {
+        writeln!(
+            stdout,
+            "{}",
+            serde_json::to_string_pretty(&report).unwrap_or_default()
+        )?;
+    } else {
+        writeln!(stdout, "{}", report.to_text())?;
+    }
+    Ok(())
+}

@@ -1,0 +1,76 @@
+//! The `compound` command-line tool: a thin layer over the library, one file per
+//! command. The library never prints; progress bars and summaries live here.
+
+mod check;
+mod fk;
+mod ik;
+mod plot;
+mod selfmotion;
+mod simulate;
+mod util;
+
+use clap::{Parser, Subcommand};
+use std::io::Write;
+use std::process::ExitCode;
+use util::Failure;
+
+#[derive(Parser)]
+#[command(
+    name = "compound",
+    version,
+    about = "Kinematics, dynamics and control of redundant compound manipulators"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Compile a model and report its dimensions, constraints and conditioning at q0.
+    Check(check::Args),
+    /// Forward kinematics q = f(y), continued from the model's initial configuration.
+    Fk(fk::Args),
+    /// Inverse kinematics q = g(z, v) on the chart at the model's initial configuration.
+    Ik(ik::Args),
+    /// Run a scenario file: writes DIR/trajectory.csv and DIR/summary.json.
+    Simulate(simulate::Args),
+    /// Plot a run directory written by `simulate`: PNG and SVG files in DIR/plots/.
+    Plot(plot::PlotArgs),
+    /// Compare two run directories: print a table of their metrics and write overlay plots.
+    Compare(plot::CompareArgs),
+    /// Sample the self-motion manifold SMM(z) over a grid of v (Eq. 4.18).
+    Selfmotion(selfmotion::Args),
+}
+
+fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
+    match cli.cmd {
+        Cmd::Check(a) => check::run(a, stdout)?,
+        Cmd::Fk(a) => fk::run(a, stdout)?,
+        Cmd::Ik(a) => ik::run(a, stdout)?,
+        Cmd::Simulate(a) => simulate::run(a)?,
+        Cmd::Plot(a) => plot::run_plot(a)?,
+        Cmd::Compare(a) => plot::run_compare(a, stdout)?,
+        Cmd::Selfmotion(a) => selfmotion::run(a)?,
+    }
+    stdout.flush()?;
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let mut stdout = std::io::stdout().lock();
+    match run(cli, &mut stdout) {
+        Ok(()) => ExitCode::SUCCESS,
+        // The reader went away (`compound check m.yaml | head -1`): not an error.
+        Err(Failure::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(Failure::Stdout(e)) => {
+            let _ = writeln!(std::io::stderr(), "error: writing to stdout: {e}");
+            ExitCode::FAILURE
+        }
+        Err(Failure::Compound(e)) => {
+            let _ = writeln!(std::io::stderr(), "{e}");
+            ExitCode::FAILURE
+        }
+    }
+}

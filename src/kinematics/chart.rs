@@ -1,0 +1,570 @@
+//! Charts of the multi-valued inverse kinematics q = g(z, v) (§4.1.5).
+//!
+//! A [`Chart`] is built at a base configuration q̄ on the manifold (Eq. 4.11):
+//! U = Λ_q(q̄)ᵀ, V an orthonormal basis of ker Λ_q(q̄) from an SVD, v̄ = Vᵀq̄, ū = 0, so
+//! q = q̄ + V(v − v̄) − U u (Eq. 4.12) and v = v̄ + Vᵀ(q − q̄) exactly (Eq. 4.17 as
+//! corrected in docs/equations.md). A [`ChartEvaluator`] holds the warm-started state and the
+//! preallocated scratch of the per-step evaluations: u = h(z, v) by Newton (Eq. 4.39),
+//! B(q, z) = (Λ_q U)⁻¹ by the Newton–Schulz update (Eq. 4.38), H(w) (Eq. 4.28) and
+//! E(w, ẇ) (docs/equations.md). [`ChartTracker`] replaces charts along a trajectory (Fig. 4.3).
+
+use crate::error::{Error, Result};
+use crate::math::linalg::{mat_mul_into, null_space, LuWorkspace};
+use crate::model::data::Data;
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector};
+
+/// A chart of operational coordinates w = (z, v) at a base configuration.
+#[derive(Debug, Clone)]
+pub struct Chart {
+    /// Base configuration q̄ (Φ(q̄) = 0).
+    pub q_bar: DVector<f64>,
+    /// z̄ = s(q̄).
+    pub z_bar: DVector<f64>,
+    /// v̄ = Vᵀ q̄.
+    pub v_bar: DVector<f64>,
+    /// U = Λ_q(q̄)ᵀ (k × (k − n + m)), Eq. (4.11).
+    pub u_mat: DMatrix<f64>,
+    /// V: orthonormal basis of ker Λ_q(q̄) (k × (n − m)), Eq. (4.11).
+    pub v_mat: DMatrix<f64>,
+    /// B(q̄, z̄) = (UᵀU)⁻¹.
+    pub b_bar: DMatrix<f64>,
+    /// Singular values of Λ_q(q̄), descending (the last n − m are ~0).
+    pub singular_values: Vec<f64>,
+    /// Condition number of Λ_q(q̄) U at the base (for the transition criterion).
+    pub base_condition: f64,
+}
+
+impl Chart {
+    /// Build a chart at `q_bar`, which must satisfy Φ(q̄) = 0 (to about 1e-9) and where
+    /// Λ_q must have full rank k − (n − m) (the inverse-kinematics condition of
+    /// Eq. 4.10). Ω_q is not checked: a chart is valid at an input singularity.
+    pub fn new(model: &Model, q_bar: &[f64]) -> Result<Chart> {
+        let (k, nc, m, nv) = (model.nq(), model.nc(), model.nz(), model.nv());
+        let p = nc + m;
+        let mut d = Data::new(model);
+        d.update_jacobians(model, q_bar);
+        if d.phi.norm() > 1e-9 {
+            return Err(Error::numerical(
+                "chart",
+                format!(
+                    "the base configuration is not assembled: |Φ| = {:.3e}",
+                    d.phi.norm()
+                ),
+                model.named_configuration(q_bar),
+                Some(
+                    "assemble the configuration first (compound::kinematics::assembly::assemble)"
+                        .into(),
+                ),
+            ));
+        }
+        let mut lam_q = DMatrix::zeros(p, k);
+        d.lambda_q_into(&mut lam_q);
+        let ns = null_space(&lam_q, nv).map_err(|e| {
+            Error::numerical(
+                "chart",
+                e.to_string(),
+                model.named_configuration(q_bar),
+                None,
+            )
+        })?;
+        let sv = ns.singular_values.clone();
+        let smallest_retained = ns.smallest_retained();
+        let largest = sv.first().copied().unwrap_or(1.0);
+        if smallest_retained.is_nan() || smallest_retained <= 1e-8 * largest.max(1.0) {
+            return Err(Error::numerical(
+                "chart",
+                format!(
+                    "Λ_q = [Φ_q; s_q] has rank below k − (n − m) = {p} at the base (smallest retained singular value {smallest_retained:.3e}): the configuration is a task or constraint singularity, outside the regular set C (Eq. 4.10)"
+                ),
+                model.named_configuration(q_bar),
+                Some("build the chart at a regular configuration; move the task away from the workspace boundary".into()),
+            ));
+        }
+        let u_mat = lam_q.transpose();
+        let v_mat = ns.basis;
+        let utu = u_mat.transpose() * &u_mat;
+        let b_bar = utu.clone().try_inverse().ok_or_else(|| {
+            Error::numerical(
+                "chart",
+                "UᵀU is singular",
+                model.named_configuration(q_bar),
+                None,
+            )
+        })?;
+        let q_bar_v = DVector::from_column_slice(q_bar);
+        let v_bar = v_mat.transpose() * &q_bar_v;
+        let base_condition = condition_estimate(&utu, &b_bar);
+        Ok(Chart {
+            q_bar: q_bar_v,
+            z_bar: d.s.clone(),
+            v_bar,
+            u_mat,
+            v_mat,
+            b_bar,
+            singular_values: sv,
+            base_condition,
+        })
+    }
+
+    /// v = v̄ + Vᵀ(q − q̄) (Eq. 4.17, corrected).
+    pub fn v_of_q(&self, q: &[f64]) -> DVector<f64> {
+        let dq = DVector::from_column_slice(q) - &self.q_bar;
+        &self.v_bar + self.v_mat.transpose() * dq
+    }
+
+    /// The left inverse H⁻ᴸ = [s_q; Vᵀ] (n × k) at the configuration of `data` (docs/equations.md).
+    pub fn h_left_inverse(&self, data: &Data) -> DMatrix<f64> {
+        let (m, k) = data.s_q.shape();
+        let nv = self.v_mat.ncols();
+        let mut out = DMatrix::zeros(m + nv, k);
+        out.rows_mut(0, m).copy_from(&data.s_q);
+        out.rows_mut(m, nv).copy_from(&self.v_mat.transpose());
+        out
+    }
+}
+
+/// ‖P‖_F ‖B‖_F / p: a cheap condition estimate of P given B ≈ P⁻¹ (≥ 1).
+fn condition_estimate(p: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+    let n = p.nrows().max(1) as f64;
+    p.norm() * b.norm() / n
+}
+
+/// Tolerances and limits of chart evaluations.
+#[derive(Debug, Clone, Copy)]
+pub struct ChartOptions {
+    /// utol of Eq. (4.39): converged when |Λ(q, z)| ≤ utol.
+    pub utol: f64,
+    /// Btol of Eq. (4.38): converged when ‖Λ_q U B − I‖_F ≤ Btol.
+    pub btol: f64,
+    /// Maximum u-iterations per evaluation.
+    pub max_u_iter: usize,
+    /// Maximum Newton–Schulz iterations per evaluation.
+    pub max_b_iter: usize,
+    /// Use the tangent predictor u ← u + B(Λ_q V Δv − [0; Δz]) (from Eq. 4.27) before iterating.
+    pub predictor: bool,
+}
+
+impl Default for ChartOptions {
+    fn default() -> Self {
+        ChartOptions {
+            utol: 1e-12,
+            btol: 1e-12,
+            max_u_iter: 30,
+            max_b_iter: 8,
+            predictor: true,
+        }
+    }
+}
+
+/// Warm-started evaluation state and scratch for one chart (no allocation per call).
+#[derive(Debug, Clone)]
+pub struct ChartEvaluator {
+    /// Options.
+    pub opts: ChartOptions,
+    /// Kinematic data at q (Jacobians up to date after [`ChartEvaluator::solve`]).
+    pub data: Data,
+    /// u = h(z, v).
+    pub u: DVector<f64>,
+    /// B(q, z).
+    pub b: DMatrix<f64>,
+    /// q(w) (Eq. 4.15).
+    pub q: DVector<f64>,
+    /// z of the last evaluation.
+    pub z: DVector<f64>,
+    /// v of the last evaluation.
+    pub v: DVector<f64>,
+    /// H(w) (k × n), Eq. (4.28), after [`ChartEvaluator::compute_h`].
+    pub h: DMatrix<f64>,
+    /// E(w, ẇ) after [`ChartEvaluator::compute_e`].
+    pub e: DVector<f64>,
+    /// q̇ = H ẇ after [`ChartEvaluator::compute_e`].
+    pub qdot: DVector<f64>,
+    /// u-iterations (updates of u) of the last solve.
+    pub last_u_iterations: usize,
+    /// Newton–Schulz iterations of the last solve.
+    pub last_b_iterations: usize,
+    /// Condition estimate of Λ_q U at the last solve.
+    pub condition: f64,
+    base: DVector<f64>,
+    lam: DVector<f64>,
+    lam_q: DMatrix<f64>,
+    lam_q_v: DMatrix<f64>,
+    p: DMatrix<f64>,
+    t1: DMatrix<f64>,
+    t2: DMatrix<f64>,
+    ub: DMatrix<f64>,
+    ubv: DMatrix<f64>,
+    u_saved: DVector<f64>,
+    b_saved: DMatrix<f64>,
+    du: DVector<f64>,
+    tmp_p: DVector<f64>,
+    lu: LuWorkspace,
+    valid: bool,
+}
+
+impl ChartEvaluator {
+    /// A fresh evaluator at the chart's base point.
+    pub fn new(model: &Model, chart: &Chart) -> Self {
+        let (k, nc, m, nv) = (model.nq(), model.nc(), model.nz(), model.nv());
+        let p = nc + m;
+        let mut e = ChartEvaluator {
+            opts: ChartOptions::default(),
+            data: Data::new(model),
+            u: DVector::zeros(p),
+            b: chart.b_bar.clone(),
+            q: chart.q_bar.clone(),
+            z: chart.z_bar.clone(),
+            v: chart.v_bar.clone(),
+            h: DMatrix::zeros(k, m + nv),
+            e: DVector::zeros(k),
+            qdot: DVector::zeros(k),
+            last_u_iterations: 0,
+            last_b_iterations: 0,
+            condition: chart.base_condition,
+            base: DVector::zeros(k),
+            lam: DVector::zeros(p),
+            lam_q: DMatrix::zeros(p, k),
+            lam_q_v: DMatrix::zeros(p, nv),
+            p: DMatrix::zeros(p, p),
+            t1: DMatrix::zeros(p, p),
+            t2: DMatrix::zeros(p, p),
+            ub: DMatrix::zeros(k, p),
+            ubv: DMatrix::zeros(k, nv),
+            u_saved: DVector::zeros(p),
+            b_saved: DMatrix::zeros(p, p),
+            du: DVector::zeros(p),
+            tmp_p: DVector::zeros(p),
+            lu: LuWorkspace::new(p),
+            valid: false,
+        };
+        e.reset(model, chart);
+        e
+    }
+
+    /// Restart at the chart's base point (after a transition).
+    pub fn reset(&mut self, model: &Model, chart: &Chart) {
+        self.u.fill(0.0);
+        self.b.copy_from(&chart.b_bar);
+        self.q.copy_from(&chart.q_bar);
+        self.z.copy_from(&chart.z_bar);
+        self.v.copy_from(&chart.v_bar);
+        self.data.update_jacobians(model, chart.q_bar.as_slice());
+        self.data.lambda_q_into(&mut self.lam_q);
+        let _ = mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
+        self.condition = chart.base_condition;
+        self.valid = true;
+    }
+
+    fn lambda_residual(&mut self, model: &Model, z: &[f64]) -> f64 {
+        let nc = model.nc();
+        self.data.update_values(model, self.q.as_slice());
+        for i in 0..nc {
+            self.lam[i] = self.data.phi[i];
+        }
+        for i in 0..model.nz() {
+            self.lam[nc + i] = self.data.s[i] - z[i];
+        }
+        self.lam.norm()
+    }
+
+    fn set_q_from_u(&mut self, chart: &Chart) {
+        // q = base − U u, base = q̄ + V(v − v̄)
+        self.q.copy_from(&self.base);
+        self.q.gemv(-1.0, &chart.u_mat, &self.u, 1.0);
+    }
+
+    /// Newton–Schulz (Eq. 4.38) for B at the current Λ_q; falls back to a direct
+    /// inverse when the iteration cannot contract. Returns iterations.
+    fn update_b(&mut self, model: &Model, chart: &Chart) -> Result<usize> {
+        let _ = mat_mul_into(&self.lam_q, &chart.u_mat, &mut self.p);
+        let p = self.p.nrows();
+        let mut it = 0;
+        loop {
+            // t1 = P B − I
+            let _ = mat_mul_into(&self.p, &self.b, &mut self.t1);
+            for i in 0..p {
+                self.t1[(i, i)] -= 1.0;
+            }
+            let r = self.t1.norm();
+            if r <= self.opts.btol {
+                break;
+            }
+            if r >= 0.5 || it >= self.opts.max_b_iter {
+                // Not contracting fast enough: invert directly.
+                if self.lu.factor(&self.p).is_err() || self.lu.inverse_into(&mut self.b).is_err() {
+                    return Err(self.singular(
+                        model,
+                        "Λ_q U is singular: the configuration has left the chart's domain",
+                    ));
+                }
+                it += 1;
+                break;
+            }
+            // B ← 2B − B (P B) = B − B (P B − I)
+            let _ = mat_mul_into(&self.b, &self.t1, &mut self.t2);
+            self.b -= &self.t2;
+            it += 1;
+        }
+        self.condition = condition_estimate(&self.p, &self.b);
+        Ok(it)
+    }
+
+    fn singular(&self, model: &Model, msg: &str) -> Error {
+        Error::numerical("inverse kinematics", msg.to_string(), model.named_configuration(self.q.as_slice()), Some("a chart transition is needed (ChartTracker does this), or the task approaches a singular configuration".into()))
+    }
+
+    /// Evaluate q = g(z, v) on `chart`: u = h(z, v) by Newton (Eq. 4.39) warm-started
+    /// from the previous call, then B(q, z) by Newton–Schulz (Eq. 4.38) at the
+    /// solution. On return `self.q` is q(w) and `self.data` holds its Jacobians.
+    pub fn solve(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
+        // On failure, restore the warm start so that the next call starts from the
+        // last good solution.
+        self.u_saved.copy_from(&self.u);
+        self.b_saved.copy_from(&self.b);
+        let r = self.solve_inner(model, chart, z, v);
+        if r.is_err() {
+            self.u.copy_from(&self.u_saved);
+            self.b.copy_from(&self.b_saved);
+            self.set_q_from_u_at(chart);
+            self.valid = true;
+        }
+        r
+    }
+
+    fn set_q_from_u_at(&mut self, chart: &Chart) {
+        // q at the restored (z, v): base from the last good v.
+        self.base.copy_from(&chart.q_bar);
+        for j in 0..self.v.len() {
+            let dv = self.v[j] - chart.v_bar[j];
+            for i in 0..self.base.len() {
+                self.base[i] += chart.v_mat[(i, j)] * dv;
+            }
+        }
+        self.set_q_from_u(chart);
+    }
+
+    fn solve_inner(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
+        let nc = model.nc();
+        let m = model.nz();
+        // base = q̄ + V (v − v̄)
+        self.base.copy_from(&chart.q_bar);
+        for (j, (&vj, &vbj)) in v.iter().zip(chart.v_bar.iter()).enumerate() {
+            let dv = vj - vbj;
+            for i in 0..self.base.len() {
+                self.base[i] += chart.v_mat[(i, j)] * dv;
+            }
+        }
+        if self.opts.predictor && self.valid {
+            // u += B (Λ_q V Δv − [0; Δz]) (from Eq. 4.27)
+            self.tmp_p.fill(0.0);
+            for i in 0..m {
+                self.tmp_p[nc + i] = -(z[i] - self.z[i]);
+            }
+            for (j, &vj) in v.iter().enumerate() {
+                let dv = vj - self.v[j];
+                for i in 0..self.tmp_p.len() {
+                    self.tmp_p[i] += self.lam_q_v[(i, j)] * dv;
+                }
+            }
+            self.u.gemv(1.0, &self.b, &self.tmp_p, 1.0);
+        }
+        let mut iters = 0;
+        let mut refreshed = false;
+        let mut prev = f64::INFINITY;
+        loop {
+            self.set_q_from_u(chart);
+            let res = self.lambda_residual(model, z);
+            if !res.is_finite() {
+                self.valid = false;
+                return Err(self.singular(model, "the residual of Λ(q, z) is not finite"));
+            }
+            if res <= self.opts.utol {
+                break;
+            }
+            if iters >= self.opts.max_u_iter {
+                self.valid = false;
+                return Err(Error::numerical(
+                    "inverse kinematics",
+                    format!("u = h(z, v) did not converge in {iters} iterations: |Λ| = {res:.3e} (utol {:.1e})", self.opts.utol),
+                    model.named_configuration(self.q.as_slice()),
+                    Some("the step in w is too large for this chart, or the task is near a singularity: take smaller steps or let ChartTracker switch charts".into()),
+                ));
+            }
+            if res > 0.5 * prev && !refreshed {
+                // Chord iteration contracting poorly: refresh B at the current q.
+                self.data.update_jacobians(model, self.q.as_slice());
+                self.data.lambda_q_into(&mut self.lam_q);
+                self.update_b(model, chart)?;
+                refreshed = true;
+            } else if res > prev {
+                self.valid = false;
+                return Err(self.singular(model, "Newton on u = h(z, v) diverges"));
+            }
+            prev = res;
+            // u ← u + B Λ (Eq. 4.39)
+            self.du.gemv(1.0, &self.b, &self.lam, 0.0);
+            self.u += &self.du;
+            iters += 1;
+        }
+        // Jacobians at the solution; B by Newton–Schulz (Eq. 4.38).
+        self.data.update_jacobians(model, self.q.as_slice());
+        self.data.lambda_q_into(&mut self.lam_q);
+        self.last_b_iterations = self.update_b(model, chart)?;
+        let _ = mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
+        self.z.copy_from_slice(z);
+        self.v.copy_from_slice(v);
+        self.last_u_iterations = iters;
+        self.valid = true;
+        Ok(iters)
+    }
+
+    /// H(w) = [U B [0; I_m], (I − U B Λ_q) V] (k × n), Eq. (4.28), at the last solve.
+    pub fn compute_h(&mut self, model: &Model, chart: &Chart) {
+        let (nc, m, nv) = (model.nc(), model.nz(), model.nv());
+        let _ = mat_mul_into(&chart.u_mat, &self.b, &mut self.ub);
+        self.h.columns_mut(0, m).copy_from(&self.ub.columns(nc, m));
+        // D = V − U B (Λ_q V)
+        let _ = mat_mul_into(&self.ub, &self.lam_q_v, &mut self.ubv);
+        for j in 0..nv {
+            for i in 0..self.h.nrows() {
+                self.h[(i, m + j)] = chart.v_mat[(i, j)] - self.ubv[(i, j)];
+            }
+        }
+    }
+
+    /// q̇ = H ẇ and E(w, ẇ) = −U B [Φ''(q)[q̇, q̇]; s''(q)[q̇, q̇]] (docs/equations.md), at the last
+    /// solve; requires [`ChartEvaluator::compute_h`] first.
+    pub fn compute_e(&mut self, model: &Model, wdot: &[f64]) {
+        let nc = model.nc();
+        self.qdot.fill(0.0);
+        for (j, &wj) in wdot.iter().enumerate() {
+            for i in 0..self.qdot.len() {
+                self.qdot[i] += self.h[(i, j)] * wj;
+            }
+        }
+        self.data
+            .update_second_order(model, self.q.as_slice(), self.qdot.as_slice());
+        for i in 0..nc {
+            self.tmp_p[i] = self.data.phi_dd[i];
+        }
+        for i in 0..model.nz() {
+            self.tmp_p[nc + i] = self.data.s_dd[i];
+        }
+        self.e.gemv(-1.0, &self.ub, &self.tmp_p, 0.0);
+    }
+}
+
+/// When a [`ChartTracker`] replaces its chart (Fig. 4.3). A criterion is checked
+/// after every successful evaluation; any one tripping triggers a transition to a
+/// chart centred at the current configuration.
+#[derive(Debug, Clone, Copy)]
+pub struct TransitionPolicy {
+    /// Conditioning: cond(Λ_q U) / cond at the base exceeds this ratio.
+    pub max_condition_ratio: f64,
+    /// Newton: an evaluation needed more than this many u-iterations.
+    pub max_iterations: usize,
+    /// Distance: |q − q̄| exceeds this (Euclidean, in the model's units).
+    pub max_distance: f64,
+}
+
+impl Default for TransitionPolicy {
+    fn default() -> Self {
+        TransitionPolicy {
+            max_condition_ratio: 4.0,
+            max_iterations: 6,
+            max_distance: 0.4,
+        }
+    }
+}
+
+/// Why a transition happened.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TransitionReason {
+    /// Conditioning criterion.
+    Conditioning,
+    /// Iteration criterion.
+    Iterations,
+    /// Distance criterion.
+    Distance,
+    /// The evaluation failed on the old chart and succeeded on a new one.
+    Failure,
+}
+
+/// A chart with its evaluator, replaced along a trajectory when the policy trips.
+#[derive(Debug, Clone)]
+pub struct ChartTracker {
+    /// Current chart.
+    pub chart: Chart,
+    /// Its evaluator.
+    pub eval: ChartEvaluator,
+    /// Transition policy.
+    pub policy: TransitionPolicy,
+    /// Number of transitions so far.
+    pub transitions: usize,
+    /// Reasons of the transitions, in order.
+    pub reasons: Vec<TransitionReason>,
+}
+
+impl ChartTracker {
+    /// Start with a chart at `q0` (assembled).
+    pub fn new(model: &Model, q0: &[f64]) -> Result<Self> {
+        let chart = Chart::new(model, q0)?;
+        let eval = ChartEvaluator::new(model, &chart);
+        Ok(ChartTracker {
+            chart,
+            eval,
+            policy: TransitionPolicy::default(),
+            transitions: 0,
+            reasons: Vec::new(),
+        })
+    }
+
+    /// Replace the chart by one centred at configuration `q` (assembled). z is kept
+    /// (the new z̄ is s(q)); v is re-expressed as v̄ of the new chart.
+    pub fn transition_at(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        reason: TransitionReason,
+    ) -> Result<()> {
+        let opts = self.eval.opts;
+        self.chart = Chart::new(model, q)?;
+        self.eval = ChartEvaluator::new(model, &self.chart);
+        self.eval.opts = opts;
+        self.transitions += 1;
+        self.reasons.push(reason);
+        Ok(())
+    }
+
+    /// Which criterion, if any, trips at the current state.
+    pub fn check_policy(&self) -> Option<TransitionReason> {
+        if self.eval.condition > self.policy.max_condition_ratio * self.chart.base_condition {
+            Some(TransitionReason::Conditioning)
+        } else if self.eval.last_u_iterations > self.policy.max_iterations {
+            Some(TransitionReason::Iterations)
+        } else if (&self.eval.q - &self.chart.q_bar).norm() > self.policy.max_distance {
+            Some(TransitionReason::Distance)
+        } else {
+            None
+        }
+    }
+
+    /// v and v̇ of configuration (q, q̇) on the current chart: v = v̄ + Vᵀ(q − q̄), v̇ = Vᵀq̇.
+    pub fn reexpress(&self, q: &[f64], qdot: &[f64]) -> (DVector<f64>, DVector<f64>) {
+        let v = self.chart.v_of_q(q);
+        let vd = self.chart.v_mat.transpose() * DVector::from_column_slice(qdot);
+        (v, vd)
+    }
+
+    /// After a successful evaluation, switch charts if the policy trips. Returns the
+    /// reason if a transition happened.
+    pub fn maybe_transition(&mut self, model: &Model) -> Result<Option<TransitionReason>> {
+        if let Some(r) = self.check_policy() {
+            let q = self.eval.q.clone();
+            self.transition_at(model, q.as_slice(), r)?;
+            return Ok(Some(r));
+        }
+        Ok(None)
+    }
+}

@@ -1,0 +1,283 @@
+//! Kinematic maps written once, generic over the scalar ([`Real`]): body poses,
+//! point positions, Φ(q) (Eq. 4.1), r(q) and s(q) (Eq. 4.2).
+//!
+//! Evaluated with `f64` they give values; with a fixed-size dual vector
+//! ([`D8`], eight directions per pass, "chunked forward mode") they give Jacobians;
+//! with a second-order dual ([`num_dual::Dual2_64`]) seeded along a direction `a`
+//! they give the second directional derivative f''(q)[a, a] (docs/equations.md). See
+//! [`crate::model::data`] for the evaluation routines that fill a preallocated [`crate::Data`].
+
+use crate::math::*;
+use crate::model::*;
+
+/// The dual vector type of one chunked forward-mode pass: 8 directions.
+pub type D8 = crate::math::jet::Jet<8>;
+/// Directions per chunked pass.
+pub const CHUNK: usize = 8;
+
+/// f64 (A) · dual (B).
+#[inline]
+fn fmat_mul<D: Real>(a: &Mat3<f64>, b: &Mat3<D>) -> Mat3<D> {
+    let mut out = [[D::zero(); 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            out[i][j] = b[0][j] * a[i][0] + b[1][j] * a[i][1] + b[2][j] * a[i][2];
+        }
+    }
+    out
+}
+
+/// `Some((axis index, ±1))` for a revolute joint about ±x, ±y or ±z.
+#[inline]
+fn coordinate_axis(kind: &JointKind) -> Option<(usize, f64)> {
+    if let JointKind::Revolute { axis } = kind {
+        for k in 0..3 {
+            if axis[k].abs() == 1.0 && axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0 {
+                return Some((k, axis[k]));
+            }
+        }
+    }
+    None
+}
+
+/// Pose of every body in world coordinates (index = [`BodyId`]); `poses[0]` is the
+/// ground. `poses.len()` must be `model.bodies.len()`.
+pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
+    poses[0] = Pose::identity();
+    for j in &model.joints {
+        let o = &j.origin;
+        // Joint motion in the joint frame.
+        let o_ident = o.rot == Iso::IDENTITY.rot;
+        let ground = j.parent == BodyId::GROUND;
+        if coordinate_axis(&j.kind).is_some() {
+            revolute_elementary(j, q, poses, o_ident, ground);
+            continue;
+        }
+        let (rj, tj): (Option<Mat3<D>>, Option<Vec3<D>>) = match j.kind {
+            JointKind::Revolute { axis } => (Some(axis_angle(&axis, q[j.coords[0].0])), None),
+            JointKind::Prismatic { axis } => {
+                let s = q[j.coords[0].0];
+                (None, Some([s * axis[0], s * axis[1], s * axis[2]]))
+            }
+            JointKind::Fixed => (None, None),
+            JointKind::Spherical => {
+                let e = [
+                    q[j.coords[0].0],
+                    q[j.coords[1].0],
+                    q[j.coords[2].0],
+                    q[j.coords[3].0],
+                ];
+                (Some(euler_parameters(&e)), None)
+            }
+        };
+        // Child pose: R = R_p O.R Rj, t = t_p + R_p (O.t + O.R tj). Products with
+        // constant factors are done in mixed f64 × D arithmetic.
+        let rot: Mat3<D> = match (&rj, ground) {
+            (Some(r), true) => {
+                if o_ident {
+                    *r
+                } else {
+                    fmat_mul(&o.rot, r)
+                }
+            }
+            (Some(r), false) => {
+                let p = &poses[j.parent.0].rot;
+                if o_ident {
+                    mat_mul(p, r)
+                } else {
+                    mat_mul(&mat_mul_f(p, &o.rot), r)
+                }
+            }
+            (None, true) => o.rot.map(|r| r.map(D::cst)),
+            (None, false) => {
+                let p = &poses[j.parent.0].rot;
+                if o_ident {
+                    *p
+                } else {
+                    mat_mul_f(p, &o.rot)
+                }
+            }
+        };
+        let trans: Vec3<D> = match (tj, ground) {
+            (None, true) => o.trans.map(D::cst),
+            (None, false) => {
+                let p = &poses[j.parent.0];
+                let rt = mat_vec_f(&p.rot, &o.trans);
+                [p.trans[0] + rt[0], p.trans[1] + rt[1], p.trans[2] + rt[2]]
+            }
+            (Some(t), _) => {
+                let mut rel: Vec3<D> = [D::zero(); 3];
+                for (i, v) in rel.iter_mut().enumerate() {
+                    *v = t[0] * o.rot[i][0] + t[1] * o.rot[i][1] + t[2] * o.rot[i][2] + o.trans[i];
+                }
+                if ground {
+                    rel
+                } else {
+                    let p = &poses[j.parent.0];
+                    let rt = mat_vec(&p.rot, &rel);
+                    [p.trans[0] + rt[0], p.trans[1] + rt[1], p.trans[2] + rt[2]]
+                }
+            }
+        };
+        let pose = Pose { rot, trans };
+        poses[j.child.0] = pose;
+    }
+}
+
+/// Child pose of a revolute joint about a coordinate axis: R = R_p O.R R_k(±θ)
+/// applied as an elementary column rotation (columns i, j = k+1, k+2 mix), 12
+/// products instead of the 27 of a general matrix product.
+#[inline]
+fn revolute_elementary<D: Real>(
+    j: &Joint,
+    q: &[D],
+    poses: &mut [Pose<D>],
+    o_ident: bool,
+    ground: bool,
+) {
+    let o = &j.origin;
+    let Some((k, sign)) = coordinate_axis(&j.kind) else {
+        return;
+    };
+    let (s, c) = q[j.coords[0].0].sin_cos();
+    let s = if sign < 0.0 { -s } else { s };
+    let mut rot: Mat3<D> = if ground {
+        o.rot.map(|r| r.map(D::cst))
+    } else if o_ident {
+        poses[j.parent.0].rot
+    } else {
+        mat_mul_f(&poses[j.parent.0].rot, &o.rot)
+    };
+    let (ci, cj) = ((k + 1) % 3, (k + 2) % 3);
+    for row in rot.iter_mut() {
+        let (a, b) = (row[ci], row[cj]);
+        row[ci] = a * c + b * s;
+        row[cj] = b * c - a * s;
+    }
+    let trans = if ground {
+        o.trans.map(D::cst)
+    } else {
+        let p = &poses[j.parent.0];
+        let rt = mat_vec_f(&p.rot, &o.trans);
+        [p.trans[0] + rt[0], p.trans[1] + rt[1], p.trans[2] + rt[2]]
+    };
+    poses[j.child.0] = Pose { rot, trans };
+}
+
+/// Convenience: f64 body poses (allocates; not for hot loops).
+pub fn body_poses_f64(model: &Model, q: &[f64]) -> Vec<Pose<f64>> {
+    let mut poses = vec![Pose::identity(); model.bodies.len()];
+    body_poses(model, q, &mut poses);
+    poses
+}
+
+/// World position of a named point.
+#[inline]
+pub fn point_position<D: Real>(model: &Model, poses: &[Pose<D>], p: PointId) -> Vec3<D> {
+    let pt = &model.points[p.0];
+    poses[pt.body.0].point(&pt.local)
+}
+
+/// Φ(q), Eq. (4.1) / (3.2): writes `model.nc()` values.
+pub fn constraints<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]) {
+    let half = 0.5;
+    for blk in &model.constraints {
+        let r = blk.row;
+        match &blk.constraint {
+            Constraint::ActuatorLength { actuator } => {
+                let a = &model.actuators[*actuator];
+                let d = sub(
+                    &point_position(model, poses, a.from),
+                    &point_position(model, poses, a.to),
+                );
+                let l = q[a.coord.0];
+                out[r] = (dot(&d, &d) - l * l) * half;
+            }
+            Constraint::Distance { a, b, length } => {
+                let d = sub(
+                    &point_position(model, poses, *a),
+                    &point_position(model, poses, *b),
+                );
+                out[r] = (dot(&d, &d) - length * length) * half;
+            }
+            Constraint::Coincident { a, b, components } => {
+                let d = sub(
+                    &point_position(model, poses, *a),
+                    &point_position(model, poses, *b),
+                );
+                for (i, &c) in components.iter().enumerate() {
+                    out[r + i] = d[c];
+                }
+            }
+            Constraint::EulerNormalization { joint } => {
+                let j = &model.joints[joint.0];
+                let mut s = D::zero();
+                for c in &j.coords {
+                    s += q[c.0] * q[c.0];
+                }
+                out[r] = (s - 1.0) * half;
+            }
+            Constraint::Mimic {
+                follower,
+                leader,
+                ratio,
+                offset,
+            } => {
+                out[r] = q[follower.0] - q[leader.0] * *ratio - *offset;
+            }
+        }
+    }
+}
+
+/// y = r(q), Eq. (4.2): the input coordinates.
+pub fn inputs<D: Real>(model: &Model, q: &[D], out: &mut [D]) {
+    for (o, c) in out.iter_mut().zip(&model.inputs) {
+        *o = q[c.0];
+    }
+}
+
+/// z = s(q), Eq. (4.2) / (3.3).
+pub fn outputs<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]) {
+    for (o, out_def) in out.iter_mut().zip(&model.outputs) {
+        *o = match &out_def.kind {
+            OutputKind::PointComponent { point, axis } => {
+                point_position(model, poses, *point)[*axis]
+            }
+            OutputKind::Coordinate(c) => q[c.0],
+            OutputKind::Rotation {
+                body,
+                axis,
+                reference,
+            } => {
+                let ru = mat_vec_f(&poses[body.0].rot, reference);
+                let w = [
+                    axis[1] * reference[2] - axis[2] * reference[1],
+                    axis[2] * reference[0] - axis[0] * reference[2],
+                    axis[0] * reference[1] - axis[1] * reference[0],
+                ];
+                let sn = ru[0] * w[0] + ru[1] * w[1] + ru[2] * w[2];
+                let cs = ru[0] * reference[0] + ru[1] * reference[1] + ru[2] * reference[2];
+                sn.atan2(cs)
+            }
+        };
+    }
+}
+
+/// All kinematic maps stacked: `out = [Φ(q); r(q); s(q)]` (length nc + n + m),
+/// and the body poses. This is the single function that every derivative pass
+/// differentiates.
+pub fn stacked<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>], out: &mut [D]) {
+    body_poses(model, q, poses);
+    let (nc, n) = (model.nc(), model.ny());
+    let (phi, rest) = out.split_at_mut(nc);
+    let (r, s) = rest.split_at_mut(n);
+    constraints(model, q, poses, phi);
+    inputs(model, q, r);
+    outputs(model, q, poses, s);
+}
+
+/// World centre of mass of body `b`.
+#[inline]
+pub fn com_position<D: Real>(model: &Model, poses: &[Pose<D>], b: usize) -> Vec3<D> {
+    poses[b].point(&model.bodies[b].com)
+}

@@ -1,0 +1,325 @@
+//! [`Data`]: preallocated results and scratch for evaluating a [`Model`], and the
+//! evaluation routines (values, Jacobians by chunked forward mode, second
+//! directional derivatives by second-order duals). None of them allocates.
+
+use crate::kinematics::maps::{com_position, stacked, CHUNK, D8};
+use crate::math::*;
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector};
+use num_dual::Dual2_64;
+
+/// Evaluation results and scratch space for one model (Pinocchio's Model/Data split).
+///
+/// After [`Data::update_jacobians`]: `phi`, `r`, `s`, their Jacobians, the body
+/// rotations, centres of mass, and the per-body Jacobians `jv` (centre-of-mass
+/// velocity) and `jw` (angular velocity, world frame). After
+/// [`Data::update_second_order`] with direction `a` (usually q̇): `phi_dd` = Φ''(q)[a, a],
+/// `r_dd`, `s_dd`, and per body the velocity-product accelerations
+/// `jv_dot_a` = J̇_v a and `jw_dot_a` = J̇_ω a, plus the velocities `v_com`, `omega`.
+#[derive(Debug, Clone)]
+pub struct Data {
+    /// Configuration the values were computed at.
+    pub q: DVector<f64>,
+    /// Φ(q).
+    pub phi: DVector<f64>,
+    /// r(q).
+    pub r: DVector<f64>,
+    /// s(q).
+    pub s: DVector<f64>,
+    /// Φ_q (nc × k).
+    pub phi_q: DMatrix<f64>,
+    /// r_q (n × k).
+    pub r_q: DMatrix<f64>,
+    /// s_q (m × k).
+    pub s_q: DMatrix<f64>,
+    /// Body rotations (world).
+    pub rot: Vec<Mat3<f64>>,
+    /// Body frame origins (world).
+    pub origin: Vec<Vec3<f64>>,
+    /// Centres of mass (world).
+    pub com: Vec<Vec3<f64>>,
+    /// Centre-of-mass Jacobians stacked: rows 3b..3b+3 for body b (3·nb × k).
+    pub jv: DMatrix<f64>,
+    /// Angular-velocity Jacobians stacked, world frame (3·nb × k).
+    pub jw: DMatrix<f64>,
+    /// Φ''(q)[a, a].
+    pub phi_dd: DVector<f64>,
+    /// r''(q)[a, a].
+    pub r_dd: DVector<f64>,
+    /// s''(q)[a, a].
+    pub s_dd: DVector<f64>,
+    /// Φ_q a (from the second-order pass).
+    pub phi_d: DVector<f64>,
+    /// s_q a.
+    pub s_d: DVector<f64>,
+    /// J̇_v a per body.
+    pub jv_dot_a: Vec<Vec3<f64>>,
+    /// J̇_ω a per body (world).
+    pub jw_dot_a: Vec<Vec3<f64>>,
+    /// Centre-of-mass velocity J_v a per body.
+    pub v_com: Vec<Vec3<f64>>,
+    /// Angular velocity J_ω a per body (world).
+    pub omega: Vec<Vec3<f64>>,
+    /// Per body, the coordinates its pose depends on (those of the joints on its
+    /// path to ground), sorted: the structural sparsity of J_v and J_ω.
+    pub body_coords: Vec<Vec<usize>>,
+    // scratch
+    q8: Vec<D8>,
+    poses8: Vec<Pose<D8>>,
+    out8: Vec<D8>,
+    q2: Vec<Dual2_64>,
+    poses2: Vec<Pose<Dual2_64>>,
+    out2: Vec<Dual2_64>,
+    posesf: Vec<Pose<f64>>,
+    outf: Vec<f64>,
+}
+
+#[inline]
+fn eps(x: &D8, i: usize) -> f64 {
+    x.eps[i]
+}
+
+/// Component-wise f64 view of a dual matrix, read by reference (no copies of the
+/// dual entries).
+#[inline]
+fn map3<T>(m: &Mat3<T>, f: impl Fn(&T) -> f64) -> Mat3<f64> {
+    let mut out = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            out[i][j] = f(&m[i][j]);
+        }
+    }
+    out
+}
+
+#[inline]
+fn vee_skew(w: &Mat3<f64>) -> Vec3<f64> {
+    [
+        0.5 * (w[2][1] - w[1][2]),
+        0.5 * (w[0][2] - w[2][0]),
+        0.5 * (w[1][0] - w[0][1]),
+    ]
+}
+
+/// W = A Bᵀ for f64 matrices.
+#[inline]
+fn mul_tr(a: &Mat3<f64>, b: &Mat3<f64>) -> Mat3<f64> {
+    let mut w = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            w[i][j] = a[i][0] * b[j][0] + a[i][1] * b[j][1] + a[i][2] * b[j][2];
+        }
+    }
+    w
+}
+
+/// The coordinates each body's pose depends on (structural sparsity).
+pub fn body_coordinates(model: &Model) -> Vec<Vec<usize>> {
+    let mut out = vec![Vec::new(); model.bodies.len()];
+    for (b, slot) in out.iter_mut().enumerate() {
+        let mut cur = model.bodies[b].parent_joint;
+        while let Some(j) = cur {
+            let joint = &model.joints[j.0];
+            slot.extend(joint.coords.iter().map(|c| c.0));
+            cur = model.bodies[joint.parent.0].parent_joint;
+        }
+        slot.sort_unstable();
+        slot.dedup();
+    }
+    out
+}
+
+impl Data {
+    /// Allocate for `model`.
+    pub fn new(model: &Model) -> Data {
+        let (k, nc, n, m, nb) = (
+            model.nq(),
+            model.nc(),
+            model.ny(),
+            model.nz(),
+            model.bodies.len(),
+        );
+        let tot = nc + n + m;
+        Data {
+            q: DVector::zeros(k),
+            phi: DVector::zeros(nc),
+            r: DVector::zeros(n),
+            s: DVector::zeros(m),
+            phi_q: DMatrix::zeros(nc, k),
+            r_q: DMatrix::zeros(n, k),
+            s_q: DMatrix::zeros(m, k),
+            rot: vec![Pose::<f64>::identity().rot; nb],
+            origin: vec![[0.0; 3]; nb],
+            com: vec![[0.0; 3]; nb],
+            jv: DMatrix::zeros(3 * nb, k),
+            jw: DMatrix::zeros(3 * nb, k),
+            phi_dd: DVector::zeros(nc),
+            r_dd: DVector::zeros(n),
+            s_dd: DVector::zeros(m),
+            phi_d: DVector::zeros(nc),
+            s_d: DVector::zeros(m),
+            jv_dot_a: vec![[0.0; 3]; nb],
+            jw_dot_a: vec![[0.0; 3]; nb],
+            v_com: vec![[0.0; 3]; nb],
+            omega: vec![[0.0; 3]; nb],
+            body_coords: body_coordinates(model),
+            q8: vec![D8::constant(0.0); k],
+            poses8: vec![Pose::identity(); nb],
+            out8: vec![D8::constant(0.0); tot],
+            q2: vec![Dual2_64::from(0.0); k],
+            poses2: vec![Pose::identity(); nb],
+            out2: vec![Dual2_64::from(0.0); tot],
+            posesf: vec![Pose::identity(); nb],
+            outf: vec![0.0; tot],
+        }
+    }
+
+    /// Values only (f64 pass): Φ, r, s, body poses and centres of mass.
+    pub fn update_values(&mut self, model: &Model, q: &[f64]) {
+        self.q.copy_from_slice(q);
+        stacked(model, q, &mut self.posesf, &mut self.outf);
+        let (nc, n) = (model.nc(), model.ny());
+        self.phi.copy_from_slice(&self.outf[..nc]);
+        self.r.copy_from_slice(&self.outf[nc..nc + n]);
+        self.s.copy_from_slice(&self.outf[nc + n..]);
+        for b in 0..model.bodies.len() {
+            self.rot[b] = self.posesf[b].rot;
+            self.origin[b] = self.posesf[b].trans;
+            self.com[b] = com_position(model, &self.posesf, b);
+        }
+    }
+
+    /// Values and first derivatives (chunked forward mode, [`CHUNK`] directions per
+    /// pass): Φ_q, r_q, s_q and the body Jacobians J_v, J_ω.
+    pub fn update_jacobians(&mut self, model: &Model, q: &[f64]) {
+        self.jacobian_passes(model, q, true);
+    }
+
+    /// Values and Φ_q, r_q, s_q only (no body Jacobians): the kinematic part of
+    /// [`Data::update_jacobians`].
+    pub fn update_kinematic_jacobians(&mut self, model: &Model, q: &[f64]) {
+        self.jacobian_passes(model, q, false);
+    }
+
+    fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
+        let k = model.nq();
+        let (nc, n) = (model.nc(), model.ny());
+        self.q.copy_from_slice(q);
+        let nb = model.bodies.len();
+        let mut start = 0;
+        while start < k.max(1) {
+            let end = (start + CHUNK).min(k);
+            for (i, qi) in self.q8.iter_mut().enumerate() {
+                *qi = if (start..end).contains(&i) {
+                    D8::variable(q[i], i - start)
+                } else {
+                    D8::constant(q[i])
+                };
+            }
+            stacked(model, &self.q8, &mut self.poses8, &mut self.out8);
+            for (row, v) in self.out8.iter().enumerate() {
+                for col in start..end {
+                    let d = eps(v, col - start);
+                    if row < nc {
+                        self.phi_q[(row, col)] = d;
+                    } else if row < nc + n {
+                        self.r_q[(row - nc, col)] = d;
+                    } else {
+                        self.s_q[(row - nc - n, col)] = d;
+                    }
+                }
+            }
+            for b in 0..if bodies { nb } else { 0 } {
+                let pose = &self.poses8[b];
+                let c = com_position(model, &self.poses8, b);
+                let rre = map3(&pose.rot, |x| x.re);
+                for &col in &self.body_coords[b] {
+                    if col < start || col >= end {
+                        continue;
+                    }
+                    let i = col - start;
+                    for a in 0..3 {
+                        self.jv[(3 * b + a, col)] = eps(&c[a], i);
+                    }
+                    let dr = map3(&pose.rot, |x| x.eps[i]);
+                    let w = vee_skew(&mul_tr(&dr, &rre));
+                    for a in 0..3 {
+                        self.jw[(3 * b + a, col)] = w[a];
+                    }
+                }
+                if start == 0 {
+                    self.rot[b] = rre;
+                    self.origin[b] = pose.trans.map(|x| x.re);
+                    self.com[b] = c.map(|x| x.re);
+                }
+            }
+            start = end;
+        }
+        for (i, v) in self.out8.iter().enumerate() {
+            if i < nc {
+                self.phi[i] = v.re;
+            } else if i < nc + n {
+                self.r[i - nc] = v.re;
+            } else {
+                self.s[i - nc - n] = v.re;
+            }
+        }
+    }
+
+    /// Second directional derivatives along `a` (one second-order dual pass):
+    /// Φ''[a, a], r''[a, a], s''[a, a] (docs/equations.md: (f_q a)_q a = f''[a, a]), and per
+    /// body J̇_v a = p_com''[a, a], J̇_ω a = vee(R''[a, a] Rᵀ), v_com, ω.
+    pub fn update_second_order(&mut self, model: &Model, q: &[f64], a: &[f64]) {
+        let (nc, n) = (model.nc(), model.ny());
+        for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
+            *d = Dual2_64::new(qi, ai, 0.0);
+        }
+        stacked(model, &self.q2, &mut self.poses2, &mut self.out2);
+        for (i, v) in self.out2.iter().enumerate() {
+            if i < nc {
+                self.phi_dd[i] = v.v2;
+                self.phi_d[i] = v.v1;
+            } else if i < nc + n {
+                self.r_dd[i - nc] = v.v2;
+            } else {
+                self.s_dd[i - nc - n] = v.v2;
+                self.s_d[i - nc - n] = v.v1;
+            }
+        }
+        for b in 0..model.bodies.len() {
+            let pose = &self.poses2[b];
+            let c = com_position(model, &self.poses2, b);
+            self.jv_dot_a[b] = c.map(|x| x.v2);
+            self.v_com[b] = c.map(|x| x.v1);
+            let rre = map3(&pose.rot, |x| x.re);
+            let r1 = map3(&pose.rot, |x| x.v1);
+            let r2 = map3(&pose.rot, |x| x.v2);
+            self.omega[b] = vee_skew(&mul_tr(&r1, &rre));
+            self.jw_dot_a[b] = vee_skew(&mul_tr(&r2, &rre));
+        }
+    }
+
+    /// Rows 3b..3b+3 of `jv` as a view.
+    pub fn jv_body(&self, b: usize) -> nalgebra::DMatrixView<'_, f64> {
+        self.jv.rows(3 * b, 3)
+    }
+
+    /// Rows 3b..3b+3 of `jw` as a view.
+    pub fn jw_body(&self, b: usize) -> nalgebra::DMatrixView<'_, f64> {
+        self.jw.rows(3 * b, 3)
+    }
+
+    /// Ω_q = [Φ_q; r_q] (k × k), written into `out` (Eq. 4.4).
+    pub fn omega_q_into(&self, out: &mut DMatrix<f64>) {
+        let nc = self.phi_q.nrows();
+        out.rows_mut(0, nc).copy_from(&self.phi_q);
+        out.rows_mut(nc, self.r_q.nrows()).copy_from(&self.r_q);
+    }
+
+    /// Λ_q = [Φ_q; s_q] ((k − n + m) × k), written into `out` (Eq. 4.5).
+    pub fn lambda_q_into(&self, out: &mut DMatrix<f64>) {
+        let nc = self.phi_q.nrows();
+        out.rows_mut(0, nc).copy_from(&self.phi_q);
+        out.rows_mut(nc, self.s_q.nrows()).copy_from(&self.s_q);
+    }
+}

@@ -1,0 +1,417 @@
+//! The compiled, immutable, index-based model.
+//!
+//! Produced by [`crate::compile()`]; nothing in it is looked up by string when
+//! evaluating. Mutable state and scratch space live in [`crate::Data`].
+
+pub mod data;
+
+use crate::math::{Mat3, Vec3};
+
+/// Index of a body; `BodyId(0)` is the ground.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct BodyId(pub usize);
+
+impl BodyId {
+    /// The fixed ground frame.
+    pub const GROUND: BodyId = BodyId(0);
+}
+
+/// Index of a joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct JointId(pub usize);
+
+/// Index of a generalized coordinate in q.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct CoordId(pub usize);
+
+/// Index of a named point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PointId(pub usize);
+
+/// A rigid pose with f64 entries: `x_world = rot * x_local + trans`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Iso {
+    /// Rotation matrix.
+    pub rot: Mat3<f64>,
+    /// Translation.
+    pub trans: Vec3<f64>,
+}
+
+impl Iso {
+    /// The identity pose.
+    pub const IDENTITY: Iso = Iso {
+        rot: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        trans: [0.0; 3],
+    };
+}
+
+/// Geometry attached to a body (used by proximity queries).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// Box with half extents, at `pose` in the body frame.
+    Cuboid {
+        /// Half edge lengths.
+        half_extents: Vec3<f64>,
+        /// Pose in the body frame.
+        pose: Iso,
+    },
+    /// Sphere of radius at `pose`.
+    Ball {
+        /// Radius.
+        radius: f64,
+        /// Pose in the body frame.
+        pose: Iso,
+    },
+    /// Capsule around the segment a–b (body frame).
+    Capsule {
+        /// Segment start.
+        a: Vec3<f64>,
+        /// Segment end.
+        b: Vec3<f64>,
+        /// Radius.
+        radius: f64,
+    },
+    /// Cylinder of radius and length along the local z axis of `pose`.
+    Cylinder {
+        /// Radius.
+        radius: f64,
+        /// Full length.
+        length: f64,
+        /// Pose in the body frame.
+        pose: Iso,
+    },
+}
+
+/// A rigid body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// Name.
+    pub name: String,
+    /// Mass (0 for ground).
+    pub mass: f64,
+    /// Centre of mass in the body frame.
+    pub com: Vec3<f64>,
+    /// Inertia about the centre of mass, body axes.
+    pub inertia: Mat3<f64>,
+    /// The joint whose child this body is (None for ground).
+    pub parent_joint: Option<JointId>,
+    /// Geometry.
+    pub shapes: Vec<Shape>,
+}
+
+/// Kinds of joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum JointKind {
+    /// Rotation about a unit axis (joint frame).
+    Revolute {
+        /// Unit axis.
+        axis: Vec3<f64>,
+    },
+    /// Translation along a unit axis (joint frame).
+    Prismatic {
+        /// Unit axis.
+        axis: Vec3<f64>,
+    },
+    /// Rigid.
+    Fixed,
+    /// Ball joint, four Euler parameters (e0, e1, e2, e3).
+    Spherical,
+}
+
+impl JointKind {
+    /// Number of coordinates of the joint.
+    pub fn ncoords(&self) -> usize {
+        match self {
+            JointKind::Revolute { .. } | JointKind::Prismatic { .. } => 1,
+            JointKind::Fixed => 0,
+            JointKind::Spherical => 4,
+        }
+    }
+}
+
+/// A joint of the kinematic tree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// Name.
+    pub name: String,
+    /// Kind.
+    pub kind: JointKind,
+    /// Parent body.
+    pub parent: BodyId,
+    /// Child body.
+    pub child: BodyId,
+    /// Joint frame in the parent frame.
+    pub origin: Iso,
+    /// First coordinate of the joint (its coordinates are consecutive in the joint's
+    /// own list, not necessarily in q: see `coords`).
+    pub coords: Vec<CoordId>,
+}
+
+/// What a coordinate is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CoordinateKind {
+    /// The `dof`-th coordinate of a joint.
+    Joint {
+        /// The joint.
+        joint: JointId,
+        /// Index within the joint.
+        dof: usize,
+    },
+    /// The length of a linear actuator.
+    ActuatorLength {
+        /// Index into [`Model::actuators`].
+        actuator: usize,
+    },
+}
+
+/// A generalized coordinate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coordinate {
+    /// Name.
+    pub name: String,
+    /// What it is.
+    pub kind: CoordinateKind,
+    /// Structural limits `(lower, upper)`, if declared.
+    pub limits: Option<(f64, f64)>,
+    /// Whether the coordinate is an input (actuated).
+    pub is_input: bool,
+}
+
+/// A named point fixed in a body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// Name (unique within its body).
+    pub name: String,
+    /// Body.
+    pub body: BodyId,
+    /// Position in the body frame.
+    pub local: Vec3<f64>,
+}
+
+/// A linear actuator (hydraulic cylinder).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Actuator {
+    /// Name.
+    pub name: String,
+    /// Length coordinate.
+    pub coord: CoordId,
+    /// One end.
+    pub from: PointId,
+    /// Other end.
+    pub to: PointId,
+}
+
+/// A block of rows of Φ(q).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Constraint {
+    /// ½(|p_from − p_to|² − ℓ²) with ℓ a coordinate (linear actuator). 1 row.
+    ActuatorLength {
+        /// Index into [`Model::actuators`].
+        actuator: usize,
+    },
+    /// ½(|a − b|² − L²). 1 row.
+    Distance {
+        /// First point.
+        a: PointId,
+        /// Second point.
+        b: PointId,
+        /// Length.
+        length: f64,
+    },
+    /// Components of a − b (world frame). 3 rows, or 2 when planar.
+    Coincident {
+        /// First point.
+        a: PointId,
+        /// Second point.
+        b: PointId,
+        /// World components kept (`[0, 1]` for a planar x–y machine).
+        components: Vec<usize>,
+    },
+    /// ½(e0² + e1² + e2² + e3² − 1) for a spherical joint. 1 row.
+    EulerNormalization {
+        /// The joint.
+        joint: JointId,
+    },
+    /// q_f − ratio·q_l − offset. 1 row.
+    Mimic {
+        /// Follower.
+        follower: CoordId,
+        /// Leader.
+        leader: CoordId,
+        /// Ratio.
+        ratio: f64,
+        /// Offset.
+        offset: f64,
+    },
+}
+
+impl Constraint {
+    /// Number of equations.
+    pub fn rows(&self) -> usize {
+        match self {
+            Constraint::Coincident { components, .. } => components.len(),
+            _ => 1,
+        }
+    }
+}
+
+/// A constraint block with its name and first row in Φ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstraintBlock {
+    /// Name for messages.
+    pub name: String,
+    /// The equations.
+    pub constraint: Constraint,
+    /// First row in Φ.
+    pub row: usize,
+}
+
+/// An output z_i = s_i(q).
+#[derive(Debug, Clone, PartialEq)]
+pub enum OutputKind {
+    /// A component of a point's world position.
+    PointComponent {
+        /// The point.
+        point: PointId,
+        /// 0, 1, 2 for x, y, z.
+        axis: usize,
+    },
+    /// A coordinate.
+    Coordinate(CoordId),
+    /// A body's rotation angle about a fixed world axis `a`:
+    /// atan2((a × u)·(R u), u·(R u)) with u ⊥ a a fixed reference vector.
+    Rotation {
+        /// The body.
+        body: BodyId,
+        /// Unit axis a.
+        axis: Vec3<f64>,
+        /// Reference u ⊥ a.
+        reference: Vec3<f64>,
+    },
+}
+
+/// A named output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    /// Name.
+    pub name: String,
+    /// Definition.
+    pub kind: OutputKind,
+    /// Whether the output is an angle (for metrics that separate positions and angles).
+    pub is_angle: bool,
+}
+
+/// A proximity limit between two bodies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProximityPair {
+    /// First body.
+    pub a: BodyId,
+    /// Second body.
+    pub b: BodyId,
+    /// Margin (m).
+    pub margin: f64,
+    /// Force scale (N).
+    pub stiffness: f64,
+    /// Length scale (m).
+    pub delta: f64,
+}
+
+/// The compiled model. Dimensions follow the paper: k coordinates, n inputs,
+/// m outputs, k − n constraint equations, n − m self-motion coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// Model name.
+    pub name: String,
+    /// Gravity in world coordinates.
+    pub gravity: Vec3<f64>,
+    /// Bodies; index 0 is the ground.
+    pub bodies: Vec<Body>,
+    /// Joints in topological order (every parent before its children).
+    pub joints: Vec<Joint>,
+    /// Coordinates in q order.
+    pub coordinates: Vec<Coordinate>,
+    /// Named points.
+    pub points: Vec<Point>,
+    /// Linear actuators.
+    pub actuators: Vec<Actuator>,
+    /// Constraint blocks in Φ row order: actuator lengths, then loop constraints in
+    /// file order, then Euler-parameter normalisations.
+    pub constraints: Vec<ConstraintBlock>,
+    /// Input coordinates (`y = r(q) = q[inputs]`).
+    pub inputs: Vec<CoordId>,
+    /// Outputs.
+    pub outputs: Vec<Output>,
+    /// Initial configuration as given (None where the file leaves it to assembly).
+    pub initial: Vec<Option<f64>>,
+    /// A complete starting guess: `initial` where given, else a neutral value
+    /// (0, or the identity for Euler parameters).
+    pub q_guess: Vec<f64>,
+    /// Proximity pairs.
+    pub proximity: Vec<ProximityPair>,
+    /// Number of rows of Φ.
+    pub n_constraints: usize,
+}
+
+impl Model {
+    /// k: number of generalized coordinates.
+    pub fn nq(&self) -> usize {
+        self.coordinates.len()
+    }
+    /// n: number of inputs.
+    pub fn ny(&self) -> usize {
+        self.inputs.len()
+    }
+    /// m: number of outputs.
+    pub fn nz(&self) -> usize {
+        self.outputs.len()
+    }
+    /// k − n: number of constraint equations.
+    pub fn nc(&self) -> usize {
+        self.n_constraints
+    }
+    /// n − m: self-motion dimension.
+    pub fn nv(&self) -> usize {
+        self.ny().saturating_sub(self.nz())
+    }
+    /// Coordinate index by name.
+    pub fn coord(&self, name: &str) -> Option<CoordId> {
+        self.coordinates
+            .iter()
+            .position(|c| c.name == name)
+            .map(CoordId)
+    }
+    /// Body index by name.
+    pub fn body(&self, name: &str) -> Option<BodyId> {
+        self.bodies.iter().position(|b| b.name == name).map(BodyId)
+    }
+    /// Point index by body and name.
+    pub fn point(&self, body: BodyId, name: &str) -> Option<PointId> {
+        self.points
+            .iter()
+            .position(|p| p.body == body && p.name == name)
+            .map(PointId)
+    }
+    /// Coordinate names in q order.
+    pub fn coordinate_names(&self) -> Vec<String> {
+        self.coordinates.iter().map(|c| c.name.clone()).collect()
+    }
+    /// Pairs (name, value) for error messages.
+    pub fn named_configuration(&self, q: &[f64]) -> Vec<(String, f64)> {
+        self.coordinates
+            .iter()
+            .zip(q)
+            .map(|(c, &v)| (c.name.clone(), v))
+            .collect()
+    }
+    /// Indices of passive (non-input) coordinates.
+    pub fn passive(&self) -> Vec<CoordId> {
+        (0..self.nq())
+            .filter(|&i| !self.coordinates[i].is_input)
+            .map(CoordId)
+            .collect()
+    }
+    /// Total mass of the moving bodies.
+    pub fn total_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.mass).sum()
+    }
+}
