@@ -35,6 +35,8 @@ pub mod math;
 pub mod model;
 pub mod plot;
 pub mod simulation;
+#[doc(hidden)]
+pub mod testing;
 
 pub use compile::{compile, compile_str, load_model, parse_model};
 pub use error::{Error, Result};

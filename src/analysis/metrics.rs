@@ -812,17 +812,7 @@ mod tests {
     use super::*;
     use approx::assert_abs_diff_eq;
 
-    /// Deterministic 64-bit LCG (Knuth's MMIX constants) giving uniform [0, 1).
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::testing::Lcg;
 
     /// Independent brute-force SampEn: explicit template vectors, all ordered
     /// pairs i ≠ j (so counts are doubled, which cancels in the ratio).
@@ -887,7 +877,7 @@ mod tests {
         let mut rng = Lcg(12345);
         for trial in 0..20 {
             let n = 30 + 7 * trial;
-            let x: Vec<f64> = (0..n).map(|_| rng.next() * 3.0 - 1.0).collect();
+            let x: Vec<f64> = (0..n).map(|_| rng.next_f64() * 3.0 - 1.0).collect();
             for m in 1..=3 {
                 for rf in [0.15, 0.2, 0.35] {
                     let r = rf * population_std(&x);
@@ -910,7 +900,7 @@ mod tests {
             .map(|i| (2.0 * std::f64::consts::PI * i as f64 / 25.0).sin())
             .collect();
         let mut rng = Lcg(987654321);
-        let noise: Vec<f64> = (0..n).map(|_| rng.next() - 0.5).collect();
+        let noise: Vec<f64> = (0..n).map(|_| rng.next_f64() - 0.5).collect();
         let s = sample_entropy_default(&sine).unwrap();
         let w = sample_entropy_default(&noise).unwrap();
         assert!(s < 0.5, "sine SampEn {s}");
@@ -960,7 +950,7 @@ mod tests {
     #[test]
     fn cumulative_sampen_prefixes() {
         let mut rng = Lcg(42);
-        let x: Vec<f64> = (0..250).map(|_| rng.next()).collect();
+        let x: Vec<f64> = (0..250).map(|_| rng.next_f64()).collect();
         let out = cumulative_sample_entropy(&x, 2, 0.2, 100, 70).unwrap();
         let lens: Vec<usize> = out.iter().map(|(l, _)| *l).collect();
         assert_eq!(lens, vec![100, 170, 240, 250]);
@@ -977,7 +967,7 @@ mod tests {
         assert!(cumulative_sample_entropy(&x, 2, -0.2, 100, 1).is_err());
         // A constant prefix carries its error without aborting the sweep.
         let mut z = vec![1.0; 20];
-        z.extend((0..40).map(|_| rng.next()));
+        z.extend((0..40).map(|_| rng.next_f64()));
         let out = cumulative_sample_entropy(&z, 2, 0.2, 10, 10).unwrap();
         assert_eq!(out[0], (10, Err(MetricsError::ConstantSeries { n: 10 })));
         assert!(out.last().unwrap().1.is_ok());

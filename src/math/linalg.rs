@@ -1032,18 +1032,18 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    /// Deterministic LCG (Knuth MMIX constants) producing values in [-1, 1).
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        }
+    use crate::testing::Lcg;
+
+    /// Random test matrices from the shared test RNG.
+    trait RandomMatrices {
+        fn matrix(&mut self, r: usize, c: usize) -> DMatrix<f64>;
+        fn well_conditioned(&mut self, n: usize) -> DMatrix<f64>;
+        fn spd(&mut self, n: usize) -> DMatrix<f64>;
+    }
+    impl RandomMatrices for Lcg {
+        /// Entries uniform in [-1, 1).
         fn matrix(&mut self, r: usize, c: usize) -> DMatrix<f64> {
-            DMatrix::from_fn(r, c, |_, _| self.next())
+            DMatrix::from_fn(r, c, |_, _| self.range(-1.0, 1.0))
         }
         /// Random matrix with a dominant diagonal: well conditioned.
         fn well_conditioned(&mut self, n: usize) -> DMatrix<f64> {

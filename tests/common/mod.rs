@@ -34,27 +34,9 @@ pub fn shipped_models() -> Vec<String> {
     v
 }
 
-/// A deterministic pseudo-random generator (no external crates in tests).
-pub struct Lcg(pub u64);
-
-impl Lcg {
-    /// Uniform in [0, 1).
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-    /// A vector with entries uniform in [-s, s].
-    pub fn vec(&mut self, n: usize, s: f64) -> Vec<f64> {
-        (0..n).map(|_| self.range(-s, s)).collect()
-    }
-}
+/// The one test RNG, shared with the library's unit tests.
+#[allow(unused_imports)]
+pub use compound::testing::Lcg;
 
 /// max |a - b| / max(1, |b|)
 pub fn rel_err(a: f64, b: f64) -> f64 {
