@@ -92,8 +92,65 @@ fn fk_ik_round_trip_through_the_cli() {
         String::from_utf8_lossy(&out.stderr)
     );
     let ik: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    // same task, a different point of the self-motion manifold (v = v̄): z agrees
-    assert!((ik["q"]["q7"].as_f64().unwrap() - fk["z"]["q7"].as_f64().unwrap()).abs() < 1e-10);
+    // Same task, a different point of the self-motion manifold (v = v̄). Independent
+    // truth from the library: Φ(q_ik) = 0, s(q_ik) = z of fk (all outputs), r(q_ik) =
+    // the y ik reports; then fk at that y returns q_ik (all coordinates).
+    let m = compound::load_model("models/material_loader.yaml").unwrap();
+    let names = m.coordinate_names();
+    let get = |v: &serde_json::Value, k: &str| {
+        v[k].as_f64()
+            .unwrap_or_else(|| panic!("{k} missing in {v}"))
+    };
+    let q_ik: Vec<f64> = names.iter().map(|n| get(&ik["q"], n)).collect();
+    let mut data = compound::Data::new(&m);
+    data.update_values(&m, &q_ik);
+    assert!(data.phi.norm() < 1e-10, "|Φ(q_ik)| = {:e}", data.phi.norm());
+    assert_eq!(m.outputs.len(), 3);
+    for (o, s) in m.outputs.iter().zip(data.s.iter()) {
+        let z_fk = get(&fk["z"], &o.name);
+        assert!(
+            (s - z_fk).abs() < 1e-9,
+            "{}: s(q_ik) = {s}, fk z = {z_fk}",
+            o.name
+        );
+    }
+    let y_names: Vec<&str> = m
+        .inputs
+        .iter()
+        .map(|c| m.coordinates[c.0].name.as_str())
+        .collect();
+    for (n, r) in y_names.iter().zip(data.r.iter()) {
+        assert!((r - get(&ik["y"], n)).abs() < 1e-12, "{n}");
+    }
+    assert_eq!(ik["v"], ik["v_bar"]);
+    let ys = y_names
+        .iter()
+        .map(|n| get(&ik["y"], n).to_string())
+        .collect::<Vec<_>>()
+        .join(",");
+    let out = compound()
+        .args(["fk", "--json", "models/material_loader.yaml", "--y", &ys])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let back: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for (n, q) in names.iter().zip(&q_ik) {
+        let qb = get(&back["q"], n);
+        assert!((qb - q).abs() < 1e-9, "{n}: fk(y_ik) = {qb}, ik = {q}");
+    }
+    for o in &m.outputs {
+        let (zb, z) = (get(&back["z"], &o.name), get(&fk["z"], &o.name));
+        assert!((zb - z).abs() < 1e-9, "{}: {zb} vs {z}", o.name);
+    }
+    // fk itself: its q reproduces the given y and its reported z
+    let q_fk: Vec<f64> = names.iter().map(|n| get(&fk["q"], n)).collect();
+    data.update_values(&m, &q_fk);
+    for (r, y) in data.r.iter().zip([0.1, 2.1, 2.3, 0.6, 1.2]) {
+        assert!((r - y).abs() < 1e-12, "r(q_fk) = {r}, y = {y}");
+    }
+    for (o, s) in m.outputs.iter().zip(data.s.iter()) {
+        assert!((s - get(&fk["z"], &o.name)).abs() < 1e-12, "{}", o.name);
+    }
     // a singular path is reported with the configuration
     let out = compound()
         .args([
