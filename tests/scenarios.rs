@@ -139,52 +139,52 @@ fn scenario_err(text: &str) -> String {
 const BASE: &str =
     "model: ../models/material_loader.yaml\nduration: 1.0\nintegrator: {method: rk4, dt: 1.0e-3}\n";
 
+/// Asserts that `e` names `what` and the location `scn.yaml:line:column`.
+fn assert_located(e: &str, what: &str, line: usize, column: usize) {
+    let at = format!("scn.yaml:{line}:{column}");
+    assert!(
+        e.contains(what) && e.contains(&at),
+        "expected '{what}' at {at} in:\n{e}"
+    );
+}
+
 #[test]
 fn scenario_errors_are_located() {
     let e = scenario_err(&format!("{BASE}durration: 2\n"));
-    assert!(
-        e.contains("unknown field") && e.contains("scn.yaml:4:1"),
-        "{e}"
-    );
+    assert_located(&e, "unknown field `durration`", 4, 1);
     let e = scenario_err(
         "model: ../models/nope.yaml\nduration: 1.0\nintegrator: {method: rk4, dt: 1.0e-3}\n",
     );
-    assert!(e.contains("not found") && e.contains("scn.yaml:1:8"), "{e}");
+    assert_located(&e, "not found", 1, 8);
     let e = scenario_err(&format!(
         "{BASE}forces:\n  - {{type: viscous, coordinate: q44, c: 1}}\n"
     ));
-    assert!(
-        e.contains("unknown coordinate 'q44'") && e.contains("did you mean"),
-        "{e}"
-    );
+    assert_located(&e, "unknown coordinate 'q44'", 5, 33);
+    assert!(e.contains("did you mean 'q4'"), "{e}");
     let e = scenario_err(&format!("{BASE}record: {{dt: 0.0015}}\n"));
-    assert!(e.contains("not a multiple"), "{e}");
+    assert_located(&e, "0.0015 is not a multiple of dt = 0.001", 3, 13);
     let e = scenario_err(&format!(
         "{BASE}forces:\n  - {{type: input, input: q1, value: \"sin(w*t)\"}}\n"
     ));
-    assert!(
-        e.contains("cannot be evaluated") && e.contains("scn.yaml:5"),
-        "{e}"
-    );
+    assert_located(&e, "cannot be evaluated", 5, 37);
+    assert!(e.contains("unknown parameter 'w'"), "{e}");
     let e = scenario_err(&format!(
         "{BASE}forces:\n  - {{type: input, input: q4, value: 1}}\n"
     ));
-    assert!(e.contains("not an input"), "{e}");
+    assert_located(&e, "'q4' is not an input", 5, 26);
     let e = scenario_err(&format!(
         "{BASE}forces:\n  - {{type: kinetic_damping, c: 1, coordinate: q1}}\n"
     ));
-    assert!(e.contains("does not apply"), "{e}");
+    assert_located(&e, "field `coordinate` does not apply", 5, 12);
     let e = scenario_err("model: ../models/material_loader.yaml\nduration: 1.0\nintegrator: {method: euler, dt: 1.0e-3}\n");
-    assert!(e.contains("euler") && e.contains("scn.yaml:3"), "{e}");
+    assert_located(&e, "unknown variant `euler`", 3, 14);
     let e = scenario_err(&format!("{BASE}initial: {{ydot: [1, 2]}}\n"));
-    assert!(e.contains("needs 5 numbers"), "{e}");
+    assert_located(&e, "`ydot` needs 5 numbers but has 2", 4, 17);
     let e = scenario_err(&format!(
         "{BASE}forces:\n  - {{type: task, output: x_B3, value: 1}}\n"
     ));
-    assert!(
-        e.contains("unknown output 'x_B3'") && e.contains("did you mean 'x_B2'"),
-        "{e}"
-    );
+    assert_located(&e, "unknown output 'x_B3'", 5, 26);
+    assert!(e.contains("did you mean 'x_B2'"), "{e}");
 }
 
 #[test]
@@ -304,15 +304,31 @@ fn sinusoid_task_reference_in_a_scenario() {
         .position(|t| (t - 0.5).abs() < 1e-9)
         .unwrap();
     assert!((c.z_d[i][0] - 2.55).abs() < 1e-12, "{:?}", c.z_d[i]);
-    let worst =
-        c.z.iter()
-            .zip(&c.z_d)
-            .map(|(z, d)| (z[0] - d[0]).abs().max((z[1] - d[1]).abs()))
-            .fold(0.0, f64::max);
-    assert!(worst < 0.03, "tracking error {worst}");
+    // The task error obeys ë + kd ė + kp e = 0 (default kp = 100, kd = 20: critically
+    // damped, ω = 10 rad/s). x starts on its reference, so its error stays at round-off;
+    // y starts 0.03 m off (phase π/2) and decays as e(t) = −0.03 (1 + ωt) e^(−ωt).
+    let omega = 10.0;
+    for (k, &t) in run.trajectory.t.iter().enumerate() {
+        let (z, d) = (&c.z[k], &c.z_d[k]);
+        assert!(
+            (z[0] - d[0]).abs() < 1e-9,
+            "x error {} at t = {t}",
+            z[0] - d[0]
+        );
+        let e_y = -0.03 * (1.0 + omega * t) * (-omega * t).exp();
+        assert!(
+            (z[1] - d[1] - e_y).abs() < 1e-6,
+            "y error {} at t = {t}, closed form {e_y}",
+            z[1] - d[1]
+        );
+        assert!(
+            (z[2] - d[2]).abs() < 1e-9,
+            "q7 error {} at t = {t}",
+            z[2] - d[2]
+        );
+    }
+    let last = run.trajectory.t.len() - 1;
+    assert!((c.z[last][1] - c.z_d[last][1]).abs() < 5e-5);
     let e = scenario_err(&format!("{BASE}controller:\n  type: extended_osc\n  reference:\n    type: sinusoid\n    times: [0, 1]\n"));
-    assert!(
-        e.contains("needs `terms`") || e.contains("belong to waypoint"),
-        "{e}"
-    );
+    assert_located(&e, "a sinusoid reference needs `terms`", 7, 11);
 }
