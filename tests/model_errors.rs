@@ -30,7 +30,12 @@ fn line_of(from: &str) -> u64 {
 #[test]
 fn yaml_syntax_error_is_located() {
     let (msg, d) = err_with("bodies:\n", "bodies:\n  - name: [unclosed\n");
-    assert!(d.pos.line > 0, "{msg}");
+    // the flow sequence opened where a name (a string) is expected
+    assert_eq!(
+        (d.pos.line, d.pos.column),
+        (line_of("bodies:\n") + 1, 11),
+        "{msg}"
+    );
     assert!(msg.contains("loader.yaml:"), "{msg}");
 }
 
@@ -49,17 +54,26 @@ fn typo_in_field_name() {
 fn wrong_type() {
     let (msg, d) = err_with("    mass: 20\n", "    mass: [20, 1]\n");
     assert!(
-        msg.contains("invalid type") || msg.contains("expected"),
+        msg.contains("invalid type: sequence, expected a number"),
         "{msg}"
     );
-    assert_eq!(d.pos.line, line_of("    mass: 20\n"), "{msg}");
+    assert_eq!(
+        (d.pos.line, d.pos.column),
+        (line_of("    mass: 20\n"), 5),
+        "{msg}"
+    );
 }
 
 #[test]
 fn duplicate_key() {
     let (msg, d) = err_with("    mass: 20\n", "    mass: 20\n    mass: 21\n");
     assert!(msg.to_lowercase().contains("duplicate"), "{msg}");
-    assert!(d.pos.line >= line_of("    mass: 20\n"), "{msg}");
+    // the second occurrence, on the inserted line below the first
+    assert_eq!(
+        (d.pos.line, d.pos.column),
+        (line_of("    mass: 20\n") + 1, 5),
+        "{msg}"
+    );
 }
 
 #[test]
