@@ -397,10 +397,13 @@ fn xml_syntax_error_is_located() {
     let (msg, d, bad) = urdf_err("<link name=\"lift\">", "<link name=\"lift>");
     assert!(msg.contains("invalid XML"), "{msg}");
     assert!(msg.contains("loader.urdf:"), "{msg}");
-    assert!(
-        d.pos.line >= line_col(&bad, "<link name=\"lift>").0,
-        "{msg}"
-    );
+    // The attribute value runs on until the parser meets the next '<' (the start of the
+    // following tag), where it reports the missing quote.
+    let after = bad.find("<link name=\"lift>").unwrap() + "<link name=\"lift>".len();
+    let next_tag = &bad[after + bad[after..].find('<').unwrap()..];
+    let expected = line_col(&bad, next_tag);
+    assert_eq!((d.pos.line, d.pos.column), expected, "{msg}");
+    assert_eq!(expected.0, line_col(&bad, "<link name=\"lift>").0 + 1);
     assert!(msg.contains("help:"), "{msg}");
 }
 
