@@ -55,12 +55,10 @@ pub fn continue_to(
 fn point(model: &Model, eval: &ChartEvaluator, chart0: &Chart, chart: usize) -> SelfMotionPoint {
     let q: Vec<f64> = eval.q.iter().copied().collect();
     let y: Vec<f64> = model.inputs.iter().map(|c| q[c.0]).collect();
-    let nc = model.nc();
     let mut res2: f64 = eval.data.phi.iter().map(|x| x * x).sum();
     for i in 0..model.nz() {
         res2 += (eval.data.s[i] - eval.z[i]).powi(2);
     }
-    let _ = nc;
     SelfMotionPoint {
         v: eval.v.iter().copied().collect(),
         v0: chart0.v_of_q(&q).iter().copied().collect(),
