@@ -35,6 +35,7 @@ pub mod math;
 pub mod model;
 pub mod plot;
 pub mod simulation;
+pub mod view;
 
 pub use compile::{compile, compile_str, load_model, parse_model};
 pub use error::{Error, Result};

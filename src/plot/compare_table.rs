@@ -41,7 +41,8 @@ impl Cell {
     }
 }
 
-fn fmt_num(x: f64) -> String {
+/// A number with about six significant digits, trailing zeros trimmed.
+pub(crate) fn fmt_num(x: f64) -> String {
     if !x.is_finite() {
         return format!("{x}");
     }

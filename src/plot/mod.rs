@@ -33,7 +33,7 @@
 mod axes;
 mod bars;
 mod compare;
-mod compare_table;
+pub(crate) mod compare_table;
 mod figure;
 mod lines;
 mod run;
@@ -42,7 +42,7 @@ pub mod units;
 
 pub use compare::compare_runs;
 pub use run::plot_run;
-pub use snapshot::SNAPSHOT_FRAMES;
+pub use snapshot::{body_rgb, SNAPSHOT_FRAMES};
 
 use crate::error::{Error, Result};
 use plotters::prelude::*;

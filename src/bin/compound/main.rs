@@ -8,6 +8,7 @@ mod plot;
 mod selfmotion;
 mod simulate;
 mod util;
+mod view;
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -41,6 +42,8 @@ enum Cmd {
     Compare(plot::CompareArgs),
     /// Sample the self-motion manifold SMM(z) over a grid of v (Eq. 4.18).
     Selfmotion(selfmotion::Args),
+    /// Write DIR/view.html: the run animated, its curves and metrics, for any browser.
+    View(view::Args),
 }
 
 fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
@@ -52,6 +55,7 @@ fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
         Cmd::Plot(a) => plot::run_plot(a)?,
         Cmd::Compare(a) => plot::run_compare(a, stdout)?,
         Cmd::Selfmotion(a) => selfmotion::run(a)?,
+        Cmd::View(a) => view::run(a)?,
     }
     stdout.flush()?;
     Ok(())

@@ -22,6 +22,9 @@ pub struct Args {
     /// Skip the refined run of the convergence check.
     #[arg(long)]
     no_convergence_check: bool,
+    /// Also write DIR/view.html (see `compound view`).
+    #[arg(long)]
+    view: bool,
     /// No progress bar and no summary on stderr.
     #[arg(long)]
     quiet: bool,
@@ -71,6 +74,11 @@ pub fn run(a: Args) -> Result<(), Failure> {
     }
     write_outputs(&scn, &run, &dir)?;
     let plots = compound::plot::plot_run(&dir)?;
+    let page = if a.view {
+        Some(compound::view::write_view(&[dir.as_path()], None)?)
+    } else {
+        None
+    };
     if !a.quiet {
         let mut err = std::io::stderr().lock();
         let tr = &run.trajectory;
@@ -100,6 +108,9 @@ pub fn run(a: Args) -> Result<(), Failure> {
             dir.display(),
             dir.display()
         )?;
+        if let Some(p) = page {
+            writeln!(err, "wrote {}", p.display())?;
+        }
     }
     Ok(())
 }

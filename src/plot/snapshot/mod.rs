@@ -66,6 +66,13 @@ const PATH_COLORS: [RGBColor; 3] = [
 const ACTUATOR_COLOR: RGBColor = RGBColor(170, 20, 20);
 const LINK_COLOR: RGBColor = RGBColor(30, 30, 30);
 
+/// The colour of body `b` as sRGB bytes (shared by the snapshots and the viewer).
+pub fn body_rgb(b: usize) -> [u8; 3] {
+    let c = body_color(b);
+    [c.0, c.1, c.2]
+}
+
+/// The colour of body `b` (ground grey).
 fn body_color(b: usize) -> RGBColor {
     if b == 0 {
         RGBColor(90, 90, 90)
