@@ -37,6 +37,7 @@ pub mod plot;
 pub mod simulation;
 #[doc(hidden)]
 pub mod testing;
+pub mod view;
 
 pub use compile::{compile, compile_str, load_model, parse_model};
 pub use error::{Error, Result};
