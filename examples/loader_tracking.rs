@@ -4,7 +4,9 @@
 //!
 //!     cargo run --release --example loader_tracking
 use compound::control::reference::CubicSpline;
-use compound::control::{Controller, ExtendedOsc, Gains, NullSpaceTerms, TraditionalOsc};
+use compound::control::{
+    Controller, ExtendedOsc, Gains, NullSpaceForm, NullSpaceTerms, TraditionalOsc,
+};
 use compound::dynamics::forces::Forces;
 use compound::formulation::FormulationKind;
 use compound::simulation::{simulate_controlled, IntegratorSpec, SimulationOptions};
@@ -30,7 +32,8 @@ fn main() -> compound::Result<()> {
             .expect("valid waypoints")
     };
     // Controller-side limit avoidance 5 cm inside the structural limits, and −10 M q̇.
-    let null_space = NullSpaceTerms::avoidance_from_model(&model, 0.05, 100.0, 0.01, 10.0);
+    let null_space = NullSpaceTerms::avoidance_from_model(&model, 0.05, 100.0, 0.01, 10.0)
+        .with_form(NullSpaceForm::Paper);
     let opts = SimulationOptions {
         formulation: FormulationKind::Baumgarte,
         integrator: IntegratorSpec::Rk4 { dt: 2e-4 },

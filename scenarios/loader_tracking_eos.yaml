@@ -13,7 +13,7 @@ forces:
 controller:
   type: extended_osc
   gains: {kp: 100, kd: 20}
-  kinetic_damping: 10
+  kinetic_damping: {c: 10, form: paper}   # the paper's law as printed (§5.2)
   limit_avoidance: {margin: 0.05, stiffness: 100, delta: 0.01}
   reference:
     type: cubic_spline

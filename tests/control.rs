@@ -6,7 +6,8 @@ mod common;
 use common::*;
 use compound::control::reference::{Reference, Sinusoid, SinusoidComponent};
 use compound::control::{
-    Controller, ExtendedOsc, Gains, NullSpaceTerms, SelfMotionReference, TraditionalOsc,
+    Controller, ExtendedOsc, Gains, NullSpaceForm, NullSpaceTerms, SelfMotionReference,
+    TraditionalOsc,
 };
 use compound::dynamics::forces::Forces;
 use compound::formulation::BaumgarteSystem;
@@ -102,6 +103,7 @@ fn traditional_osc_gives_commanded_task_acceleration() {
         let ns = NullSpaceTerms {
             limits: vec![],
             kinetic_damping: 10.0,
+            form: NullSpaceForm::Paper,
         };
         let ctrl = TraditionalOsc::new(&model, wavy(&z0), Gains::default(), ns).unwrap();
         let (zdd, pstar, _, p, _) = closed_loop(&model, Box::new(ctrl), 0.7, &q, &qd);
@@ -130,13 +132,16 @@ fn extended_osc_gives_commanded_task_and_self_motion_acceleration() {
         .unwrap()
         .0;
     let mut rng = Lcg(9);
-    for tracked in [false, true] {
+    for (tracked, form) in [
+        (false, NullSpaceForm::Paper),
+        (true, NullSpaceForm::Paper),
+        (false, NullSpaceForm::Consistent),
+        (true, NullSpaceForm::Consistent),
+    ] {
         for _ in 0..20 {
             let (q, qd) = random_state(&model, &mut rng);
-            let ns = NullSpaceTerms {
-                limits: vec![],
-                kinetic_damping: 10.0,
-            };
+            let ns = NullSpaceTerms::avoidance_from_model(&model, 0.05, 100.0, 0.05, 10.0)
+                .with_form(form);
             let chart = compound::kinematics::chart::Chart::new(&model, &q0).unwrap();
             let vbar: Vec<f64> = chart.v_bar.iter().copied().collect();
             let sm = tracked.then(|| SelfMotionReference {
@@ -233,6 +238,7 @@ fn task_error_is_critically_damped() {
         let ns = NullSpaceTerms {
             limits: vec![],
             kinetic_damping: 10.0,
+            form: NullSpaceForm::Paper,
         };
         let ctrl: Box<dyn Controller> = if which == "traditional" {
             Box::new(TraditionalOsc::new(&model, constant(&zd), Gains::default(), ns).unwrap())
@@ -267,6 +273,7 @@ fn self_motion_error_is_critically_damped() {
     let ns = NullSpaceTerms {
         limits: vec![],
         kinetic_damping: 0.0,
+        form: NullSpaceForm::Paper,
     };
     let sm = SelfMotionReference {
         reference: constant(&vd),

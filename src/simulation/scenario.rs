@@ -163,9 +163,10 @@ pub struct ControllerSpec {
     /// Task gains.
     #[serde(default)]
     pub gains: Option<GainsSpec>,
-    /// c of the −c M q̇ null-space / self-motion term (default 10).
+    /// c of the −c M q̇ null-space / self-motion term (default 10), or
+    /// `{c: 10, form: paper}` for the paper's law as printed.
     #[serde(default)]
-    pub kinetic_damping: Option<Num>,
+    pub kinetic_damping: Option<KineticDampingSpec>,
     /// Joint-limit avoidance (omit for none).
     #[serde(default)]
     pub limit_avoidance: Option<LimitAvoidanceSpec>,
@@ -174,6 +175,38 @@ pub struct ControllerSpec {
     /// Self-motion reference (extended control).
     #[serde(default)]
     pub self_motion: Option<SelfMotionSpec>,
+}
+
+/// The kinetic damping of a controller: a rate c, or `{c, form}`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum KineticDampingSpec {
+    /// `{c: 10, form: paper}`.
+    Full(KineticDampingFull),
+    /// c alone (default form).
+    Rate(Num),
+}
+
+/// `{c: 10, form: paper}`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KineticDampingFull {
+    /// c (default 10).
+    #[serde(default)]
+    pub c: Option<Num>,
+    /// `consistent` (default) or `paper`.
+    #[serde(default)]
+    pub form: Option<NullSpaceFormSpec>,
+}
+
+/// Form of the null-space terms (docs/format.md, "Controller null-space terms").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NullSpaceFormSpec {
+    /// Dimensionally consistent (default).
+    Consistent,
+    /// As printed in the paper (§5.2).
+    Paper,
 }
 
 /// A compiled controller description (builds fresh controller instances).
@@ -844,12 +877,20 @@ fn compile_controller(
 ) -> Result<ControllerConfig> {
     let el = "controller";
     let gains = compile_gains(ctx, &c.gains, el)?;
-    let kd = c
-        .kinetic_damping
-        .as_ref()
-        .map(|n| ctx.num(n, el))
-        .transpose()?
-        .unwrap_or(10.0);
+    let (kd, form) = match &c.kinetic_damping {
+        None => (10.0, crate::control::NullSpaceForm::Consistent),
+        Some(KineticDampingSpec::Rate(n)) => (ctx.num(n, el)?, Default::default()),
+        Some(KineticDampingSpec::Full(f)) => (
+            f.c.as_ref()
+                .map(|n| ctx.num(n, el))
+                .transpose()?
+                .unwrap_or(10.0),
+            match f.form {
+                Some(NullSpaceFormSpec::Paper) => crate::control::NullSpaceForm::Paper,
+                _ => crate::control::NullSpaceForm::Consistent,
+            },
+        ),
+    };
     let null_space = match &c.limit_avoidance {
         Some(l) => {
             let margin = l
@@ -879,10 +920,12 @@ fn compile_controller(
                 ));
             }
             crate::control::NullSpaceTerms::avoidance_from_model(model, margin, k, d, kd)
+                .with_form(form)
         }
         None => crate::control::NullSpaceTerms {
             limits: vec![],
             kinetic_damping: kd,
+            form,
         },
     };
     let m = model.nz();
