@@ -1,0 +1,12 @@
+# The 20 t excavator, conservative: gravity and the stroke-limit springs only (no
+# damping), from q0 with swing and cylinder rates ydot(0); T + V must stay constant.
+name: excavator_conservative
+model: ../models/excavator.yaml
+duration: 1.0
+formulation: baumgarte        # or input_space, operational_space (--formulation)
+integrator: {method: dopri54, rtol: 1.0e-11, atol: 1.0e-11}
+record: {dt: 0.01}
+forces:
+  - {type: joint_limits, stiffness: 1.0e4, delta: 0.01}
+initial:
+  ydot: [0.3, -0.1, 0.15, 0.05]

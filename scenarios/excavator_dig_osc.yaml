@@ -1,0 +1,28 @@
+# A dig cycle of the 20 t excavator with the bucket-tip outputs only
+# (models/excavator_tip.yaml, n - m = 1) under traditional operational space control (paper §5.2.1):
+# from q0 the tip penetrates (5.3, 0, 0.5), drags toward the machine (4.2, 0, 0.45),
+# lifts while swinging (3.4, 1.6, 2.2) and reaches the dump point (2.5, 3.3, 2.4)
+# (C2 cubic spline). Stroke limits in the plant; the default (mass-consistent)
+# self-motion damping c = 10 1/s and limit avoidance 5 cm inside the strokes.
+name: excavator_dig_osc
+model: ../models/excavator_tip.yaml
+duration: 8.0
+formulation: baumgarte
+integrator: {method: rk4, dt: 5.0e-4}
+record: {dt: 0.01}
+forces:
+  - {type: joint_limits, stiffness: 1.0e4, delta: 0.01}    # structural limits (plant)
+controller:
+  type: traditional_osc
+  gains: {kp: 100, kd: 20}
+  kinetic_damping: 10
+  limit_avoidance: {margin: 0.05, stiffness: 100, delta: 0.01}
+  reference:
+    type: cubic_spline
+    times: [0, 2, 4, 6, 8]
+    values:                  # tip x, y, z
+      - [4.533735309980, 0.0, 1.492101473142]
+      - [5.3, 0.0, 0.5]
+      - [4.2, 0.0, 0.45]
+      - [3.4, 1.6, 2.2]
+      - [2.5, 3.3, 2.4]
