@@ -17,10 +17,7 @@ use std::path::Path;
 /// format; `.urdf` files as URDF with our extension elements.
 pub fn load_model(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::description::input::read_input(path, "model")?;
     let name = path.display().to_string();
     if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
         return crate::description::urdf::compile_urdf_str(&text, &name, path.parent());
@@ -322,52 +319,78 @@ pub(crate) fn resolve_parameters<'a>(
     }
     let mut names: Vec<&str> = by_name.keys().copied().collect();
     names.sort();
-    fn visit<'b>(
-        name: &'b str,
-        by_name: &HashMap<&'b str, (&'b Name, &'b Num)>,
-        declared: &[&str],
-        ctx: &mut Ctx,
-        stack: &mut Vec<&'b str>,
-    ) -> Result<()> {
-        if ctx.params.contains_key(name) {
-            return Ok(());
-        }
-        let (k, v) = by_name[name];
-        if let Some(start) = stack.iter().position(|s| *s == name) {
-            let mut cycle = stack[start..].to_vec();
-            cycle.push(name);
-            return Err(ctx.err(
-                pos(k),
-                format!("parameter '{name}'"),
-                format!(
-                    "parameters depend on each other in a cycle: {}",
-                    cycle.join(" -> ")
-                ),
-                Some("define one of them by a number".into()),
-            ));
-        }
-        stack.push(name);
-        if let NumSpec::Expr(s) = &v.value {
-            if let Ok(e) = Expr::parse(s) {
-                let mut vars = Vec::new();
-                e.variables(&mut vars);
-                for (dep, _) in vars {
-                    if let Some((dk, _)) = by_name.get_key_value(dep.as_str()) {
-                        visit(dk, by_name, declared, ctx, stack)?;
-                    }
+    for n in &names {
+        resolve_parameter(n, &by_name, &names, &mut ctx)?;
+    }
+    Ok(ctx)
+}
+
+/// The parameters that the expression of `v` refers to and that are declared.
+fn parameter_dependencies<'b>(v: &Num, by_name: &HashMap<&'b str, (&'b Name, &'b Num)>) -> Vec<&'b str> {
+    let mut out = Vec::new();
+    if let NumSpec::Expr(s) = &v.value {
+        if let Ok(e) = Expr::parse(s) {
+            let mut vars = Vec::new();
+            e.variables(&mut vars);
+            for (dep, _) in vars {
+                if let Some((dk, _)) = by_name.get_key_value(dep.as_str()) {
+                    out.push(*dk);
                 }
             }
         }
+    }
+    out
+}
+
+/// Evaluate parameter `name` after the parameters it depends on: a depth-first
+/// topological order with an explicit stack (a chain of 10⁵ dependent parameters
+/// needs no deep recursion), refusing cycles with the cycle named.
+fn resolve_parameter<'b>(
+    name: &'b str,
+    by_name: &HashMap<&'b str, (&'b Name, &'b Num)>,
+    declared: &[&str],
+    ctx: &mut Ctx,
+) -> Result<()> {
+    if ctx.params.contains_key(name) {
+        return Ok(());
+    }
+    // (parameter, its dependencies, the next dependency to visit)
+    let mut stack: Vec<(&'b str, Vec<&'b str>, usize)> =
+        vec![(name, parameter_dependencies(by_name[name].1, by_name), 0)];
+    let mut on_stack: HashSet<&'b str> = HashSet::from([name]);
+    while let Some((top, deps, next)) = stack.last_mut() {
+        if let Some(&dep) = deps.get(*next) {
+            *next += 1;
+            if ctx.params.contains_key(dep) {
+                continue;
+            }
+            if on_stack.contains(dep) {
+                let start = stack.iter().position(|(s, _, _)| *s == dep).unwrap_or(0);
+                let mut cycle: Vec<&str> = stack[start..].iter().map(|(s, _, _)| *s).collect();
+                cycle.push(dep);
+                let (k, _) = by_name[dep];
+                return Err(ctx.err(
+                    pos(k),
+                    format!("parameter '{dep}'"),
+                    format!(
+                        "parameters depend on each other in a cycle: {}",
+                        cycle.join(" -> ")
+                    ),
+                    Some("define one of them by a number".into()),
+                ));
+            }
+            on_stack.insert(dep);
+            stack.push((dep, parameter_dependencies(by_name[dep].1, by_name), 0));
+            continue;
+        }
+        let top = *top;
+        let (_, v) = by_name[top];
+        let val = ctx.num_in(v, &format!("parameter '{top}'"), Some(declared))?;
+        ctx.params.insert(top.to_string(), val);
+        on_stack.remove(top);
         stack.pop();
-        let val = ctx.num_in(v, &format!("parameter '{name}'"), Some(declared))?;
-        ctx.params.insert(name.to_string(), val);
-        Ok(())
     }
-    for n in &names {
-        let mut stack = Vec::new();
-        visit(n, &by_name, &names, &mut ctx, &mut stack)?;
-    }
-    Ok(ctx)
+    Ok(())
 }
 
 /// `w-1` → `w_1`: a valid identifier close to `s`, if there is an obvious one.
@@ -1374,6 +1397,20 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
         .or_else(|| spec.constraints.first().map(|c| pos(&c.kind)))
         .or_else(|| spec.joints.first().map(|j| pos(&j.name)))
         .unwrap_or_default();
+    if k == 0 {
+        let p = spec
+            .joints
+            .first()
+            .map(|j| pos(&j.name))
+            .or_else(|| key_pos(ctx.src, "joints"))
+            .unwrap_or_default();
+        return Err(ctx.err(
+            p,
+            "model",
+            "the model has no generalized coordinates (k = 0): no joint moves and no actuator is declared, so there is nothing to analyse or simulate",
+            Some("add bodies connected by revolute, prismatic or free joints (fixed joints add no coordinate); docs/format.md shows a minimal model".into()),
+        ));
+    }
     if nc + n != k {
         let list: Vec<String> = model
             .constraints

@@ -23,6 +23,14 @@
 
 use std::fmt;
 
+/// The deepest nesting of parentheses, calls, signs and powers an expression may
+/// have (parsing and evaluation recurse once per level).
+pub const MAX_EXPR_DEPTH: usize = 64;
+
+/// The most nodes (numbers, names, operators, calls) an expression may have; this
+/// also bounds the depth of the tree a flat sum `a + b + c + ...` builds.
+pub const MAX_EXPR_NODES: usize = 1000;
+
 /// An error in an expression, with the character offset where it was found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExprError {
@@ -138,6 +146,10 @@ struct Parser<'a> {
     src: &'a str,
     bytes: &'a [u8],
     pos: usize,
+    /// Current nesting depth (see [`MAX_EXPR_DEPTH`]).
+    depth: usize,
+    /// Nodes built so far (see [`MAX_EXPR_NODES`]).
+    nodes: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -159,7 +171,38 @@ impl<'a> Parser<'a> {
         self.bytes.get(self.pos).copied()
     }
 
+    /// Enter one nesting level; refuses past [`MAX_EXPR_DEPTH`].
+    fn enter(&mut self) -> Result<(), ExprError> {
+        self.depth += 1;
+        if self.depth > MAX_EXPR_DEPTH {
+            return self.err(
+                self.pos,
+                format!("the expression is nested more than {MAX_EXPR_DEPTH} levels deep (parentheses, calls, signs or powers): simplify it or split it into parameters"),
+            );
+        }
+        Ok(())
+    }
+
+    /// Count one node; refuses past [`MAX_EXPR_NODES`].
+    fn node(&mut self, e: Expr) -> Result<Expr, ExprError> {
+        self.nodes += 1;
+        if self.nodes > MAX_EXPR_NODES {
+            return self.err(
+                self.pos,
+                format!("the expression has more than {MAX_EXPR_NODES} numbers, names and operators: split it into parameters"),
+            );
+        }
+        Ok(e)
+    }
+
     fn expr(&mut self) -> Result<Expr, ExprError> {
+        self.enter()?;
+        let e = self.sum();
+        self.depth -= 1;
+        e
+    }
+
+    fn sum(&mut self) -> Result<Expr, ExprError> {
         let mut lhs = self.term()?;
         while let Some(c) = self.peek() {
             let op = match c {
@@ -169,7 +212,7 @@ impl<'a> Parser<'a> {
             };
             self.pos += 1;
             let rhs = self.term()?;
-            lhs = Expr::Bin(op, Box::new(lhs), Box::new(rhs));
+            lhs = self.node(Expr::Bin(op, Box::new(lhs), Box::new(rhs)))?;
         }
         Ok(lhs)
     }
@@ -184,20 +227,29 @@ impl<'a> Parser<'a> {
             };
             self.pos += 1;
             let rhs = self.unary()?;
-            lhs = Expr::Bin(op, Box::new(lhs), Box::new(rhs));
+            lhs = self.node(Expr::Bin(op, Box::new(lhs), Box::new(rhs)))?;
         }
         Ok(lhs)
+    }
+
+    /// A unary one nesting level down (after a sign or `^`).
+    fn nested_unary(&mut self) -> Result<Expr, ExprError> {
+        self.enter()?;
+        let e = self.unary();
+        self.depth -= 1;
+        e
     }
 
     fn unary(&mut self) -> Result<Expr, ExprError> {
         match self.peek() {
             Some(b'-') => {
                 self.pos += 1;
-                Ok(Expr::Neg(Box::new(self.unary()?)))
+                let e = Expr::Neg(Box::new(self.nested_unary()?));
+                self.node(e)
             }
             Some(b'+') => {
                 self.pos += 1;
-                self.unary()
+                self.nested_unary()
             }
             _ => self.power(),
         }
@@ -207,8 +259,8 @@ impl<'a> Parser<'a> {
         let base = self.atom()?;
         if self.peek() == Some(b'^') {
             self.pos += 1;
-            let exp = self.unary()?;
-            return Ok(Expr::Bin(BinOp::Pow, Box::new(base), Box::new(exp)));
+            let exp = self.nested_unary()?;
+            return self.node(Expr::Bin(BinOp::Pow, Box::new(base), Box::new(exp)));
         }
         Ok(base)
     }
@@ -278,11 +330,11 @@ impl<'a> Parser<'a> {
                             ),
                         );
                     }
-                    Ok(Expr::Call(func, args, start))
+                    self.node(Expr::Call(func, args, start))
                 } else if name == "pi" {
-                    Ok(Expr::Num(std::f64::consts::PI))
+                    self.node(Expr::Num(std::f64::consts::PI))
                 } else {
-                    Ok(Expr::Var(name.to_string(), start))
+                    self.node(Expr::Var(name.to_string(), start))
                 }
             }
             Some(c) => self.err(start, format!("unexpected character '{}'", c as char)),
@@ -310,19 +362,23 @@ impl<'a> Parser<'a> {
         let text = &self.src[start..p];
         self.pos = p;
         match text.parse::<f64>() {
-            Ok(v) => Ok(Expr::Num(v)),
+            Ok(v) => self.node(Expr::Num(v)),
             Err(_) => self.err(start, format!("'{text}' is not a valid number")),
         }
     }
 }
 
 impl Expr {
-    /// Parse an expression.
+    /// Parse an expression. Refuses expressions nested deeper than
+    /// [`MAX_EXPR_DEPTH`] or larger than [`MAX_EXPR_NODES`], so that parsing,
+    /// evaluation and dropping the tree recurse a bounded number of times.
     pub fn parse(src: &str) -> Result<Expr, ExprError> {
         let mut p = Parser {
             src,
             bytes: src.as_bytes(),
             pos: 0,
+            depth: 0,
+            nodes: 0,
         };
         let e = p.expr()?;
         if let Some(c) = p.peek() {

@@ -3,5 +3,6 @@
 //! Scenario files are read in [`crate::simulation::scenario`].
 
 pub mod expr;
+pub mod input;
 pub mod spec;
 pub mod urdf;

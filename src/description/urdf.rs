@@ -38,10 +38,7 @@ pub const NAMESPACE: &str = "https://compound.dev/urdf";
 /// Read and compile a `.urdf` file (see [`compile_urdf_str`]).
 pub fn load_urdf(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::description::input::read_input(path, "URDF")?;
     compile_urdf_str(&text, &path.display().to_string(), path.parent())
 }
 

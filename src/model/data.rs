@@ -207,7 +207,8 @@ impl Data {
         self.q.copy_from_slice(q);
         let nb = model.bodies.len();
         let mut start = 0;
-        while start < k.max(1) {
+        // One pass at least (the values), then one per chunk of CHUNK directions.
+        loop {
             let end = (start + CHUNK).min(k);
             for (i, qi) in self.q8.iter_mut().enumerate() {
                 *qi = if (start..end).contains(&i) {
@@ -254,6 +255,9 @@ impl Data {
                 }
             }
             start = end;
+            if start >= k {
+                break;
+            }
         }
         for (i, v) in self.out8.iter().enumerate() {
             if i < nc {

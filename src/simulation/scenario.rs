@@ -427,10 +427,7 @@ fn located(src: &Source, p: Pos, el: &str, e: Error) -> Error {
 /// Load and compile a scenario file.
 pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::description::input::read_input(path, "scenario")?;
     let (spec, src): (ScenarioSpec, Source) = parse_yaml(&text, &path.display().to_string())?;
     compile_scenario(&spec, &src, path.parent().unwrap_or(Path::new(".")))
 }
