@@ -48,6 +48,10 @@ pub struct Diagnostic {
     pub source_line: Option<String>,
 }
 
+/// Source lines longer than twice this many characters are shown as a window of
+/// this many characters around the error.
+const EXCERPT_HALF: usize = 100;
+
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.element.is_empty() {
@@ -65,15 +69,33 @@ impl fmt::Display for Diagnostic {
                 let num = self.pos.line.to_string();
                 let pad = " ".repeat(num.len());
                 writeln!(f, "{pad} |")?;
-                writeln!(f, "{num} | {src}")?;
                 let col = (self.pos.column.max(1) - 1) as usize;
-                let lead: String = src
+                // A long line is cut to a window around the column.
+                let n = src.chars().count();
+                let (start, end) = if n > 2 * EXCERPT_HALF {
+                    let s = col.saturating_sub(EXCERPT_HALF / 2).min(n - EXCERPT_HALF);
+                    (s, (s + EXCERPT_HALF).min(n))
+                } else {
+                    (0, n)
+                };
+                let shown: String = src.chars().skip(start).take(end - start).collect();
+                let (pre, post) = (
+                    if start > 0 { "…" } else { "" },
+                    if end < n { "…" } else { "" },
+                );
+                writeln!(f, "{num} | {pre}{shown}{post}")?;
+                let lead: String = pre
                     .chars()
-                    .take(col)
-                    .map(|c| if c == '\t' { '\t' } else { ' ' })
+                    .map(|_| ' ')
+                    .chain(shown.chars().take(col.saturating_sub(start)).map(|c| {
+                        if c == '\t' {
+                            '\t'
+                        } else {
+                            ' '
+                        }
+                    }))
                     .collect();
-                let width = (self.pos.len.max(1) as usize)
-                    .min(src.chars().count().saturating_sub(col).max(1));
+                let width = (self.pos.len.max(1) as usize).min(end.saturating_sub(col).max(1));
                 write!(f, "{pad} | {lead}{}", "^".repeat(width))?;
                 if self.help.is_some() {
                     writeln!(f)?;
@@ -204,6 +226,15 @@ impl Source {
             help,
             source_line,
         }))
+    }
+}
+
+/// At most `max` characters of `s`, with `…` when cut (user text echoed in a
+/// message).
+pub fn excerpt(s: &str, max: usize) -> String {
+    match s.char_indices().nth(max) {
+        Some((i, _)) => format!("{}…", &s[..i]),
+        None => s.to_string(),
     }
 }
 

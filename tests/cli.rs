@@ -108,3 +108,170 @@ fn fk_ik_round_trip_through_the_cli() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("singular") && err.contains("q4 = "), "{err}");
 }
+
+// ---- hardening (issue 10): numbers, streams, files
+
+fn run_cli(args: &[&str]) -> (bool, String, String) {
+    let out = compound().args(args).output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn huge_step_counts_are_refused_before_allocating() {
+    let (ok, _, err) = run_cli(&[
+        "fk",
+        "models/material_loader.yaml",
+        "--y",
+        "0.1,2.1,2.3,0.6,1.2",
+        "--steps",
+        "1000000000",
+    ]);
+    assert!(!ok && err.contains("outside 1..=100000"), "{err}");
+    let tmp = std::env::temp_dir().join(format!("compound_cli_sm_{}.csv", std::process::id()));
+    let t = tmp.to_str().unwrap();
+    for steps in ["100000", "4294967296"] {
+        let (ok, _, err) = run_cli(&[
+            "selfmotion",
+            "models/material_loader.yaml",
+            "--z",
+            "1,1,0",
+            "--steps",
+            steps,
+            "--out",
+            t,
+        ]);
+        assert!(!ok && err.contains("more than the limit"), "{steps}: {err}");
+        assert!(!tmp.exists());
+    }
+    let (ok, _, err) = run_cli(&[
+        "fk",
+        "models/material_loader.yaml",
+        "--y",
+        "nan,2.1,2.3,0.6,1.2",
+    ]);
+    assert!(
+        !ok && err.contains("value 1 ('nan') is not a finite number"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_full_stdout_or_stderr_is_an_error_not_a_panic() {
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full");
+    let Ok(f) = full() else { return };
+    let out = compound()
+        .args(["check", "models/four_bar.yaml"])
+        .stdout(f)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let out = compound()
+        .arg("--help")
+        .stdout(full().unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let out = compound()
+        .args(["check", "models/missing.yaml"])
+        .stderr(full().unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let out = compound()
+        .arg("--bogus")
+        .stderr(full().unwrap())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn selfmotion_streams_and_keeps_to_the_limits_when_asked() {
+    // The planar 3R with the wrist limited to [0, 2.6]: its self-motion at the tip
+    // of q = (0.4, 0.9, 0.7) bends the wrist both ways.
+    let dir = std::env::temp_dir().join(format!("compound_cli_feasible_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = std::fs::read_to_string("models/planar_3r.yaml").unwrap();
+    let from = "coordinate: q3, limits: [-2.6, 2.6]";
+    assert!(src.contains(from));
+    let model = dir.join("r3.yaml");
+    std::fs::write(
+        &model,
+        src.replacen(from, "coordinate: q3, limits: [0.0, 2.6]", 1),
+    )
+    .unwrap();
+    let model = model.display().to_string();
+    let (ok, out, err) = run_cli(&["fk", "--json", &model, "--y", "0.4,0.9,0.7"]);
+    assert!(ok, "{err}");
+    let fk: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let z = format!("{},{}", fk["z"]["tip_x"], fk["z"]["tip_y"]);
+    let all = dir.join("all.csv");
+    let feas = dir.join("feasible.csv");
+    let args = |p: &std::path::Path| {
+        vec![
+            "selfmotion".to_string(),
+            model.clone(),
+            "--z".into(),
+            z.clone(),
+            "--v-range=-1.5:1.5".into(),
+            "--steps".into(),
+            "31".into(),
+            "--out".into(),
+            p.display().to_string(),
+        ]
+    };
+    let a = args(&all);
+    let (ok, _, err_all) = run_cli(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(ok, "{err_all}");
+    let mut b = args(&feas);
+    b.push("--feasible-only".into());
+    let (ok, _, err) = run_cli(&b.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(ok, "{err}");
+    let rows = |p: &std::path::Path| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let (ra, rf) = (rows(&all), rows(&feas));
+    // columns v1, y_q1, y_q2, y_q3, q1, q2, q3
+    let inside = |r: &Vec<f64>| {
+        r[4].abs() <= std::f64::consts::PI && r[5].abs() <= 2.6 && (0.0..=2.6).contains(&r[6])
+    };
+    assert!(rf.iter().all(inside));
+    assert_eq!(rf.len(), ra.iter().filter(|r| inside(r)).count());
+    assert!(
+        0 < rf.len() && rf.len() < ra.len(),
+        "{} of {}",
+        rf.len(),
+        ra.len()
+    );
+    assert!(
+        err_all.contains("outside their limits") && err_all.contains("q3 = -"),
+        "{err_all}"
+    );
+    // ik reports a result outside the limits
+    let v_lo = ra.iter().find(|r| !inside(r)).unwrap()[0].to_string();
+    let (ok, out, err) = run_cli(&["ik", "--json", &model, "--z", &z, "--v", &v_lo]);
+    assert!(ok, "{err}");
+    assert!(err.contains("warning: q3 = -"), "{err}");
+    let ik: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(ik["within_limits"], false);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn simulate_and_check_name_the_expected_kind_of_file() {
+    let (ok, _, err) = run_cli(&["simulate", "models/planar_3r.yaml"]);
+    assert!(!ok && err.contains("looks like a model file"), "{err}");
+    let (ok, _, err) = run_cli(&["check", "scenarios/loader_free_fall.yaml"]);
+    assert!(!ok && err.contains("looks like a scenario file"), "{err}");
+    let (ok, _, err) = run_cli(&["check", "/dev/zero"]);
+    assert!(!ok && err.contains("not a regular file"), "{err}");
+}

@@ -159,3 +159,331 @@ fn non_utf8_input_is_refused() {
     assert!(e.to_string().contains("not UTF-8"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+// ---- scenarios (classes 4, 5, 6, 10) and the run directory
+
+use compound::simulation::scenario::{load_scenario, run_flags, write_outputs, Scenario};
+use std::path::{Path, PathBuf};
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("compound_hard_{tag}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A planar 3R scenario with `extra` lines; written to `dir/s.yaml`.
+fn scenario_file(dir: &Path, extra: &str) -> PathBuf {
+    let model = model_path("planar_3r.yaml");
+    let text = format!(
+        "model: {}\nduration: 0.05\nformulation: input_space\nintegrator: {{method: rk4, dt: 1.0e-3}}\nrecord: {{dt: 0.01}}\n{extra}",
+        model.display()
+    );
+    let p = dir.join("s.yaml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn scenario_err(dir: &Path, text: &str) -> String {
+    let p = dir.join("bad.yaml");
+    std::fs::write(&p, text).unwrap();
+    match load_scenario(&p) {
+        Ok(_) => panic!("expected an error for:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn run_names_must_be_plain_file_names() {
+    let d = tmp("names");
+    let good = std::fs::read_to_string(scenario_file(&d, "")).unwrap();
+    for name in ["../x", "/tmp/abs", "\"\"", "a/b", ".hidden"] {
+        let msg = scenario_err(&d, &format!("name: {name}\n{good}"));
+        assert!(msg.contains("cannot name a run directory"), "{name}: {msg}");
+        assert!(msg.contains("bad.yaml:1:"), "{name}: {msg}");
+    }
+    let scn = load_scenario(scenario_file(&d, "name: fine_name\n")).unwrap();
+    assert_eq!(scn.name, "fine_name");
+}
+
+#[test]
+fn recordings_and_steps_out_of_range_are_refused() {
+    let d = tmp("ranges");
+    let model = model_path("planar_3r.yaml");
+    let head = format!("model: {}\nformulation: input_space\n", model.display());
+    // a fixed step larger than the duration, with a matching recording interval
+    let msg = scenario_err(
+        &d,
+        &format!(
+            "{head}duration: 0.5\nintegrator: {{method: rk4, dt: 1.0}}\nrecord: {{dt: 1.0}}\n"
+        ),
+    );
+    assert!(msg.contains("longer than the duration"), "{msg}");
+    // 3 s every 1e-9 s: 3e9 samples
+    let msg = scenario_err(
+        &d,
+        &format!(
+            "{head}duration: 3\nintegrator: {{method: rk4, dt: 1.0e-9}}\nrecord: {{dt: 1.0e-9}}\n"
+        ),
+    );
+    assert!(msg.contains("more than the limit"), "{msg}");
+    let msg = scenario_err(
+        &d,
+        &format!(
+            "{head}duration: 1\nintegrator: {{method: dopri54, rtol: 1.0e-300, atol: 1.0e-9}}\n"
+        ),
+    );
+    assert!(msg.contains("rtol") && msg.contains("1e-14"), "{msg}");
+    // a quoted dt in a plain-number field: no claim that expressions work there
+    let msg = scenario_err(
+        &d,
+        &format!("{head}duration: 1\nintegrator: {{method: rk4, dt: \"1e-4\"}}\n"),
+    );
+    assert!(msg.contains("remove the quotes"), "{msg}");
+}
+
+#[test]
+fn scenario_messages_do_not_advise_parameters() {
+    let d = tmp("params");
+    let model = model_path("planar_3r.yaml");
+    let msg = scenario_err(
+        &d,
+        &format!(
+            "model: {}\nduration: \"2*T\"\nintegrator: {{method: rk4, dt: 1.0e-3}}\n",
+            model.display()
+        ),
+    );
+    assert!(msg.contains("unknown parameter 'T'"), "{msg}");
+    assert!(msg.contains("no parameters"), "{msg}");
+    assert!(!msg.contains("`parameters:"), "{msg}");
+}
+
+#[test]
+fn the_wrong_kind_of_file_is_named() {
+    let msg = match load_scenario(model_path("planar_3r.yaml")) {
+        Ok(_) => panic!("a model is not a scenario"),
+        Err(e) => e.to_string(),
+    };
+    assert!(msg.contains("looks like a model file"), "{msg}");
+    let scn = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios/loader_free_fall.yaml");
+    let msg = compound::load_model(&scn)
+        .expect_err("a scenario is not a model")
+        .to_string();
+    assert!(msg.contains("looks like a scenario file"), "{msg}");
+}
+
+fn short_run(dir: &Path) -> (Scenario, compound::simulation::scenario::Run) {
+    let mut scn = load_scenario(scenario_file(dir, "")).unwrap();
+    scn.convergence_check = false;
+    let run = scn.run(&mut |_| {}).unwrap();
+    (scn, run)
+}
+
+#[test]
+fn reruns_replace_the_run_directory_whole() {
+    let d = tmp("rerun");
+    let (scn, run) = short_run(&d);
+    let out = d.join("out").join("r");
+    write_outputs(&scn, &run, &out).unwrap();
+    // stale files of an earlier run, and a summary.json that is a symlink
+    std::fs::write(out.join("metrics.json"), "stale").unwrap();
+    let victim = d.join("victim.txt");
+    std::fs::write(&victim, "keep me").unwrap();
+    std::fs::remove_file(out.join("summary.json")).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&victim, out.join("summary.json")).unwrap();
+    write_outputs(&scn, &run, &out).unwrap();
+    assert!(!out.join("metrics.json").exists(), "stale file left behind");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me");
+    assert!(!std::fs::symlink_metadata(out.join("summary.json"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6, "0.05 s at 10 ms: 6 rows");
+    // no staging directories left beside it
+    let left: Vec<_> = std::fs::read_dir(d.join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("r")], "{left:?}");
+    // a directory that is not a run directory is never replaced
+    let other = d.join("precious");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("notes.txt"), "x").unwrap();
+    let e = write_outputs(&scn, &run, &other).expect_err("not a run directory");
+    assert!(e.to_string().contains("not a run directory"), "{e}");
+    assert!(other.join("notes.txt").exists());
+    // a symlinked target is refused
+    #[cfg(unix)]
+    {
+        let link = d.join("link");
+        std::os::unix::fs::symlink(&out, &link).unwrap();
+        let e = write_outputs(&scn, &run, &link).expect_err("symlink");
+        assert!(e.to_string().contains("symbolic link"), "{e}");
+    }
+}
+
+#[test]
+fn concurrent_runs_into_one_directory_do_not_mix() {
+    let d = tmp("concurrent");
+    let (scn, run) = short_run(&d);
+    let out = d.join("same");
+    std::thread::scope(|s| {
+        for _ in 0..4 {
+            s.spawn(|| write_outputs(&scn, &run, &out));
+        }
+    });
+    let names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    let mut names = names;
+    names.sort();
+    assert_eq!(names, ["summary.json", "trajectory.csv"]);
+    let left = std::fs::read_dir(&d).unwrap().count();
+    assert_eq!(left, 2, "s.yaml and same/ only");
+}
+
+#[test]
+fn garbage_runs_are_flagged() {
+    let d = tmp("flags");
+    let (scn, mut run) = short_run(&d);
+    assert!(run_flags(&scn, &run).is_empty(), "a good run has no flags");
+    run.trajectory.residual[3] = 2.0e4;
+    let flags = run_flags(&scn, &run);
+    assert!(
+        flags
+            .iter()
+            .any(|f| f.what == "max_constraint_residual" && f.meaningless),
+        "{flags:?}"
+    );
+    run.trajectory.residual[3] = 2.0e-3;
+    let flags = run_flags(&scn, &run);
+    assert!(
+        flags
+            .iter()
+            .any(|f| f.what == "max_constraint_residual" && !f.meaningless),
+        "{flags:?}"
+    );
+    // a convergence check that could not compare fails
+    run.trajectory.residual[3] = 0.0;
+    run.convergence = Some((scn.options.integrator, f64::INFINITY));
+    let flags = run_flags(&scn, &run);
+    assert!(
+        flags
+            .iter()
+            .any(|f| f.what == "convergence" && f.meaningless),
+        "{flags:?}"
+    );
+    let out = d.join("flagged");
+    write_outputs(&scn, &run, &out).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["meaningless"], true);
+    assert_eq!(s["convergence"]["compared"], false);
+}
+
+// ---- class 9, 10: misreads and messages
+
+#[test]
+fn unknown_yaml_tags_are_refused() {
+    let src = text("planar_3r.yaml");
+    let bad = src.replacen("L1: 0.5", "L1: !weird 0.5", 1);
+    let msg = compile_err(&bad);
+    assert!(msg.contains("unknown YAML tag '!weird'"), "{msg}");
+    let line = src.lines().position(|l| l.contains("L1: 0.5")).unwrap() + 1;
+    assert!(msg.contains(&format!("m.yaml:{line}:7")), "{msg}");
+    // the standard tags stay accepted
+    let ok = src.replacen("L1: 0.5", "L1: !!float 0.5", 1);
+    assert_eq!(compile_str(&ok, "m.yaml").unwrap().nq(), 3);
+}
+
+#[test]
+fn xacro_is_refused() {
+    let urdf = r#"<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">
+<xacro:property name="l" value="1"/>
+<link name="a"/></robot>"#;
+    let e = compound::description::urdf::compile_urdf_str(urdf, "r.urdf", None).expect_err("xacro");
+    assert!(e.to_string().contains("expand it with xacro"), "{e}");
+    let urdf = "<robot name=\"r\"><link name=\"a\"><visual><origin xyz=\"${l} 0 0\"/></visual></link></robot>";
+    let e = compound::description::urdf::compile_urdf_str(urdf, "r.urdf", None).expect_err("${}");
+    assert!(e.to_string().contains("r.urdf:1:"), "{e}");
+}
+
+#[test]
+fn long_lines_are_cut_in_messages() {
+    let src = text("planar_3r.yaml");
+    let long = format!("L1: \"{} + q\"", vec!["1"; 400].join(" + "));
+    let bad = src.replacen("L1: 0.5", &long, 1);
+    let msg = compile_err(&bad);
+    assert!(msg.len() < 2000, "{} bytes:\n{msg}", msg.len());
+    assert!(msg.contains('…'), "{msg}");
+    let caret = msg.lines().find(|l| l.contains('^')).unwrap();
+    let shown = msg.lines().find(|l| l.contains("| …")).unwrap();
+    let at = caret.chars().position(|c| c == '^').unwrap();
+    assert_eq!(shown.chars().nth(at), Some('q'), "{shown}\n{caret}");
+}
+
+#[test]
+fn inertia_as_a_number_suggests_the_mapping() {
+    let src = text("planar_3r.yaml");
+    let bad = src.replacen(
+        "inertia: {izz: \"m1*(L1^2 + 3*r_tube^2)/12\"}",
+        "inertia: 40",
+        1,
+    );
+    assert_ne!(bad, src);
+    let msg = compile_err(&bad);
+    assert!(msg.contains("{izz: 40}"), "{msg}");
+}
+
+// ---- scale
+
+#[test]
+fn a_thousand_body_chain_compiles_and_is_checked() {
+    let n = 1000;
+    let mut y = String::from("name: chain\ngravity: [0, -9.81, 0]\nbodies:\n");
+    for i in 0..n {
+        y.push_str(&format!(
+            "  - {{name: b{i}, mass: 1, com: [0.05, 0, 0], inertia: {{ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}, points: {{tip: [0.1, 0, 0]}}}}\n"
+        ));
+    }
+    y.push_str("joints:\n");
+    for i in 0..n {
+        let parent = if i == 0 {
+            "ground".to_string()
+        } else {
+            format!("b{}", i - 1)
+        };
+        let origin = if i == 0 {
+            ""
+        } else {
+            ", origin: {xyz: [0.1, 0, 0]}"
+        };
+        y.push_str(&format!(
+            "  - {{name: j{i}, type: revolute, parent: {parent}, child: b{i}{origin}, axis: [0, 0, 1], coordinate: q{i}, initial: 0.001}}\n"
+        ));
+    }
+    y.push_str("inputs: [");
+    y.push_str(
+        &(0..n)
+            .map(|i| format!("q{i}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    y.push_str(&format!(
+        "]\noutputs:\n  - {{name: tip_x, point: {{body: b{}, point: tip}}, component: x}}\n",
+        n - 1
+    ));
+    let m = compile_str(&y, "chain.yaml").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((m.nq(), m.ny(), m.nz()), (n, n, 1));
+    let (q0, _) = compound::analysis::check::initial_configuration(&m).unwrap();
+    let r = compound::analysis::check::check_report(&m, &q0, false);
+    let v = serde_json::to_value(&r).unwrap();
+    assert_eq!(v["k"], n);
+    // The tip of a nearly straight chain of 1000 links of 0.1 m: x = Σ 0.1 cos(0.001 i).
+    let x: f64 = (1..=n).map(|i| 0.1 * (0.001 * i as f64).cos()).sum();
+    let z0 = v["z0"].as_array().unwrap()[0].as_f64().unwrap();
+    assert!((z0 - x).abs() < 1e-9, "{z0} vs {x}");
+}

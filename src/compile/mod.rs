@@ -22,7 +22,31 @@ pub fn load_model(path: impl AsRef<Path>) -> Result<Model> {
     if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
         return crate::description::urdf::compile_urdf_str(&text, &name, path.parent());
     }
-    compile_str(&text, &name)
+    compile_str(&text, &name).map_err(|e| {
+        wrong_kind(
+            e,
+            &text,
+            &["model:", "duration:"],
+            "this looks like a scenario file (it has `model:` and `duration:`), but a model file was expected",
+            "run scenarios with `compound simulate FILE`; `check`, `fk`, `ik` and `selfmotion` take a model file",
+        )
+    })
+}
+
+/// When a file fails with "unknown field" and has all the top-level `keys` of the
+/// other kind of file, say which kind of file was expected instead.
+pub(crate) fn wrong_kind(e: Error, text: &str, keys: &[&str], message: &str, help: &str) -> Error {
+    let top_level = |k: &str| text.lines().any(|l| l.starts_with(k));
+    match e {
+        Error::Model(mut d)
+            if d.message.contains("unknown field") && keys.iter().all(|k| top_level(k)) =>
+        {
+            d.message = format!("{message} ({})", d.message);
+            d.help = Some(help.into());
+            Error::Model(d)
+        }
+        e => e,
+    }
 }
 
 /// Parse and compile YAML text; `name` is used in messages.
@@ -42,6 +66,14 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> Res
         name: name.to_string(),
         text: text.to_string(),
     };
+    if let Some((pos, tag)) = unknown_yaml_tag(text) {
+        return Err(src.diag(
+            pos,
+            "",
+            format!("unknown YAML tag '{}'", crate::error::excerpt(&tag, 40)),
+            Some("remove the tag: the format uses plain YAML values (only the standard !!str, !!int, !!float, !!bool, !!null, !!seq and !!map tags are accepted)".into()),
+        ));
+    }
     match serde_saphyr::from_str::<T>(text) {
         Ok(spec) => Ok((spec, src)),
         Err(e) => {
@@ -50,13 +82,65 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> Res
                 .map(|l| Pos::from_location(&l))
                 .unwrap_or_default();
             let msg = yaml_message(&e);
-            let help = yaml_help(&msg);
+            let line = text
+                .lines()
+                .nth((pos.line.max(1) - 1) as usize)
+                .unwrap_or("");
+            let help = if msg.contains("mapping") && line.trim_start().starts_with("inertia:") {
+                Some("write the inertia as a mapping of its components about the centre of mass, e.g. `inertia: {izz: 40}` (ixx, iyy, izz, ixy, ixz, iyz)".into())
+            } else {
+                yaml_help(&msg)
+            };
             Err(src.diag(pos, "", msg, help))
         }
     }
 }
 
+/// The first tag in `text` that is not a YAML core-schema tag (`!weird`), with its
+/// position. Syntax errors are left to the deserializer, which locates them.
+fn unknown_yaml_tag(text: &str) -> Option<(Pos, String)> {
+    if !text.contains('!') {
+        return None;
+    }
+    for ev in granit_parser::Parser::new_from_str(text) {
+        let (ev, span) = ev.ok()?;
+        if let Some(tag) = ev.tag() {
+            if !tag.is_yaml_core_schema() {
+                // The event starts at the value; the tag is the last '!' before it.
+                let line = span.start.line();
+                let col = span.start.col();
+                let tag_col = text
+                    .lines()
+                    .nth(line.saturating_sub(1))
+                    .and_then(|l| {
+                        let before: String = l.chars().take(col + 1).collect();
+                        before.rfind('!').map(|b| before[..b].chars().count())
+                    })
+                    .unwrap_or(col);
+                let p = Pos {
+                    line: line as u64,
+                    column: tag_col as u64 + 1,
+                    len: tag.original().chars().count().max(1) as u64,
+                };
+                return Some((p, tag.original()));
+            }
+        }
+    }
+    None
+}
+
 fn yaml_message(e: &serde_saphyr::Error) -> String {
+    let text = e.to_string();
+    if text.contains("budget") {
+        return format!(
+            "the YAML file exceeds the reader's limits ({}): a file may have up to about 250 000 YAML values (several thousand bodies) and a nesting depth of a few hundred; split the model or check that it is the right file",
+            crate::error::excerpt(text.lines().next().unwrap_or(""), 120)
+        );
+    }
+    yaml_first_line(e)
+}
+
+fn yaml_first_line(e: &serde_saphyr::Error) -> String {
     // The library's Display may embed its own location/snippet; keep the first line.
     let full = e.to_string();
     let mut first = full
@@ -96,6 +180,8 @@ fn yaml_help(msg: &str) -> Option<String> {
         Some("use one of the listed values".into())
     } else if msg.contains("missing field") {
         Some("add the field; docs/format.md lists what each element needs".into())
+    } else if msg.contains("invalid type: string") {
+        Some("this field takes a plain number: remove the quotes (quoted expressions such as \"sqrt(2)/2\" are allowed only where docs/format.md says so)".into())
     } else if msg.contains("invalid type") {
         Some("numbers may be written as plain numbers or as quoted expressions such as \"sqrt(2)/2\"".into())
     } else {
@@ -137,6 +223,8 @@ pub(crate) fn pos<T>(s: &Spanned<T>) -> Pos {
 pub(crate) struct Ctx<'a> {
     pub src: &'a Source,
     pub params: HashMap<String, f64>,
+    /// Whether the file may declare `parameters:` (models do, scenarios do not).
+    pub has_parameters: bool,
 }
 
 impl<'a> Ctx<'a> {
@@ -215,7 +303,9 @@ impl<'a> Ctx<'a> {
                     };
                     known.sort();
                     known.dedup();
-                    let help = if let Some(d) = did_you_mean(&name, known.iter().copied()) {
+                    let help = if !self.has_parameters {
+                        "this file has no parameters: write a number, or an expression of numbers and pi (names of parameters are known only in model files)".to_string()
+                    } else if let Some(d) = did_you_mean(&name, known.iter().copied()) {
                         format!("did you mean '{d}'?")
                     } else if known.is_empty() {
                         format!(
@@ -287,6 +377,7 @@ pub(crate) fn resolve_parameters<'a>(
     let mut ctx = Ctx {
         src,
         params: HashMap::new(),
+        has_parameters: true,
     };
     let by_name: HashMap<&str, (&Name, &Num)> = params
         .iter()
@@ -326,7 +417,10 @@ pub(crate) fn resolve_parameters<'a>(
 }
 
 /// The parameters that the expression of `v` refers to and that are declared.
-fn parameter_dependencies<'b>(v: &Num, by_name: &HashMap<&'b str, (&'b Name, &'b Num)>) -> Vec<&'b str> {
+fn parameter_dependencies<'b>(
+    v: &Num,
+    by_name: &HashMap<&'b str, (&'b Name, &'b Num)>,
+) -> Vec<&'b str> {
     let mut out = Vec::new();
     if let NumSpec::Expr(s) = &v.value {
         if let Ok(e) = Expr::parse(s) {

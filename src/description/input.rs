@@ -63,7 +63,9 @@ pub fn read_input(path: &Path, what: &str) -> Result<String> {
         let at = e.utf8_error().valid_up_to();
         io_error(
             path,
-            format!("the {what} file is not UTF-8 text (invalid byte at offset {at}): save it as UTF-8"),
+            format!(
+                "the {what} file is not UTF-8 text (invalid byte at offset {at}): save it as UTF-8"
+            ),
         )
     })
 }

@@ -59,6 +59,28 @@ pub fn parse_urdf(text: &str, name: &str, base_dir: Option<&Path>) -> Result<(Mo
         name: name.to_string(),
         text: text.to_string(),
     };
+    if let Some(at) = ["xmlns:xacro", "<xacro:", "${"]
+        .iter()
+        .filter_map(|m| text.find(m))
+        .min()
+    {
+        let line = text[..at].matches('\n').count() as u64 + 1;
+        let column = text[..at]
+            .rsplit('\n')
+            .next()
+            .map_or(0, |l| l.chars().count()) as u64
+            + 1;
+        return Err(src.diag(
+            Pos {
+                line,
+                column,
+                len: 2,
+            },
+            "",
+            "the file still contains xacro macros (`xacro:` elements or `${…}` substitutions), which compound does not expand",
+            Some("expand it with xacro first: `xacro robot.urdf.xacro > robot.urdf`".into()),
+        ));
+    }
     let doc = match Document::parse(text) {
         Ok(d) => d,
         Err(e) => {

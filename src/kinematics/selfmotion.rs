@@ -71,10 +71,38 @@ fn point(model: &Model, eval: &ChartEvaluator, chart0: &Chart, chart: usize) -> 
     }
 }
 
+/// The most grid points [`sample_grid`] and [`for_each_grid_point`] visit
+/// (`steps^(n − m)`; each is a Newton solve).
+pub const MAX_GRID_POINTS: usize = 1_000_000;
+
+/// The number of points of a grid of `steps` points along each of `nv`
+/// self-motion coordinates, `steps^nv`, refused (with the size and the limit) when
+/// it overflows or exceeds [`MAX_GRID_POINTS`].
+pub fn grid_size(steps: usize, nv: usize) -> Result<usize> {
+    let total = u32::try_from(nv)
+        .ok()
+        .and_then(|e| steps.max(1).checked_pow(e))
+        .filter(|&t| t <= MAX_GRID_POINTS);
+    total.ok_or_else(|| {
+        Error::numerical(
+            "self-motion",
+            format!(
+                "a grid of {steps} points along each of {nv} self-motion coordinates has {steps}^{nv} points, more than the limit of {MAX_GRID_POINTS}"
+            ),
+            vec![],
+            Some(format!(
+                "use fewer steps (at most {} per coordinate for {nv} coordinates)",
+                (MAX_GRID_POINTS as f64).powf(1.0 / nv.max(1) as f64).floor()
+            )),
+        )
+    })
+}
+
 /// Sample SMM(z) over a grid of v on the chart at `q0` (no transitions). `ranges`
 /// gives (lo, hi) per self-motion coordinate; `steps` points per coordinate. The
 /// grid is traversed in serpentine order so that every solve is warm-started from
 /// a neighbour. Points where the chart does not reach are skipped and counted.
+/// Holds every point in memory: see [`for_each_grid_point`] to stream them.
 pub fn sample_grid(
     model: &Model,
     q0: &[f64],
@@ -82,6 +110,25 @@ pub fn sample_grid(
     ranges: &[(f64, f64)],
     steps: usize,
 ) -> Result<(Vec<SelfMotionPoint>, usize)> {
+    let mut out = Vec::with_capacity(grid_size(steps, model.nv())?);
+    let skipped = for_each_grid_point(model, q0, z, ranges, steps, &mut |p| {
+        out.push(p.clone());
+        Ok(())
+    })?;
+    Ok((out, skipped))
+}
+
+/// [`sample_grid`] handing each point to `on_point` as it is computed (constant
+/// memory); an error from `on_point` stops the walk. Returns the number of grid
+/// points the chart does not reach.
+pub fn for_each_grid_point(
+    model: &Model,
+    q0: &[f64],
+    z: &[f64],
+    ranges: &[(f64, f64)],
+    steps: usize,
+    on_point: &mut dyn FnMut(&SelfMotionPoint) -> Result<()>,
+) -> Result<usize> {
     let nv = model.nv();
     if ranges.len() != nv {
         return Err(Error::numerical(
@@ -94,6 +141,7 @@ pub fn sample_grid(
             Some("give one lo:hi range per self-motion coordinate".into()),
         ));
     }
+    let total = grid_size(steps, nv)?;
     let chart = Chart::new(model, q0)?;
     let mut eval = ChartEvaluator::new(model, &chart);
     let steps = steps.max(1);
@@ -107,35 +155,34 @@ pub fn sample_grid(
     // Move to z at the first grid point.
     let first: Vec<f64> = ranges.iter().map(|r| at(*r, 0)).collect();
     continue_to(model, &chart, &mut eval, z, &first, 50)?;
-    let total = steps.pow(nv as u32);
-    let mut out = Vec::with_capacity(total);
     let mut skipped = 0;
     let mut idx = vec![0usize; nv];
     for flat in 0..total {
-        // serpentine multi-index
+        // serpentine multi-index (steps^(d+1) ≤ total: no overflow)
         let mut rem = flat;
         for d in 0..nv {
             let i = rem % steps;
             rem /= steps;
             idx[d] = i;
         }
+        let mut stride = 1usize;
         for d in 0..nv.saturating_sub(1) {
-            let higher: usize = flat / steps.pow((d + 1) as u32);
-            if higher % 2 == 1 {
+            stride *= steps;
+            if (flat / stride) % 2 == 1 {
                 idx[d] = steps - 1 - idx[d];
             }
         }
         let v: Vec<f64> = (0..nv).map(|d| at(ranges[d], idx[d])).collect();
         let saved = eval.clone();
         match continue_to(model, &chart, &mut eval, z, &v, 4) {
-            Ok(()) => out.push(point(model, &eval, &chart, 0)),
+            Ok(()) => on_point(&point(model, &eval, &chart, 0))?,
             Err(_) => {
                 skipped += 1;
                 eval = saved;
             }
         }
     }
-    Ok((out, skipped))
+    Ok(skipped)
 }
 
 /// Walk SMM(z) continuously from the assembled configuration `q0`: each step moves

@@ -428,7 +428,16 @@ fn located(src: &Source, p: Pos, el: &str, e: Error) -> Error {
 pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario> {
     let path = path.as_ref();
     let text = crate::description::input::read_input(path, "scenario")?;
-    let (spec, src): (ScenarioSpec, Source) = parse_yaml(&text, &path.display().to_string())?;
+    let (spec, src): (ScenarioSpec, Source) = parse_yaml(&text, &path.display().to_string())
+        .map_err(|e| {
+            crate::compile::wrong_kind(
+                e,
+                &text,
+                &["bodies:", "joints:"],
+                "this looks like a model file (it has `bodies:` and `joints:`), but a scenario file was expected",
+                "write a scenario that names the model (`model: FILE`, `duration:`, `integrator:`; see docs/format.md), or use `compound check FILE` for a model",
+            )
+        })?;
     compile_scenario(&spec, &src, path.parent().unwrap_or(Path::new(".")))
 }
 
@@ -437,6 +446,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
     let ctx = Ctx {
         src,
         params: HashMap::new(),
+        has_parameters: false,
     };
     let model_path = base.join(&spec.model.value);
     if !model_path.exists() {
@@ -466,6 +476,34 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         }
         None => 0.01,
     };
+    let rp = spec
+        .record
+        .as_ref()
+        .and_then(|r| r.dt.as_ref())
+        .map(pos)
+        .unwrap_or_else(|| pos(&spec.duration));
+    if record_dt > duration {
+        return Err(ctx.err(
+            rp,
+            "record",
+            format!(
+                "the recording interval {record_dt} s is longer than the duration {duration} s"
+            ),
+            Some(
+                "choose record.dt at most the duration (a few hundred samples per run is typical)"
+                    .into(),
+            ),
+        ));
+    }
+    let samples = duration / record_dt + 1.0;
+    if samples > MAX_SAMPLES {
+        return Err(ctx.err(
+            rp,
+            "record",
+            format!("{duration} s recorded every {record_dt} s is {samples:.3e} samples, more than the limit of {MAX_SAMPLES:.0e}"),
+            Some(format!("record less often: record.dt ≥ {:.3e} s for this duration", duration / (MAX_SAMPLES - 1.0))),
+        ));
+    }
     let integrator = spec.integrator.value;
     let ip = pos(&spec.integrator);
     match integrator {
@@ -491,6 +529,14 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         IntegratorSpec::Dopri54 { rtol, atol, .. } => {
             if !(rtol > 0.0 && atol > 0.0) {
                 return Err(ctx.err(ip, "integrator", "rtol and atol must be positive", None));
+            }
+            if !(rtol >= 1e-14 && rtol < 1.0) {
+                return Err(ctx.err(
+                    ip,
+                    "integrator",
+                    format!("rtol = {rtol:e} is outside [1e-14, 1): below 1e-14 the step control asks for more than double precision gives"),
+                    Some("use rtol between 1e-12 and 1e-3".into()),
+                ));
             }
         }
     }
@@ -761,13 +807,32 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         (Some(c), None) => c.initial_velocity(&model, &q0)?,
         _ => qdot0,
     };
+    let name = spec.name.clone().unwrap_or_else(|| {
+        Path::new(&src.name)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    if let Some(problem) = crate::simulation::run_dir::run_name_problem(&name) {
+        let p = src
+            .text
+            .lines()
+            .position(|l| l.starts_with("name:"))
+            .map(|i| Pos {
+                line: i as u64 + 1,
+                column: 1,
+                len: 4,
+            })
+            .unwrap_or_default();
+        return Err(ctx.err(
+            p,
+            "name",
+            format!("the scenario name '{}' cannot name a run directory: {problem}", crate::error::excerpt(&name, 80)),
+            Some("use a plain file name such as loader_free_fall (the run is written to out/<name>); give --out DIR for another place".into()),
+        ));
+    }
     Ok(Scenario {
-        name: spec.name.clone().unwrap_or_else(|| {
-            Path::new(&src.name)
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default()
-        }),
+        name,
         model_path,
         model,
         forces,
@@ -1087,102 +1152,77 @@ impl Scenario {
     }
 }
 
-/// Write `trajectory.csv` and `summary.json` into `dir`.
-pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+pub use crate::simulation::run_dir::write::write_outputs;
+
+/// A constraint residual above this (m or rad) is flagged in the summary.
+pub const RESIDUAL_WARN: f64 = 1e-3;
+/// A constraint residual above this (m or rad) makes the run meaningless.
+pub const RESIDUAL_MEANINGLESS: f64 = 1e-1;
+/// A relative energy drift (conservative runs) above this is flagged.
+pub const DRIFT_WARN: f64 = 1e-2;
+/// A relative energy drift (conservative runs) above this makes the run meaningless.
+pub const DRIFT_MEANINGLESS: f64 = 0.5;
+/// The most samples a recording may have (duration / record.dt + 1): every sample
+/// is kept in memory for the metrics and the convergence check.
+pub const MAX_SAMPLES: f64 = 1_000_000.0;
+
+/// A quality flag of a finished run (in `summary.json` and on stderr).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RunFlag {
+    /// The quantity (`max_constraint_residual`, `energy_drift`, `convergence`).
+    pub what: String,
+    /// Its value (`null` in JSON when it could not be computed).
+    pub value: Option<f64>,
+    /// The limit it exceeds.
+    pub limit: f64,
+    /// Whether the result cannot be trusted at all (the CLI exits non-zero).
+    pub meaningless: bool,
+    /// What it means and what to do.
+    pub message: String,
+}
+
+/// The quality flags of a run: a constraint residual or (conservative runs) an
+/// energy drift far outside the expected range, and a convergence check that
+/// could not compare the runs (too few samples) or found them far apart.
+pub fn run_flags(scn: &Scenario, run: &Run) -> Vec<RunFlag> {
     let tr = &run.trajectory;
-    let names = scn.model.coordinate_names();
-    let mut csv = String::new();
-    let mut header = vec!["t".to_string()];
-    header.extend(names.iter().cloned());
-    header.extend(names.iter().map(|n| format!("{n}_dot")));
-    header.extend(["kinetic_energy", "potential_energy", "constraint_residual"].map(String::from));
-    let outs: Vec<String> = scn.model.outputs.iter().map(|o| o.name.clone()).collect();
-    if let Some(c) = &run.control {
-        for o in &outs {
-            header.push(format!("z_{o}"));
-            header.push(format!("z_{o}_d"));
-        }
-        header.extend(names.iter().map(|n| format!("P_{n}")));
-        header.push("power".into());
-        if c.tracks_self_motion {
-            for i in 0..scn.model.nv() {
-                header.push(format!("v{}", i + 1));
-                header.push(format!("v{}_d", i + 1));
-            }
+    let mut flags = Vec::new();
+    let res = tr.residual.iter().copied().fold(0.0, f64::max);
+    if !(res <= RESIDUAL_WARN) {
+        let bad = !(res <= RESIDUAL_MEANINGLESS);
+        flags.push(RunFlag {
+            what: "max_constraint_residual".into(),
+            value: res.is_finite().then_some(res),
+            limit: if bad { RESIDUAL_MEANINGLESS } else { RESIDUAL_WARN },
+            meaningless: bad,
+            message: format!("the constraints are violated by up to {res:.3e}: the mechanism came apart; use a smaller step or tolerance, or Baumgarte projection"),
+        });
+    }
+    if scn.forces.is_conservative() && scn.controller.is_none() {
+        let d = tr.energy_drift();
+        if !(d <= DRIFT_WARN) {
+            let bad = !(d <= DRIFT_MEANINGLESS);
+            flags.push(RunFlag {
+                what: "energy_drift".into(),
+                value: d.is_finite().then_some(d),
+                limit: if bad { DRIFT_MEANINGLESS } else { DRIFT_WARN },
+                meaningless: bad,
+                message: format!("the total energy of a conservative run changed by {:.1} %: use a smaller step or tolerance", 100.0 * d),
+            });
         }
     }
-    csv.push_str(&header.join(","));
-    csv.push('\n');
-    for i in 0..tr.t.len() {
-        let mut row = vec![format!("{:.9}", tr.t[i])];
-        row.extend(tr.q[i].iter().map(|v| format!("{v:.15e}")));
-        row.extend(tr.qdot[i].iter().map(|v| format!("{v:.15e}")));
-        row.extend([tr.kinetic[i], tr.potential[i], tr.residual[i]].map(|v| format!("{v:.15e}")));
-        if let Some(c) = &run.control {
-            for j in 0..outs.len() {
-                row.push(format!("{:.15e}", c.z[i][j]));
-                row.push(format!("{:.15e}", c.z_d[i][j]));
-            }
-            row.extend(c.p[i].iter().map(|v| format!("{v:.15e}")));
-            row.push(format!("{:.15e}", c.power[i]));
-            if c.tracks_self_motion {
-                for j in 0..scn.model.nv() {
-                    row.push(format!("{:.15e}", c.v0[i][j]));
-                    row.push(format!("{:.15e}", c.v_d[i][j]));
-                }
-            }
+    if let Some((_, d)) = run.convergence {
+        if tr.t.len() < 3 || !d.is_finite() {
+            flags.push(RunFlag {
+                what: "convergence".into(),
+                value: None,
+                limit: 0.0,
+                meaningless: true,
+                message: "the convergence check could not compare the run with the refined run (fewer than 3 samples, or different sample times): record more samples".into(),
+            });
         }
-        csv.push_str(&row.join(","));
-        csv.push('\n');
     }
-    let p = dir.join("trajectory.csv");
-    std::fs::write(&p, csv).map_err(|source| Error::Io {
-        path: p.clone(),
-        source,
-    })?;
-    let conservative = scn.forces.is_conservative() && scn.controller.is_none();
-    let summary = serde_json::json!({
-        "scenario": scn.name,
-        "model": std::fs::canonicalize(&scn.model_path).unwrap_or_else(|_| scn.model_path.clone()).display().to_string(),
-        "formulation": scn.options.formulation,
-        "integrator": scn.options.integrator,
-        "duration": scn.options.duration,
-        "record_dt": scn.options.record_dt,
-        "steps": tr.stats.steps,
-        "rejected_steps": tr.stats.rejected,
-        "rhs_evaluations": tr.stats.rhs_evals,
-        "chart_transitions": tr.chart_transitions,
-        "max_constraint_residual": tr.residual.iter().copied().fold(0.0, f64::max),
-        "energy_drift": if conservative { serde_json::json!(tr.energy_drift()) } else { serde_json::Value::Null },
-        "energy_drift_note": if conservative { "relative change of T + V (conservative forces only)" } else { "not meaningful: dissipative or non-conservative forces act" },
-        "final_kinetic_energy": tr.kinetic.last(),
-        "convergence": run.convergence.map(|(spec, d)| serde_json::json!({"refined_integrator": spec, "max_q_difference": d})),
-        "wall_time_s": tr.wall_time,
-    });
-    let p = dir.join("summary.json");
-    std::fs::write(
-        &p,
-        serde_json::to_string_pretty(&summary).unwrap_or_default(),
-    )
-    .map_err(|source| Error::Io {
-        path: p.clone(),
-        source,
-    })?;
-    if run.control.is_some() {
-        let m = compute_metrics(scn, run)?;
-        let p = dir.join("metrics.json");
-        std::fs::write(&p, serde_json::to_string_pretty(&m).unwrap_or_default()).map_err(
-            |source| Error::Io {
-                path: p.clone(),
-                source,
-            },
-        )?;
-    }
-    Ok(())
+    flags
 }
 
 /// The metrics of §5.3 for a controlled run: kinetic energy and power means,

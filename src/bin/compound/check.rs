@@ -21,6 +21,12 @@ pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     // Only report an assembly when it actually moved the configuration.
     let changed = assembled && q0 != m.q_guess;
     let report = compound::analysis::check::check_report(&m, &q0, changed);
+    if m.gravity.iter().all(|g| *g == 0.0) {
+        writeln!(
+            std::io::stderr(),
+            "warning: gravity is [0, 0, 0]: the model has moving coordinates but no weight, so a free simulation stays at rest; give `gravity: [0, 0, -9.81]` unless that is intended"
+        )?;
+    }
     if a.json {
         writeln!(
             stdout,

@@ -1,6 +1,6 @@
 //! `compound fk MODEL --y ...`: forward kinematics q = f(y) by continuation from q0.
 
-use crate::util::{named, output_names, parse_list, print_named, Failure};
+use crate::util::{check_steps, named, output_names, parse_list, print_named, Failure, MAX_STEPS};
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
@@ -27,7 +27,7 @@ pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     let y = parse_list(&a.y, "y", m.ny())?;
     let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
     let y0: Vec<f64> = m.inputs.iter().map(|c| q0[c.0]).collect();
-    let steps = a.steps.max(1);
+    let steps = check_steps(a.steps, MAX_STEPS)?;
     let ys: Vec<Vec<f64>> = (1..=steps)
         .map(|s| {
             y0.iter()

@@ -1,6 +1,8 @@
 //! `compound ik MODEL --z ... [--v ...]`: inverse kinematics q = g(z, v) on the chart at q0.
 
-use crate::util::{input_names, named, parse_list, print_named, Failure};
+use crate::util::{
+    check_steps, input_names, limit_warnings, named, parse_list, print_named, Failure, MAX_STEPS,
+};
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
@@ -35,15 +37,20 @@ pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
         Some(v) => parse_list(&v, "v", m.nv())?,
         None => chart.v_bar.iter().copied().collect(),
     };
+    let steps = check_steps(a.steps, MAX_STEPS)?;
     let mut eval = ChartEvaluator::new(&m, &chart);
-    compound::kinematics::selfmotion::continue_to(&m, &chart, &mut eval, &z, &v, a.steps)?;
+    compound::kinematics::selfmotion::continue_to(&m, &chart, &mut eval, &z, &v, steps)?;
     let q: Vec<f64> = eval.q.iter().copied().collect();
+    let warnings = limit_warnings(&m, &q);
+    for w in &warnings {
+        writeln!(std::io::stderr(), "{w}")?;
+    }
     let y: Vec<f64> = m.inputs.iter().map(|c| q[c.0]).collect();
     if a.json {
         writeln!(
             stdout,
             "{}",
-            json!({"q": named(&m.coordinate_names(), &q), "y": named(&input_names(&m), &y), "v": v, "v_bar": chart.v_bar.iter().collect::<Vec<_>>()})
+            json!({"q": named(&m.coordinate_names(), &q), "y": named(&input_names(&m), &y), "v": v, "v_bar": chart.v_bar.iter().collect::<Vec<_>>(), "within_limits": warnings.is_empty(), "limit_warnings": warnings})
         )?;
     } else {
         print_named(stdout, "q", &m.coordinate_names(), &q)?;

@@ -57,15 +57,35 @@ fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Parse the command line; help, version and usage errors are printed here so
+/// that a closed or full stdout/stderr is an exit code, never a panic.
+fn parse() -> Result<Cli, ExitCode> {
+    Cli::try_parse().map_err(|e| {
+        let text = e.render().to_string();
+        let (mut out, code): (Box<dyn Write>, u8) = if e.use_stderr() {
+            (Box::new(std::io::stderr()), 2)
+        } else {
+            (Box::new(std::io::stdout()), 0)
+        };
+        match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+            Ok(()) => ExitCode::from(code),
+            Err(_) => ExitCode::from(code.max(1)),
+        }
+    })
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match parse() {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
     let mut stdout = std::io::stdout().lock();
     match run(cli, &mut stdout) {
         Ok(()) => ExitCode::SUCCESS,
         // The reader went away (`compound check m.yaml | head -1`): not an error.
         Err(Failure::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(Failure::Stdout(e)) => {
-            let _ = writeln!(std::io::stderr(), "error: writing to stdout: {e}");
+            let _ = writeln!(std::io::stderr(), "error: writing the output: {e}");
             ExitCode::FAILURE
         }
         Err(Failure::Compound(e)) => {

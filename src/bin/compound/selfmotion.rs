@@ -1,7 +1,11 @@
 //! `compound selfmotion MODEL --z ...`: sample the self-motion manifold SMM(z).
 
-use crate::util::{input_names, parse_list, usage, Failure};
-use compound::{Error, Model, Result};
+use crate::util::{
+    excerpt, input_names, limit_warnings, parse_list, usage, within_limits, Failure,
+};
+use compound::kinematics::selfmotion::SelfMotionPoint;
+use compound::simulation::run_dir::write::write_file_atomic;
+use compound::{Model, Result};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -20,9 +24,12 @@ pub struct Args {
     /// Points per self-motion coordinate.
     #[arg(long, default_value_t = 21)]
     steps: usize,
-    /// Output CSV file.
+    /// Output CSV file (written to a temporary file beside it, renamed when complete).
     #[arg(long)]
     out: PathBuf,
+    /// Keep only the points whose coordinates are all within their limits.
+    #[arg(long)]
+    feasible_only: bool,
 }
 
 /// Parse `lo:hi,lo:hi,...`.
@@ -36,7 +43,8 @@ fn parse_ranges(s: &str) -> Result<Vec<(f64, f64)>> {
             ab.len(),
         ) else {
             return Err(usage(format!(
-                "--v-range: expected lo:hi per coordinate, got '{p}'"
+                "--v-range: expected lo:hi per coordinate, got '{}'",
+                excerpt(p)
             )));
         };
         r.push((a, b));
@@ -44,25 +52,23 @@ fn parse_ranges(s: &str) -> Result<Vec<(f64, f64)>> {
     Ok(r)
 }
 
-/// The CSV text of the sampled points.
-fn points_csv(m: &Model, pts: &[compound::kinematics::selfmotion::SelfMotionPoint]) -> String {
-    let mut w = String::new();
+/// The CSV header of the sampled points.
+fn header(m: &Model) -> String {
     let mut header: Vec<String> = (0..m.nv()).map(|i| format!("v{}", i + 1)).collect();
     header.extend(input_names(m).iter().map(|n| format!("y_{n}")));
     header.extend(m.coordinate_names());
-    w.push_str(&header.join(","));
-    w.push('\n');
-    for p in pts {
-        let row: Vec<String> =
-            p.v.iter()
-                .chain(&p.y)
-                .chain(&p.q)
-                .map(|x| format!("{x:.15e}"))
-                .collect();
-        w.push_str(&row.join(","));
-        w.push('\n');
+    header.join(",")
+}
+
+/// One CSV row of a sampled point.
+fn write_row(w: &mut impl Write, p: &SelfMotionPoint) -> std::io::Result<()> {
+    for (i, x) in p.v.iter().chain(&p.y).chain(&p.q).enumerate() {
+        if i > 0 {
+            write!(w, ",")?;
+        }
+        write!(w, "{x:.15e}")?;
     }
-    w
+    writeln!(w)
 }
 
 /// Run the command.
@@ -75,16 +81,58 @@ pub fn run(a: Args) -> std::result::Result<(), Failure> {
         Some(s) => parse_ranges(&s)?,
         None => chart.v_bar.iter().map(|v| (v - 0.2, v + 0.2)).collect(),
     };
-    let (pts, skipped) =
-        compound::kinematics::selfmotion::sample_grid(&m, &q0, &z, &ranges, a.steps)?;
-    std::fs::write(&a.out, points_csv(&m, &pts)).map_err(|source| Error::Io {
+    // Refuse an oversized grid before any solve.
+    compound::kinematics::selfmotion::grid_size(a.steps, m.nv())?;
+    let (mut written, mut infeasible, mut skipped) = (0usize, 0usize, 0usize);
+    let mut first_warning = None;
+    let io = |source| compound::Error::Io {
         path: a.out.clone(),
         source,
+    };
+    write_file_atomic(&a.out, &mut |w| {
+        writeln!(w, "{}", header(&m)).map_err(io)?;
+        skipped = compound::kinematics::selfmotion::for_each_grid_point(
+            &m,
+            &q0,
+            &z,
+            &ranges,
+            a.steps,
+            &mut |p| {
+                if !within_limits(&m, &p.q) {
+                    infeasible += 1;
+                    if first_warning.is_none() {
+                        first_warning = limit_warnings(&m, &p.q).into_iter().next();
+                    }
+                    if a.feasible_only {
+                        return Ok(());
+                    }
+                }
+                written += 1;
+                write_row(w, p).map_err(io)
+            },
+        )?;
+        Ok(())
     })?;
+    if infeasible > 0 {
+        writeln!(
+            std::io::stderr(),
+            "warning: {infeasible} point(s) have coordinates outside their limits ({}){}, e.g. {}",
+            if a.feasible_only { "left out" } else { "kept" },
+            if a.feasible_only {
+                ""
+            } else {
+                "; --feasible-only leaves them out"
+            },
+            first_warning
+                .unwrap_or_default()
+                .trim_start_matches("warning: ")
+        )?;
+    }
+    let pts = written;
     writeln!(
         std::io::stderr(),
         "wrote {} points to {}{}",
-        pts.len(),
+        pts,
         a.out.display(),
         if skipped > 0 {
             format!(" ({skipped} grid points outside the chart's reach were skipped)")

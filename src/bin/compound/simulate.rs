@@ -4,11 +4,15 @@
 
 use crate::util::Failure;
 use compound::formulation::FormulationKind;
-use compound::simulation::scenario::{load_scenario, write_outputs};
+use compound::simulation::run_dir::write::write_run;
+use compound::simulation::scenario::{load_scenario, run_flags};
 use std::io::Write;
 use std::path::PathBuf;
 
 /// Run a scenario file: writes DIR/trajectory.csv and DIR/summary.json.
+///
+/// The run directory is written into a temporary directory beside DIR and renamed
+/// into place when complete; a previous run in DIR is replaced whole.
 #[derive(clap::Args)]
 pub struct Args {
     /// Scenario file (.yaml).
@@ -69,8 +73,16 @@ pub fn run(a: Args) -> Result<(), Failure> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    write_outputs(&scn, &run, &dir)?;
-    let plots = compound::plot::plot_run(&dir)?;
+    let mut plots = Vec::new();
+    write_run(&scn, &run, &dir, &mut |stage| {
+        plots = compound::plot::plot_run(stage)?;
+        Ok(())
+    })?;
+    let flags = run_flags(&scn, &run);
+    for f in &flags {
+        let level = if f.meaningless { "error" } else { "warning" };
+        writeln!(std::io::stderr(), "{level}: {}: {}", f.what, f.message)?;
+    }
     if !a.quiet {
         let mut err = std::io::stderr().lock();
         let tr = &run.trajectory;
@@ -100,6 +112,18 @@ pub fn run(a: Args) -> Result<(), Failure> {
             dir.display(),
             dir.display()
         )?;
+    }
+    if flags.iter().any(|f| f.meaningless) {
+        return Err(compound::Error::numerical(
+            "simulate",
+            format!(
+                "the result in {} is meaningless (flagged in summary.json)",
+                dir.display()
+            ),
+            vec![],
+            Some("see the flags above".into()),
+        )
+        .into());
     }
     Ok(())
 }

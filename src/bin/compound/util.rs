@@ -29,20 +29,75 @@ pub fn usage(msg: impl Into<String>) -> Error {
 }
 
 pub fn parse_list(s: &str, what: &str, n: usize) -> Result<Vec<f64>> {
-    let v: std::result::Result<Vec<f64>, _> =
-        s.split(',').map(|x| x.trim().parse::<f64>()).collect();
-    let v = v.map_err(|_| {
-        usage(format!(
-            "--{what}: expected {n} comma-separated numbers, got '{s}'"
-        ))
-    })?;
-    if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != n {
         return Err(usage(format!(
-            "--{what}: expected {n} finite numbers, got {}",
-            v.len()
+            "--{what}: expected {n} comma-separated numbers, got {} in '{}'",
+            parts.len(),
+            excerpt(s)
         )));
     }
-    Ok(v)
+    parts
+        .iter()
+        .enumerate()
+        .map(|(i, x)| match x.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(_) => Err(usage(format!(
+                "--{what}: value {} ('{}') is not a finite number",
+                i + 1,
+                excerpt(x)
+            ))),
+            Err(_) => Err(usage(format!(
+                "--{what}: value {} ('{}') is not a number",
+                i + 1,
+                excerpt(x)
+            ))),
+        })
+        .collect()
+}
+
+/// At most 80 characters of `s` (user text echoed in a message).
+pub fn excerpt(s: &str) -> String {
+    compound::error::excerpt(s, 80)
+}
+
+/// The most continuation steps of `fk` and `ik` (each is a Newton solve, and `fk`
+/// keeps the path).
+pub const MAX_STEPS: usize = 100_000;
+
+/// `--steps`, refused when 0 or above [`MAX_STEPS`].
+pub fn check_steps(steps: usize, max: usize) -> Result<usize> {
+    if steps == 0 || steps > max {
+        return Err(usage(format!(
+            "--steps {steps} is outside 1..={max}: give a number of steps in that range"
+        )));
+    }
+    Ok(steps)
+}
+
+/// One warning per coordinate of `q` outside its declared limits.
+pub fn limit_warnings(m: &Model, q: &[f64]) -> Vec<String> {
+    m.coordinates
+        .iter()
+        .zip(q)
+        .filter_map(|(c, &x)| {
+            let (lo, hi) = c.limits?;
+            (x < lo || x > hi).then(|| {
+                format!(
+                    "warning: {} = {x:.6} is outside its limits [{lo}, {hi}]",
+                    c.name
+                )
+            })
+        })
+        .collect()
+}
+
+/// Whether every coordinate of `q` is within its declared limits.
+pub fn within_limits(m: &Model, q: &[f64]) -> bool {
+    m.coordinates
+        .iter()
+        .zip(q)
+        .all(|(c, &x)| c.limits.is_none_or(|(lo, hi)| (lo..=hi).contains(&x)))
 }
 
 pub fn named(names: &[String], v: &[f64]) -> serde_json::Value {
