@@ -275,3 +275,20 @@ fn simulate_and_check_name_the_expected_kind_of_file() {
     let (ok, _, err) = run_cli(&["check", "/dev/zero"]);
     assert!(!ok && err.contains("not a regular file"), "{err}");
 }
+
+#[test]
+fn models_without_coordinates_are_reported_not_looped_on() {
+    let dir = std::env::temp_dir().join(format!("compound_cli_k0_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let empty = dir.join("empty.yaml");
+    std::fs::write(&empty, "").unwrap();
+    let e = empty.to_str().unwrap();
+    let (ok, out, err) = run_cli(&["check", "--json", e]);
+    assert!(ok, "{err}");
+    assert!(err.contains("k = 0"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["k"], 0);
+    let (ok, _, err) = run_cli(&["fk", e, "--y", "1"]);
+    assert!(!ok && err.contains("k = 0"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -17,22 +17,46 @@ fn compile_err(text: &str) -> String {
 // ---- class 1: models without coordinates
 
 #[test]
-fn models_without_coordinates_are_refused() {
+fn models_without_coordinates_evaluate_and_cannot_be_simulated() {
     let fixed_only = "name: f\nbodies:\n  - {name: b, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 1}}\njoints:\n  - {name: j, type: fixed, parent: ground, child: b}\n";
-    for text in ["", "name: x\n", "name: x\nbodies: []\n", fixed_only] {
-        let msg = compile_err(text);
-        assert!(msg.contains("k = 0"), "{text:?}: {msg}");
-        assert!(msg.contains("m.yaml"), "{text:?}: {msg}");
+    let d = tmp("k0");
+    for (i, text) in ["", "name: x\n", "name: x\nbodies: []\n", fixed_only]
+        .iter()
+        .enumerate()
+    {
+        let m = compile_str(text, "m.yaml").unwrap_or_else(|e| panic!("{text:?}: {e}"));
+        assert_eq!(m.nq(), 0);
+        // The Jacobian pass terminates (it looped forever at k = 0).
+        let mut data = compound::Data::new(&m);
+        data.update_jacobians(&m, &[]);
+        assert!(data.phi.is_empty());
+        let model = d.join(format!("m{i}.yaml"));
+        std::fs::write(&model, text).unwrap();
+        let scn = d.join("s.yaml");
+        std::fs::write(
+            &scn,
+            format!(
+                "model: {}\nduration: 1\nintegrator: {{method: rk4, dt: 1.0e-3}}\n",
+                model.display()
+            ),
+        )
+        .unwrap();
+        let msg = match load_scenario(&scn) {
+            Ok(_) => panic!("{text:?}: a model without coordinates was simulated"),
+            Err(e) => e.to_string(),
+        };
+        assert!(msg.contains("k = 0") && msg.contains("s.yaml:1:"), "{msg}");
     }
 }
 
 #[test]
-fn urdf_without_moving_joints_is_refused() {
+fn urdf_without_moving_joints_has_no_coordinates() {
     let urdf = r#"<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
 <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>"#;
-    let e = compound::description::urdf::compile_urdf_str(urdf, "r.urdf", None)
-        .expect_err("no coordinates");
-    assert!(e.to_string().contains("k = 0"), "{e}");
+    let m = compound::description::urdf::compile_urdf_str(urdf, "r.urdf", None).unwrap();
+    assert_eq!(m.nq(), 0);
+    let mut data = compound::Data::new(&m);
+    data.update_jacobians(&m, &[]);
 }
 
 // ---- class 2: no unbounded recursion

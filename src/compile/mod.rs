@@ -1491,20 +1491,6 @@ fn check_dimensions(model: &Model, ctx: &Ctx, spec: &ModelSpec) -> Result<()> {
         .or_else(|| spec.constraints.first().map(|c| pos(&c.kind)))
         .or_else(|| spec.joints.first().map(|j| pos(&j.name)))
         .unwrap_or_default();
-    if k == 0 {
-        let p = spec
-            .joints
-            .first()
-            .map(|j| pos(&j.name))
-            .or_else(|| key_pos(ctx.src, "joints"))
-            .unwrap_or_default();
-        return Err(ctx.err(
-            p,
-            "model",
-            "the model has no generalized coordinates (k = 0): no joint moves and no actuator is declared, so there is nothing to analyse or simulate",
-            Some("add bodies connected by revolute, prismatic or free joints (fixed joints add no coordinate); docs/format.md shows a minimal model".into()),
-        ));
-    }
     if nc + n != k {
         let list: Vec<String> = model
             .constraints

@@ -368,6 +368,40 @@ impl<'a> Parser<'a> {
     }
 }
 
+/// Prints the expression fully parenthesised, so that parsing the text gives an
+/// expression of the same value: `Expr::parse(&e.to_string())` evaluates exactly
+/// as `e` (property tested in tests/properties.rs).
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Expr::Num(v) if *v < 0.0 => write!(f, "(-{:?})", -v),
+            Expr::Num(v) => write!(f, "{v:?}"),
+            Expr::Var(n, _) => write!(f, "{n}"),
+            Expr::Neg(a) => write!(f, "(-{a})"),
+            Expr::Bin(op, a, b) => {
+                let o = match op {
+                    BinOp::Add => '+',
+                    BinOp::Sub => '-',
+                    BinOp::Mul => '*',
+                    BinOp::Div => '/',
+                    BinOp::Pow => '^',
+                };
+                write!(f, "({a} {o} {b})")
+            }
+            Expr::Call(func, args, _) => {
+                write!(f, "{}(", func.name())?;
+                for (i, a) in args.iter().enumerate() {
+                    if i > 0 {
+                        write!(f, ", ")?;
+                    }
+                    write!(f, "{a}")?;
+                }
+                write!(f, ")")
+            }
+        }
+    }
+}
+
 impl Expr {
     /// Parse an expression. Refuses expressions nested deeper than
     /// [`MAX_EXPR_DEPTH`] or larger than [`MAX_EXPR_NODES`], so that parsing,

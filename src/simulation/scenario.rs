@@ -462,6 +462,14 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         ));
     }
     let model = crate::load_model(&model_path)?;
+    if model.nq() == 0 {
+        return Err(ctx.err(
+            pos(&spec.model),
+            "model",
+            format!("the model '{}' has no generalized coordinates (k = 0): nothing can move, so there is nothing to simulate", spec.model.value),
+            Some("add bodies connected by revolute, prismatic or free joints (fixed joints add no coordinate)".into()),
+        ));
+    }
     let duration = ctx.num(&spec.duration, "duration")?;
     if duration <= 0.0 {
         return Err(ctx.err(pos(&spec.duration), "duration", "must be positive", None));

@@ -17,11 +17,18 @@ pub struct Args {
 /// Run the command.
 pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     let m = compound::load_model(&a.model)?;
+    if m.nq() == 0 {
+        writeln!(
+            std::io::stderr(),
+            "warning: {}",
+            crate::util::NO_COORDINATES
+        )?;
+    }
     let (q0, assembled) = compound::analysis::check::initial_configuration(&m)?;
     // Only report an assembly when it actually moved the configuration.
     let changed = assembled && q0 != m.q_guess;
     let report = compound::analysis::check::check_report(&m, &q0, changed);
-    if m.gravity.iter().all(|g| *g == 0.0) {
+    if m.nq() > 0 && m.gravity.iter().all(|g| *g == 0.0) {
         writeln!(
             std::io::stderr(),
             "warning: gravity is [0, 0, 0]: the model has moving coordinates but no weight, so a free simulation stays at rest; give `gravity: [0, 0, -9.81]` unless that is intended"

@@ -24,6 +24,7 @@ pub struct Args {
 /// Run the command.
 pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     let m = compound::load_model(&a.model)?;
+    crate::util::require_coordinates(&m, "fk")?;
     let y = parse_list(&a.y, "y", m.ny())?;
     let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
     let y0: Vec<f64> = m.inputs.iter().map(|c| q0[c.0]).collect();

@@ -30,6 +30,7 @@ pub struct Args {
 pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     use compound::kinematics::chart::{Chart, ChartEvaluator};
     let m = compound::load_model(&a.model)?;
+    crate::util::require_coordinates(&m, "ik")?;
     let z = parse_list(&a.z, "z", m.nz())?;
     let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
     let chart = Chart::new(&m, &q0)?;

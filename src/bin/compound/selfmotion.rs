@@ -74,6 +74,7 @@ fn write_row(w: &mut impl Write, p: &SelfMotionPoint) -> std::io::Result<()> {
 /// Run the command.
 pub fn run(a: Args) -> std::result::Result<(), Failure> {
     let m = compound::load_model(&a.model)?;
+    crate::util::require_coordinates(&m, "selfmotion")?;
     let z = parse_list(&a.z, "z", m.nz())?;
     let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
     let chart = compound::kinematics::chart::Chart::new(&m, &q0)?;

@@ -75,6 +75,19 @@ pub fn check_steps(steps: usize, max: usize) -> Result<usize> {
     Ok(steps)
 }
 
+/// The message for a model without coordinates (k = 0).
+pub const NO_COORDINATES: &str = "the model has no generalized coordinates (k = 0): no joint moves and no actuator is declared, so nothing moves";
+
+/// Refuse a model without coordinates for a command that needs motion.
+pub fn require_coordinates(m: &Model, command: &str) -> Result<()> {
+    if m.nq() == 0 {
+        return Err(usage(format!(
+            "{command}: {NO_COORDINATES}; add bodies connected by revolute, prismatic or free joints (fixed joints add no coordinate)"
+        )));
+    }
+    Ok(())
+}
+
 /// One warning per coordinate of `q` outside its declared limits.
 pub fn limit_warnings(m: &Model, q: &[f64]) -> Vec<String> {
     m.coordinates
