@@ -17,15 +17,36 @@ use std::path::Path;
 /// format; `.urdf` files as URDF with our extension elements.
 pub fn load_model(path: impl AsRef<Path>) -> Result<Model> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::description::input::read_input(path, "model")?;
     let name = path.display().to_string();
     if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
         return crate::description::urdf::compile_urdf_str(&text, &name, path.parent());
     }
-    compile_str(&text, &name)
+    compile_str(&text, &name).map_err(|e| {
+        wrong_kind(
+            e,
+            &text,
+            &["model:", "duration:"],
+            "this looks like a scenario file (it has `model:` and `duration:`), but a model file was expected",
+            "run scenarios with `compound simulate FILE`; `check`, `fk`, `ik` and `selfmotion` take a model file",
+        )
+    })
+}
+
+/// When a file fails with "unknown field" and has all the top-level `keys` of the
+/// other kind of file, say which kind of file was expected instead.
+pub(crate) fn wrong_kind(e: Error, text: &str, keys: &[&str], message: &str, help: &str) -> Error {
+    let top_level = |k: &str| text.lines().any(|l| l.starts_with(k));
+    match e {
+        Error::Model(mut d)
+            if d.message.contains("unknown field") && keys.iter().all(|k| top_level(k)) =>
+        {
+            d.message = format!("{message} ({})", d.message);
+            d.help = Some(help.into());
+            Error::Model(d)
+        }
+        e => e,
+    }
 }
 
 /// Parse and compile YAML text; `name` is used in messages.
@@ -45,6 +66,14 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> Res
         name: name.to_string(),
         text: text.to_string(),
     };
+    if let Some((pos, tag)) = unknown_yaml_tag(text) {
+        return Err(src.diag(
+            pos,
+            "",
+            format!("unknown YAML tag '{}'", crate::error::excerpt(&tag, 40)),
+            Some("remove the tag: the format uses plain YAML values (only the standard !!str, !!int, !!float, !!bool, !!null, !!seq and !!map tags are accepted)".into()),
+        ));
+    }
     match serde_saphyr::from_str::<T>(text) {
         Ok(spec) => Ok((spec, src)),
         Err(e) => {
@@ -53,13 +82,65 @@ pub fn parse_yaml<T: serde::de::DeserializeOwned>(text: &str, name: &str) -> Res
                 .map(|l| Pos::from_location(&l))
                 .unwrap_or_default();
             let msg = yaml_message(&e);
-            let help = yaml_help(&msg);
+            let line = text
+                .lines()
+                .nth((pos.line.max(1) - 1) as usize)
+                .unwrap_or("");
+            let help = if msg.contains("mapping") && line.trim_start().starts_with("inertia:") {
+                Some("write the inertia as a mapping of its components about the centre of mass, e.g. `inertia: {izz: 40}` (ixx, iyy, izz, ixy, ixz, iyz)".into())
+            } else {
+                yaml_help(&msg)
+            };
             Err(src.diag(pos, "", msg, help))
         }
     }
 }
 
+/// The first tag in `text` that is not a YAML core-schema tag (`!weird`), with its
+/// position. Syntax errors are left to the deserializer, which locates them.
+fn unknown_yaml_tag(text: &str) -> Option<(Pos, String)> {
+    if !text.contains('!') {
+        return None;
+    }
+    for ev in granit_parser::Parser::new_from_str(text) {
+        let (ev, span) = ev.ok()?;
+        if let Some(tag) = ev.tag() {
+            if !tag.is_yaml_core_schema() {
+                // The event starts at the value; the tag is the last '!' before it.
+                let line = span.start.line();
+                let col = span.start.col();
+                let tag_col = text
+                    .lines()
+                    .nth(line.saturating_sub(1))
+                    .and_then(|l| {
+                        let before: String = l.chars().take(col + 1).collect();
+                        before.rfind('!').map(|b| before[..b].chars().count())
+                    })
+                    .unwrap_or(col);
+                let p = Pos {
+                    line: line as u64,
+                    column: tag_col as u64 + 1,
+                    len: tag.original().chars().count().max(1) as u64,
+                };
+                return Some((p, tag.original()));
+            }
+        }
+    }
+    None
+}
+
 fn yaml_message(e: &serde_saphyr::Error) -> String {
+    let text = e.to_string();
+    if text.contains("budget") {
+        return format!(
+            "the YAML file exceeds the reader's limits ({}): a file may have up to about 250 000 YAML values (several thousand bodies) and a nesting depth of a few hundred; split the model or check that it is the right file",
+            crate::error::excerpt(text.lines().next().unwrap_or(""), 120)
+        );
+    }
+    yaml_first_line(e)
+}
+
+fn yaml_first_line(e: &serde_saphyr::Error) -> String {
     // The library's Display may embed its own location/snippet; keep the first line.
     let full = e.to_string();
     let mut first = full
@@ -99,6 +180,8 @@ fn yaml_help(msg: &str) -> Option<String> {
         Some("use one of the listed values".into())
     } else if msg.contains("missing field") {
         Some("add the field; docs/format.md lists what each element needs".into())
+    } else if msg.contains("invalid type: string") {
+        Some("this field takes a plain number: remove the quotes (quoted expressions such as \"sqrt(2)/2\" are allowed only where docs/format.md says so)".into())
     } else if msg.contains("invalid type") {
         Some("numbers may be written as plain numbers or as quoted expressions such as \"sqrt(2)/2\"".into())
     } else {
@@ -140,6 +223,8 @@ pub(crate) fn pos<T>(s: &Spanned<T>) -> Pos {
 pub(crate) struct Ctx<'a> {
     pub src: &'a Source,
     pub params: HashMap<String, f64>,
+    /// Whether the file may declare `parameters:` (models do, scenarios do not).
+    pub has_parameters: bool,
 }
 
 impl<'a> Ctx<'a> {
@@ -218,7 +303,9 @@ impl<'a> Ctx<'a> {
                     };
                     known.sort();
                     known.dedup();
-                    let help = if let Some(d) = did_you_mean(&name, known.iter().copied()) {
+                    let help = if !self.has_parameters {
+                        "this file has no parameters: write a number, or an expression of numbers and pi (names of parameters are known only in model files)".to_string()
+                    } else if let Some(d) = did_you_mean(&name, known.iter().copied()) {
                         format!("did you mean '{d}'?")
                     } else if known.is_empty() {
                         format!(
@@ -290,6 +377,7 @@ pub(crate) fn resolve_parameters<'a>(
     let mut ctx = Ctx {
         src,
         params: HashMap::new(),
+        has_parameters: true,
     };
     let by_name: HashMap<&str, (&Name, &Num)> = params
         .iter()
@@ -322,52 +410,81 @@ pub(crate) fn resolve_parameters<'a>(
     }
     let mut names: Vec<&str> = by_name.keys().copied().collect();
     names.sort();
-    fn visit<'b>(
-        name: &'b str,
-        by_name: &HashMap<&'b str, (&'b Name, &'b Num)>,
-        declared: &[&str],
-        ctx: &mut Ctx,
-        stack: &mut Vec<&'b str>,
-    ) -> Result<()> {
-        if ctx.params.contains_key(name) {
-            return Ok(());
-        }
-        let (k, v) = by_name[name];
-        if let Some(start) = stack.iter().position(|s| *s == name) {
-            let mut cycle = stack[start..].to_vec();
-            cycle.push(name);
-            return Err(ctx.err(
-                pos(k),
-                format!("parameter '{name}'"),
-                format!(
-                    "parameters depend on each other in a cycle: {}",
-                    cycle.join(" -> ")
-                ),
-                Some("define one of them by a number".into()),
-            ));
-        }
-        stack.push(name);
-        if let NumSpec::Expr(s) = &v.value {
-            if let Ok(e) = Expr::parse(s) {
-                let mut vars = Vec::new();
-                e.variables(&mut vars);
-                for (dep, _) in vars {
-                    if let Some((dk, _)) = by_name.get_key_value(dep.as_str()) {
-                        visit(dk, by_name, declared, ctx, stack)?;
-                    }
+    for n in &names {
+        resolve_parameter(n, &by_name, &names, &mut ctx)?;
+    }
+    Ok(ctx)
+}
+
+/// The parameters that the expression of `v` refers to and that are declared.
+fn parameter_dependencies<'b>(
+    v: &Num,
+    by_name: &HashMap<&'b str, (&'b Name, &'b Num)>,
+) -> Vec<&'b str> {
+    let mut out = Vec::new();
+    if let NumSpec::Expr(s) = &v.value {
+        if let Ok(e) = Expr::parse(s) {
+            let mut vars = Vec::new();
+            e.variables(&mut vars);
+            for (dep, _) in vars {
+                if let Some((dk, _)) = by_name.get_key_value(dep.as_str()) {
+                    out.push(*dk);
                 }
             }
         }
+    }
+    out
+}
+
+/// Evaluate parameter `name` after the parameters it depends on: a depth-first
+/// topological order with an explicit stack (a chain of 10⁵ dependent parameters
+/// needs no deep recursion), refusing cycles with the cycle named.
+fn resolve_parameter<'b>(
+    name: &'b str,
+    by_name: &HashMap<&'b str, (&'b Name, &'b Num)>,
+    declared: &[&str],
+    ctx: &mut Ctx,
+) -> Result<()> {
+    if ctx.params.contains_key(name) {
+        return Ok(());
+    }
+    // (parameter, its dependencies, the next dependency to visit)
+    let mut stack: Vec<(&'b str, Vec<&'b str>, usize)> =
+        vec![(name, parameter_dependencies(by_name[name].1, by_name), 0)];
+    let mut on_stack: HashSet<&'b str> = HashSet::from([name]);
+    while let Some((top, deps, next)) = stack.last_mut() {
+        if let Some(&dep) = deps.get(*next) {
+            *next += 1;
+            if ctx.params.contains_key(dep) {
+                continue;
+            }
+            if on_stack.contains(dep) {
+                let start = stack.iter().position(|(s, _, _)| *s == dep).unwrap_or(0);
+                let mut cycle: Vec<&str> = stack[start..].iter().map(|(s, _, _)| *s).collect();
+                cycle.push(dep);
+                let (k, _) = by_name[dep];
+                return Err(ctx.err(
+                    pos(k),
+                    format!("parameter '{dep}'"),
+                    format!(
+                        "parameters depend on each other in a cycle: {}",
+                        cycle.join(" -> ")
+                    ),
+                    Some("define one of them by a number".into()),
+                ));
+            }
+            on_stack.insert(dep);
+            stack.push((dep, parameter_dependencies(by_name[dep].1, by_name), 0));
+            continue;
+        }
+        let top = *top;
+        let (_, v) = by_name[top];
+        let val = ctx.num_in(v, &format!("parameter '{top}'"), Some(declared))?;
+        ctx.params.insert(top.to_string(), val);
+        on_stack.remove(top);
         stack.pop();
-        let val = ctx.num_in(v, &format!("parameter '{name}'"), Some(declared))?;
-        ctx.params.insert(name.to_string(), val);
-        Ok(())
     }
-    for n in &names {
-        let mut stack = Vec::new();
-        visit(n, &by_name, &names, &mut ctx, &mut stack)?;
-    }
-    Ok(ctx)
+    Ok(())
 }
 
 /// `w-1` → `w_1`: a valid identifier close to `s`, if there is an obvious one.
