@@ -14,7 +14,8 @@
 //! Euler parameters. The library evaluates R(e) = (2e0² − 1) I + 2(ẽẽᵀ + e0 [ẽ]×)
 //! for every e, not only on the sphere eᵀe = 1, and differentiates it there: off the
 //! sphere R(e) = |e|² Q(e) + (|e|² − 1) I with Q(e) the rotation of e/|e|, so the
-//! column of J_ω along the radial direction e is not zero and M e ≠ 0 in general. Only
+//! body Jacobians' column along the radial direction e is not zero; the recursive
+//! dynamics uses the joint model ω = 2E(e) ė, which has M e = 0. Only
 //! the restriction of M and S to directions tangent to the sphere is physical (the
 //! normalisation row eᵀ ė = 0 of Φ_q removes the rest). Where a spherical joint is
 //! present the tests therefore use unit e, tangent ė, and compare S projected onto
@@ -228,9 +229,12 @@ fn mass_matrix_symmetric_and_positive_definite_on_constraint_tangent_space() {
         while done < 20 {
             tries += 1;
             assert!(tries <= 200, "{name}: assembly failed too often");
-            let Some(q) = assembled_q(&model, &mut rng) else {
+            let Some(mut q) = assembled_q(&model, &mut rng) else {
                 continue;
             };
+            // unit to round-off (assembly leaves |e| − 1 at its tolerance, and the
+            // pose map is a rotation only on the sphere)
+            normalize_euler(&model, &mut q);
             let qd = random_qdot(&model, &q, &mut rng);
             dy.update(&model, &mut data, &q, &qd);
             let m = &dy.m;
@@ -259,10 +263,13 @@ fn mass_matrix_symmetric_and_positive_definite_on_constraint_tangent_space() {
                 let iw = DMatrix::from_fn(3, 3, |i, j| iw[(i, j)]);
                 mref += body.mass * jv.transpose() * &jv + jw.transpose() * iw * jw;
             }
+            // (on the tangent space of the Euler spheres: the body Jacobians of the
+            // pose map have a non-rigid radial column, the recursive M has none)
+            let pt = tangent_projector(&model, &q);
             assert!(
-                (&mref - m).amax() <= 1e-13 * mmax,
+                (&pt * (&mref - m) * &pt).amax() <= 1e-13 * mmax,
                 "{name}: M differs from Σ m JvᵀJv + JωᵀIwJω by {:e}",
-                (&mref - m).amax()
+                (&pt * (&mref - m) * &pt).amax()
             );
             // T = ½ q̇ᵀ M q̇ equals Σ ½ m |v|² + ½ ωᵀ I_w ω from the body velocities.
             let mut t = 0.0;
@@ -377,8 +384,8 @@ fn velocity_product_force_matches_lagrangian_and_gravity_is_minus_grad_potential
                 (&p * &terms.s).as_slice(),
                 (&p * &s_ref).as_slice()
             );
-            // Q^A = −∂V/∂q, every direction (V depends on q through the COM only and
-            // J_v is its ambient Jacobian, so no projection is needed).
+            // Q^A = −∂V/∂q, in every direction tangent to the Euler spheres (the
+            // radial direction carries no motion in the joint model 2E(e)).
             let z = vec![0.0; k];
             let mut qa_ref = DVector::zeros(k);
             for i in 0..k {
@@ -386,7 +393,7 @@ fn velocity_product_force_matches_lagrangian_and_gravity_is_minus_grad_potential
                 let vm = eval(&model, &axpy(&q, -h, &unit(k, i)), &z).v;
                 qa_ref[i] = -(vp - vm) / (2.0 * h);
             }
-            let err = (&terms.qa - &qa_ref).amax();
+            let err = (&p * (&terms.qa - &qa_ref)).amax();
             assert!(
                 err <= 1e-7 * terms.qa.amax().max(1.0),
                 "{name} #{trial}: Q^A = {:?} vs −∂V/∂q = {:?}",

@@ -1,9 +1,14 @@
-//! Dynamics terms from the autodiff body kinematics (§4.2): the mass matrix M(q),
-//! the velocity-product force S(q, q̇) and the gravity force Q^A(q), with the sign
-//! convention of docs/equations.md: M q̈ − S − Q^A = generalized applied force.
+//! Dynamics terms (§4.2): the mass matrix M(q), the velocity-product force S(q, q̇)
+//! and the gravity force Q^A(q), with the sign convention of docs/equations.md:
+//! M q̈ − S − Q^A = generalized applied force.
 //!
-//! Per body b with mass m, centre-of-mass Jacobian J_v, angular-velocity Jacobian
-//! J_ω (world frame) and world inertia I_w = R I Rᵀ:
+//! Computed on the spanning tree by the recursive algorithms of Featherstone, Rigid
+//! Body Dynamics Algorithms (2008): M and Q^A by the composite-rigid-body algorithm
+//! ([`crba`], §6.2), S by the recursive Newton–Euler algorithm ([`rnea`], §5.3), in
+//! spatial vectors of ground coordinates ([`crate::math::spatial`], [`tree`]).
+//! Coordinates that are not joint coordinates (actuator lengths) have zero rows.
+//!
+//! The earlier assembly from per-body Jacobians,
 //!
 //! ```text
 //! M   = Σ m J_vᵀ J_v + J_ωᵀ I_w J_ω
@@ -11,16 +16,21 @@
 //! Q^A = Σ m J_vᵀ g
 //! ```
 //!
-//! J̇ q̇ comes from one second-order dual pass along q̇ (Φ''-style second directional
-//! derivatives of the centre of mass and of R), nothing is hand-derived per model.
+//! with J̇ q̇ from a second-order dual pass, is kept as
+//! [`Dynamics::assemble_from_body_jacobians`], the test oracle of the recursive one.
 
+pub mod crba;
 pub mod forces;
 pub mod proximity;
+pub mod rnea;
+pub mod tree;
 
+use crate::math::spatial::{Force, Inertia, Motion};
 use crate::math::{cross, Mat3, Vec3};
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
+use tree::SpatialTree;
 
 /// Preallocated dynamics terms at (q, q̇). The kinematic data they are assembled
 /// from lives in a [`Data`] owned by the caller (a formulation shares the one its
@@ -35,7 +45,12 @@ pub struct Dynamics {
     pub qa: DVector<f64>,
     /// q̇ the terms were computed with.
     pub qdot: DVector<f64>,
-    iw: Vec<Mat3<f64>>,
+    /// The spatial tree (joint columns, body inertias and velocities) of the last
+    /// evaluation.
+    pub tree: SpatialTree,
+    composite: Vec<Inertia>,
+    acc: Vec<Motion>,
+    force: Vec<Force>,
 }
 
 impl Dynamics {
@@ -47,7 +62,10 @@ impl Dynamics {
             s: DVector::zeros(k),
             qa: DVector::zeros(k),
             qdot: DVector::zeros(k),
-            iw: vec![[[0.0; 3]; 3]; model.bodies.len()],
+            tree: SpatialTree::new(model),
+            composite: vec![Inertia::ZERO; model.bodies.len()],
+            acc: vec![Motion::ZERO; model.bodies.len()],
+            force: vec![Force::ZERO; model.bodies.len()],
         }
     }
 
@@ -59,9 +77,38 @@ impl Dynamics {
         self.assemble(model, data, qdot);
     }
 
-    /// Assemble M, S, Q^A from `data`, whose Jacobians and second-order pass (along
-    /// `qdot`) are up to date.
+    /// M, Q^A (CRBA) and S (RNEA) at (`d.q`, `qdot`): `d` needs only its
+    /// configuration `q` (set by every evaluation pass of [`Data`]).
     pub fn assemble(&mut self, model: &Model, d: &Data, qdot: &[f64]) {
+        self.assemble_at(model, d.q.as_slice(), qdot);
+    }
+
+    /// M, Q^A (CRBA) and S (RNEA) at (q, q̇), without any kinematic data.
+    pub fn assemble_at(&mut self, model: &Model, q: &[f64], qdot: &[f64]) {
+        self.qdot.copy_from_slice(qdot);
+        self.tree.update(model, q, qdot);
+        crba::composite_rigid_body(
+            model,
+            &self.tree,
+            &mut self.composite,
+            &mut self.m,
+            &mut self.qa,
+        );
+        rnea::velocity_product_force(
+            model,
+            &self.tree,
+            qdot,
+            &mut self.acc,
+            &mut self.force,
+            &mut self.s,
+        );
+    }
+
+    /// The former assembly from per-body Jacobians, kept as the test oracle of
+    /// [`Dynamics::assemble`]: `d` must have its Jacobians and second-order pass
+    /// (along `qdot`) up to date.
+    #[doc(hidden)]
+    pub fn assemble_from_body_jacobians(&mut self, model: &Model, d: &Data, qdot: &[f64]) {
         let k = model.nq();
         self.qdot.copy_from_slice(qdot);
         self.m.fill(0.0);
@@ -86,7 +133,6 @@ impl Dynamics {
                     iw[i][j] = ri[i][0] * r[j][0] + ri[i][1] * r[j][1] + ri[i][2] * r[j][2];
                 }
             }
-            self.iw[b] = iw;
             let rv = 3 * b;
             // translational part: −m J̇_v q̇
             let av = d.jv_dot_a[b];

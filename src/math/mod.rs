@@ -3,6 +3,7 @@
 
 pub mod jet;
 pub mod linalg;
+pub mod spatial;
 
 use num_dual::DualNum;
 use std::fmt::Debug;

@@ -1,0 +1,50 @@
+//! The velocity-product force S(q, q̇) by the recursive Newton–Euler algorithm
+//! (Featherstone, Rigid Body Dynamics Algorithms, 2008, §5.3, Table 5.1, in ground
+//! coordinates), with q̈ = 0 and no gravity: the joint forces it returns are
+//! C(q, q̇) q̇, and in the paper's convention M q̈ − S − Q^A = P this is −S.
+//!
+//! Outward: a_b = a_parent + v_parent ×ₘ (S q̇) (the joint columns are fixed in the
+//! parent's joint frame, and no joint of the format has a velocity-product term of
+//! its own, [`super::tree`]); f_b = I_b a_b + v_b ×* I_b v_b.
+//! Inward: τ_i = S_iᵀ f_b for the columns of b's joint, f_parent += f_b.
+
+use super::tree::SpatialTree;
+use crate::math::spatial::{Force, Motion};
+use crate::model::Model;
+use nalgebra::DVector;
+
+/// S(q, q̇) by the RNEA into `s`; `acc` and `force` are scratch of one entry per
+/// body, `tree` is up to date at (q, q̇).
+pub fn velocity_product_force(
+    model: &Model,
+    tree: &SpatialTree,
+    qdot: &[f64],
+    acc: &mut [Motion],
+    force: &mut [Force],
+    s: &mut DVector<f64>,
+) {
+    s.fill(0.0);
+    acc[0] = Motion::ZERO;
+    for j in &model.joints {
+        let (p, b) = (j.parent.0, j.child.0);
+        let mut rel = Motion::ZERO;
+        for &c in &j.coords {
+            rel = rel.add_scaled(&tree.columns[c.0], qdot[c.0]);
+        }
+        let a = acc[p].add(&tree.velocity[p].cross_motion(&rel));
+        acc[b] = a;
+        let v = &tree.velocity[b];
+        let i = &tree.inertia[b];
+        force[b] = i.apply(&a).add(&v.cross_force(&i.apply(v)));
+    }
+    for j in model.joints.iter().rev() {
+        let (p, b) = (j.parent.0, j.child.0);
+        let f = force[b];
+        for &c in &j.coords {
+            s[c.0] = -tree.columns[c.0].dot_force(&f);
+        }
+        if p != 0 {
+            force[p] = force[p].add(&f);
+        }
+    }
+}

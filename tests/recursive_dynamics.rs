@@ -1,0 +1,207 @@
+//! The recursive dynamics (CRBA for M and Q^A, RNEA for S; Featherstone 2008,
+//! §6.2 and §5.3) against the former assembly from per-body Jacobians and
+//! second-order duals, kept as the oracle (`Dynamics::assemble_from_body_jacobians`):
+//! M, S and Q^A equal to 1e-12 (relative to the largest entry of each, at least 1)
+//! on every shipped model (YAML and URDF) and on a tree that has every joint kind
+//! (revolute and prismatic about oblique axes behind rotated joint frames, fixed,
+//! spherical in Euler parameters below a moving body, two branches), at random
+//! states.
+//!
+//! Spherical joints: the oracle differentiates R(e) off the sphere eᵀe = 1 as well,
+//! so its Jacobian column along the radial direction e is not a rigid motion; the
+//! recursive algorithms use the motion subspace 2E(e), which has none (M e = 0).
+//! Only the tangent part is physical, so where a spherical joint is present the test
+//! uses unit e and tangent ė and compares P M P, P Q^A and the equations of motion
+//! P (M q̈ − S − Q^A) at a consistent q̈ (eᵀq̈ = −ėᵀė, random tangent part), with
+//! P = I − e eᵀ on each Euler block. Everything else is compared entry by entry.
+
+mod common;
+use common::*;
+use compound::dynamics::Dynamics;
+use compound::model::JointKind;
+use compound::{Data, Model};
+use nalgebra::{DMatrix, DVector};
+
+const EVERY_JOINT: &str = r#"
+name: every_joint
+gravity: [0.3, -1.2, -9.81]
+bodies:
+  - {name: base, mass: 4.0, com: [0.1, 0.05, 0.2],
+     inertia: {matrix: [[0.05, 0.004, -0.002], [0.004, 0.06, 0.003], [-0.002, 0.003, 0.03]]}}
+  - {name: slider, mass: 1.5, com: [0.02, -0.03, 0.1], inertia: {principal: [0.01, 0.02, 0.015]}}
+  - {name: tool, mass: 0.7, com: [0.0, 0.1, 0.05], inertia: {principal: [0.003, 0.002, 0.004]}}
+  - {name: ball, mass: 2.0, com: [0.05, -0.02, 0.3],
+     inertia: {matrix: [[0.04, 0.002, 0.001], [0.002, 0.05, -0.003], [0.001, -0.003, 0.02]]}}
+  - {name: tip, mass: 0.4, com: [0.1, 0.0, 0.0], inertia: {principal: [0.001, 0.002, 0.002]}}
+  - {name: side, mass: 1.1, com: [0.0, 0.2, 0.0], inertia: {principal: [0.02, 0.01, 0.02]}}
+joints:
+  - {name: j1, type: revolute, parent: ground, child: base,
+     origin: {xyz: [0.1, -0.2, 0.3], rpy: [0.3, -0.5, 0.8]}, axis: [0.2, 0.5, 1.0], coordinate: q1}
+  - {name: j2, type: prismatic, parent: base, child: slider,
+     origin: {xyz: [0.2, 0.1, 0.4], rpy: [-0.4, 0.2, 0.1]}, axis: [1.0, -0.3, 0.4], coordinate: q2}
+  - {name: j3, type: fixed, parent: slider, child: tool,
+     origin: {xyz: [0.0, 0.3, 0.1], rpy: [0.5, 0.0, -0.3]}}
+  - {name: j4, type: spherical, parent: tool, child: ball,
+     origin: {xyz: [0.1, 0.2, 0.0], rpy: [0.1, 0.7, -0.2]}, coordinates: [e0, e1, e2, e3],
+     initial: [1, 0, 0, 0]}
+  - {name: j5, type: revolute, parent: ball, child: tip,
+     origin: {xyz: [0.0, 0.0, 0.5]}, axis: [0, 1, 0], coordinate: q5}
+  - {name: j6, type: revolute, parent: base, child: side,
+     origin: {xyz: [-0.2, 0.0, 0.1], rpy: [0.0, 0.3, 0.0]}, axis: [0, 0, -1], coordinate: q6}
+inputs: [q1, q2, e1, e2, e3, q5, q6]
+"#;
+
+fn models() -> Vec<(String, Model)> {
+    let mut v: Vec<(String, Model)> = std::fs::read_dir(model_path(""))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".yaml") || n.ends_with(".urdf"))
+        .map(|n| (n.clone(), load(&n)))
+        .collect();
+    v.sort_by(|a, b| a.0.cmp(&b.0));
+    assert!(
+        v.len() >= 7,
+        "shipped models: {:?}",
+        v.iter().map(|m| &m.0).collect::<Vec<_>>()
+    );
+    v.push((
+        "every_joint".into(),
+        compound::compile_str(EVERY_JOINT, "every_joint.yaml").unwrap(),
+    ));
+    v
+}
+
+fn random_state(model: &Model, rng: &mut Lcg) -> (Vec<f64>, Vec<f64>) {
+    let mut q: Vec<f64> = model
+        .q_guess
+        .iter()
+        .map(|v| v + rng.range(-0.5, 0.5))
+        .collect();
+    for j in model
+        .joints
+        .iter()
+        .filter(|j| j.kind == JointKind::Spherical)
+    {
+        let n = j.coords.iter().map(|c| q[c.0] * q[c.0]).sum::<f64>().sqrt();
+        for c in &j.coords {
+            q[c.0] /= n;
+        }
+    }
+    let mut qd = rng.vec(model.nq(), 1.5);
+    for b in euler_blocks(model) {
+        let d: f64 = b.iter().map(|&i| q[i] * qd[i]).sum();
+        for i in b {
+            qd[i] -= d * q[i];
+        }
+    }
+    (q, qd)
+}
+
+fn euler_blocks(model: &Model) -> Vec<[usize; 4]> {
+    model
+        .joints
+        .iter()
+        .filter(|j| j.kind == JointKind::Spherical)
+        .map(|j| [j.coords[0].0, j.coords[1].0, j.coords[2].0, j.coords[3].0])
+        .collect()
+}
+
+/// P = I − e eᵀ on every Euler block, and a consistent q̈ (eᵀq̈ = −ėᵀė per block).
+fn projector_and_consistent_qdd(
+    model: &Model,
+    q: &[f64],
+    qd: &[f64],
+    rng: &mut Lcg,
+) -> (DMatrix<f64>, DVector<f64>) {
+    let k = model.nq();
+    let mut p = DMatrix::identity(k, k);
+    let mut qdd = DVector::from_vec(rng.vec(k, 2.0));
+    for b in euler_blocks(model) {
+        let d: f64 = b.iter().map(|&i| q[i] * qdd[i]).sum();
+        let v2: f64 = b.iter().map(|&i| qd[i] * qd[i]).sum();
+        for &i in &b {
+            qdd[i] -= (d + v2) * q[i];
+            for &j in &b {
+                p[(i, j)] -= q[i] * q[j];
+            }
+        }
+    }
+    (p, qdd)
+}
+
+fn max_abs(m: &DMatrix<f64>) -> f64 {
+    m.amax().max(1.0)
+}
+
+fn max_abs_v(v: &DVector<f64>) -> f64 {
+    v.amax().max(1.0)
+}
+
+#[test]
+fn recursive_terms_equal_body_jacobian_assembly_on_every_model() {
+    let mut rng = Lcg(0xC7BA);
+    for (name, model) in models() {
+        let mut data = Data::new(&model);
+        let mut fast = Dynamics::new(&model);
+        let mut oracle = Dynamics::new(&model);
+        let mut worst = [0.0f64; 3];
+        for trial in 0..40 {
+            let (q, qd) = random_state(&model, &mut rng);
+            data.update_jacobians(&model, &q);
+            data.update_second_order(&model, &q, &qd);
+            oracle.assemble_from_body_jacobians(&model, &data, &qd);
+            fast.assemble_at(&model, &q, &qd);
+            let (p, qdd) = projector_and_consistent_qdd(&model, &q, &qd, &mut rng);
+            let eom = |d: &Dynamics| &p * (&d.m * &qdd - &d.s - &d.qa);
+            let em = (&p * (&fast.m - &oracle.m) * &p).amax() / max_abs(&oracle.m);
+            let es = if euler_blocks(&model).is_empty() {
+                (&fast.s - &oracle.s).amax() / max_abs_v(&oracle.s)
+            } else {
+                (eom(&fast) - eom(&oracle)).amax() / max_abs_v(&eom(&oracle))
+            };
+            let eq = (&p * (&fast.qa - &oracle.qa)).amax() / max_abs_v(&oracle.qa);
+            assert!(
+                em <= 1e-12 && es <= 1e-12 && eq <= 1e-12,
+                "{name} #{trial}: M {em:e}, S {es:e}, Q^A {eq:e}\nM fast {}\nM oracle {}\nS fast {}\nS oracle {}",
+                fast.m, oracle.m, fast.s, oracle.s
+            );
+            // the comparison is not vacuous
+            assert!(oracle.m.amax() > 1e-6 && oracle.s.amax() > 1e-9, "{name}");
+            worst = [worst[0].max(em), worst[1].max(es), worst[2].max(eq)];
+        }
+        eprintln!(
+            "{name}: worst M {:.1e}, S {:.1e}, Q^A {:.1e}",
+            worst[0], worst[1], worst[2]
+        );
+    }
+}
+
+/// Branch structure: M_ij = 0 exactly where i and j lie on different branches of
+/// the tree or one of them is an actuator length (the loader's q3).
+#[test]
+fn mass_matrix_zero_across_branches_and_for_actuator_lengths() {
+    let model = compound::compile_str(EVERY_JOINT, "every_joint.yaml").unwrap();
+    let mut dy = Dynamics::new(&model);
+    let mut rng = Lcg(7);
+    let (q, qd) = random_state(&model, &mut rng);
+    dy.assemble_at(&model, &q, &qd);
+    let idx = |n: &str| model.coordinates.iter().position(|c| c.name == n).unwrap();
+    // q6 (side branch) against the spherical and tip coordinates of the other branch
+    for other in ["q2", "e0", "e1", "e2", "e3", "q5"] {
+        assert_eq!(dy.m[(idx("q6"), idx(other))], 0.0, "q6 / {other}");
+    }
+    assert!(dy.m[(idx("q6"), idx("q1"))].abs() > 1e-6);
+    let loader = load("material_loader.yaml");
+    let mut dy = Dynamics::new(&loader);
+    dy.assemble_at(&loader, &loader.q_guess, &vec![0.3; loader.nq()]);
+    let q3 = loader
+        .coordinates
+        .iter()
+        .position(|c| c.name == "q3")
+        .unwrap();
+    for j in 0..loader.nq() {
+        assert_eq!((dy.m[(q3, j)], dy.m[(j, q3)]), (0.0, 0.0));
+    }
+    assert_eq!((dy.s[q3], dy.qa[q3]), (0.0, 0.0));
+}
