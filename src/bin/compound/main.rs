@@ -1,6 +1,7 @@
 //! The `compound` command-line tool: a thin layer over the library, one file per
 //! command. The library never prints; progress bars and summaries live here.
 
+mod bench;
 mod check;
 mod fk;
 mod ik;
@@ -41,6 +42,8 @@ enum Cmd {
     Compare(plot::CompareArgs),
     /// Sample the self-motion manifold SMM(z) over a grid of v (Eq. 4.18).
     Selfmotion(selfmotion::Args),
+    /// Time the dynamics terms, forward dynamics, formulation right-hand sides and a chart evaluation.
+    Bench(bench::Args),
 }
 
 fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
@@ -52,6 +55,7 @@ fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
         Cmd::Plot(a) => plot::run_plot(a)?,
         Cmd::Compare(a) => plot::run_compare(a, stdout)?,
         Cmd::Selfmotion(a) => selfmotion::run(a)?,
+        Cmd::Bench(a) => bench::run(a, stdout)?,
     }
     stdout.flush()?;
     Ok(())

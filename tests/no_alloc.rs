@@ -1,0 +1,98 @@
+//! The per-step path allocates nothing: a counting global allocator (this binary
+//! only) around one right-hand-side evaluation of each formulation and one
+//! evaluation of the dynamics terms, after a first evaluation has warmed every
+//! workspace. The count is per thread, so the test harness's other threads do not
+//! disturb it.
+
+mod common;
+use common::*;
+use compound::dynamics::forces::Forces;
+use compound::dynamics::Dynamics;
+use compound::formulation::{BaumgarteSystem, InputSpaceSystem, OperationalSpaceSystem};
+use compound::integrate::OdeSystem;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(|c| c.get());
+    f();
+    ALLOCATIONS.with(|c| c.get()) - before
+}
+
+#[test]
+fn counter_sees_an_allocation() {
+    let n = allocations(|| {
+        std::hint::black_box(vec![1.0f64; 16]);
+    });
+    assert!(n >= 1);
+}
+
+#[test]
+fn one_rhs_of_each_formulation_allocates_nothing() {
+    for name in ["material_loader.yaml", "spatial_loop.yaml", "four_bar.yaml"] {
+        let model = load(name);
+        let forces = Forces {
+            elements: vec![Forces::limits_from_model(&model, 100.0, 0.01)],
+        };
+        let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+        let mut rng = Lcg(3);
+        let qd: Vec<f64> =
+            compound::formulation::qdot_from_input_velocity(&model, &q0, &rng.vec(model.ny(), 0.2))
+                .unwrap();
+
+        let mut dy = Dynamics::new(&model);
+        dy.assemble_at(&model, &q0, &qd);
+        assert_eq!(
+            allocations(|| dy.assemble_at(&model, &q0, &qd)),
+            0,
+            "{name}: terms"
+        );
+
+        let mut bs = BaumgarteSystem::new(&model, &forces);
+        let x = bs.initial_state(&q0, &qd);
+        let mut dx = vec![0.0; x.len()];
+        bs.rhs(0.0, &x, &mut dx).unwrap();
+        let n = allocations(|| bs.rhs(0.0, &x, &mut dx).unwrap());
+        assert_eq!(n, 0, "{name}: Baumgarte");
+
+        let mut is = InputSpaceSystem::new(&model, &forces, &q0);
+        let x = is.initial_state(&q0, &qd);
+        let mut dx = vec![0.0; x.len()];
+        is.rhs(0.0, &x, &mut dx).unwrap();
+        let n = allocations(|| is.rhs(0.0, &x, &mut dx).unwrap());
+        assert_eq!(n, 0, "{name}: input space");
+
+        if model.nz() > 0 {
+            let mut os = OperationalSpaceSystem::new(&model, &forces, &q0).unwrap();
+            let x = os.initial_state(&q0, &qd);
+            let mut dx = vec![0.0; x.len()];
+            os.rhs(0.0, &x, &mut dx).unwrap();
+            let n = allocations(|| os.rhs(0.0, &x, &mut dx).unwrap());
+            assert_eq!(n, 0, "{name}: operational space");
+        }
+    }
+}
