@@ -1,6 +1,7 @@
 //! The `compound` command-line tool: a thin layer over the library, one file per
 //! command. The library never prints; progress bars and summaries live here.
 
+mod bench;
 mod check;
 mod fk;
 mod ik;
@@ -44,6 +45,8 @@ enum Cmd {
     Selfmotion(selfmotion::Args),
     /// Write DIR/view.html: the run animated, its curves and metrics, for any browser.
     View(view::Args),
+    /// Time the dynamics terms, forward dynamics, formulation right-hand sides and a chart evaluation.
+    Bench(bench::Args),
 }
 
 fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
@@ -56,6 +59,7 @@ fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
         Cmd::Compare(a) => plot::run_compare(a, stdout)?,
         Cmd::Selfmotion(a) => selfmotion::run(a)?,
         Cmd::View(a) => view::run(a)?,
+        Cmd::Bench(a) => bench::run(a, stdout)?,
     }
     stdout.flush()?;
     Ok(())
