@@ -5,6 +5,8 @@
 //! validates it. Every error is located: file, line and column, the element, what is
 //! wrong and what would fix it.
 
+pub mod overrides;
+
 use crate::description::expr::Expr;
 use crate::description::spec::*;
 use crate::error::{did_you_mean, Error, Pos, Result, Source};

@@ -1,6 +1,7 @@
 //! Run a simulation of a model under force elements with any formulation and
 //! integrator, recording q, q̇, energies and the constraint residual at a fixed rate.
 
+pub mod overrides;
 pub mod scenario;
 
 use crate::dynamics::forces::Forces;

@@ -413,6 +413,8 @@ pub struct Scenario {
     pub convergence_check: bool,
     /// Controller, if any.
     pub controller: Option<ControllerConfig>,
+    /// The overrides it was loaded with ([`crate::simulation::overrides`]).
+    pub overrides: Vec<crate::compile::overrides::Override>,
 }
 
 fn located(src: &Source, p: Pos, el: &str, e: Error) -> Error {
@@ -437,6 +439,17 @@ pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario> {
 
 /// Compile a parsed scenario; `base` is the directory model paths are relative to.
 pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Result<Scenario> {
+    compile_scenario_with(spec, src, base, &[])
+}
+
+/// [`compile_scenario`] with overrides of the model's parameters
+/// ([`crate::compile::overrides`]).
+pub fn compile_scenario_with(
+    spec: &ScenarioSpec,
+    src: &Source,
+    base: &Path,
+    model_overrides: &[crate::compile::overrides::Override],
+) -> Result<Scenario> {
     let ctx = Ctx {
         src,
         params: HashMap::new(),
@@ -454,7 +467,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
             Some("the path is relative to the scenario file".into()),
         ));
     }
-    let model = crate::load_model(&model_path)?;
+    let model = crate::compile::overrides::load_model_with(&model_path, model_overrides)?;
     let duration = ctx.num(&spec.duration, "duration")?;
     if duration <= 0.0 {
         return Err(ctx.err(pos(&spec.duration), "duration", "must be positive", None));
@@ -787,6 +800,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         qdot0,
         convergence_check: spec.convergence_check.unwrap_or(true),
         controller,
+        overrides: Vec::new(),
     })
 }
 
@@ -1165,6 +1179,7 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
         "final_kinetic_energy": tr.kinetic.last(),
         "convergence": run.convergence.map(|(spec, d)| serde_json::json!({"refined_integrator": spec, "max_q_difference": d})),
         "wall_time_s": tr.wall_time,
+        "overrides": crate::simulation::overrides::overrides_json(&scn.overrides),
     });
     let p = dir.join("summary.json");
     std::fs::write(

@@ -1,4 +1,4 @@
-//! `compound check MODEL [--json]`: dimensions, constraints and conditioning at q0.
+//! `compound check MODEL [--json] [--set NAME=VALUE ...]`: dimensions, constraints and conditioning at q0.
 
 use crate::util::Failure;
 use std::io::Write;
@@ -12,11 +12,16 @@ pub struct Args {
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Override a model parameter: `--set NAME=VALUE` (repeatable; VALUE a number or
+    /// an expression over the other parameters).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
 }
 
 /// Run the command.
 pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
-    let m = compound::load_model(&a.model)?;
+    let overrides = compound::compile::overrides::parse_overrides(&a.set)?;
+    let m = compound::compile::overrides::load_model_with(&a.model, &overrides)?;
     let (q0, assembled) = compound::analysis::check::initial_configuration(&m)?;
     // Only report an assembly when it actually moved the configuration.
     let changed = assembled && q0 != m.q_guess;

@@ -4,7 +4,8 @@
 
 use crate::util::Failure;
 use compound::formulation::FormulationKind;
-use compound::simulation::scenario::{load_scenario, write_outputs};
+use compound::simulation::overrides::load_scenario_with;
+use compound::simulation::scenario::write_outputs;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -25,6 +26,10 @@ pub struct Args {
     /// No progress bar and no summary on stderr.
     #[arg(long)]
     quiet: bool,
+    /// Override a scenario number (`controller.kp=150`, `duration=2`) or a model
+    /// parameter (`model.NAME=VALUE`); repeatable. docs/sweeps.md lists the keys.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
 }
 
 /// A progress bar on a terminal (none when quiet or not a terminal).
@@ -46,7 +51,8 @@ fn progress_bar(show: bool, message: String) -> Option<indicatif::ProgressBar> {
 /// write the outputs to `out` (default `out/<name>`), plot, summarise on stderr.
 pub fn run(a: Args) -> Result<(), Failure> {
     use std::io::IsTerminal;
-    let mut scn = load_scenario(&a.scenario)?;
+    let overrides = compound::compile::overrides::parse_overrides(&a.set)?;
+    let mut scn = load_scenario_with(&a.scenario, &overrides)?;
     if let Some(f) = a.formulation {
         scn.options.formulation = f;
     }
