@@ -29,6 +29,8 @@
 //! # let _ = files;
 //! ```
 
+pub mod sweep;
+
 use crate::error::{Error, Result};
 use crate::math::Pose;
 use crate::model::{Constraint, CoordinateKind, JointKind, Model, OutputKind, Shape};

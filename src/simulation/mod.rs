@@ -3,6 +3,7 @@
 
 pub mod overrides;
 pub mod scenario;
+pub mod sweep;
 
 use crate::dynamics::forces::Forces;
 use crate::error::{Error, Result};

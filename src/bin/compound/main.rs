@@ -7,6 +7,7 @@ mod ik;
 mod plot;
 mod selfmotion;
 mod simulate;
+mod sweep;
 mod util;
 
 use clap::{Parser, Subcommand};
@@ -41,6 +42,8 @@ enum Cmd {
     Compare(plot::CompareArgs),
     /// Sample the self-motion manifold SMM(z) over a grid of v (Eq. 4.18).
     Selfmotion(selfmotion::Args),
+    /// Run a scenario over a grid or random samples of overrides, in parallel: DIR/sweep.csv.
+    Sweep(sweep::Args),
 }
 
 fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
@@ -52,6 +55,7 @@ fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
         Cmd::Plot(a) => plot::run_plot(a)?,
         Cmd::Compare(a) => plot::run_compare(a, stdout)?,
         Cmd::Selfmotion(a) => selfmotion::run(a)?,
+        Cmd::Sweep(a) => sweep::run(a)?,
     }
     stdout.flush()?;
     Ok(())

@@ -4,10 +4,11 @@ use crate::util::Failure;
 use std::io::Write;
 use std::path::PathBuf;
 
-/// Plot a run directory written by `simulate`: PNG and SVG files in DIR/plots/.
+/// Plot a run directory written by `simulate` (or a sweep directory written by
+/// `sweep`: each metric against each swept key): PNG and SVG files in DIR/plots/.
 #[derive(clap::Args)]
 pub struct PlotArgs {
-    /// Run directory (with trajectory.csv and summary.json).
+    /// Run directory (with trajectory.csv and summary.json) or sweep directory (sweep.csv).
     dir: PathBuf,
 }
 
@@ -25,7 +26,11 @@ pub struct CompareArgs {
 
 /// Run `plot`.
 pub fn run_plot(a: PlotArgs) -> Result<(), Failure> {
-    let files = compound::plot::plot_run(&a.dir)?;
+    let files = if compound::simulation::sweep::is_sweep_dir(&a.dir) {
+        compound::plot::sweep::plot_sweep(&a.dir)?
+    } else {
+        compound::plot::plot_run(&a.dir)?
+    };
     writeln!(
         std::io::stderr(),
         "wrote {} files to {}",
