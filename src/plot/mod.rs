@@ -43,6 +43,7 @@ pub mod units;
 pub use compare::compare_runs;
 pub use run::plot_run;
 pub use snapshot::{body_rgb, SNAPSHOT_FRAMES};
+pub mod sweep;
 
 use crate::error::{Error, Result};
 use plotters::prelude::*;

@@ -2,7 +2,9 @@
 //! integrator, recording q, q̇, energies and the constraint residual at a fixed rate.
 
 pub mod run_dir;
+pub mod overrides;
 pub mod scenario;
+pub mod sweep;
 
 use crate::dynamics::forces::Forces;
 use crate::error::{Error, Result};

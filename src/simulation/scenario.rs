@@ -446,6 +446,8 @@ pub struct Scenario {
     pub convergence_check: bool,
     /// Controller, if any.
     pub controller: Option<ControllerConfig>,
+    /// The overrides it was loaded with ([`crate::simulation::overrides`]).
+    pub overrides: Vec<crate::compile::overrides::Override>,
 }
 
 fn located(src: &Source, p: Pos, el: &str, e: Error) -> Error {
@@ -476,6 +478,17 @@ pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario> {
 
 /// Compile a parsed scenario; `base` is the directory model paths are relative to.
 pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Result<Scenario> {
+    compile_scenario_with(spec, src, base, &[])
+}
+
+/// [`compile_scenario`] with overrides of the model's parameters
+/// ([`crate::compile::overrides`]).
+pub fn compile_scenario_with(
+    spec: &ScenarioSpec,
+    src: &Source,
+    base: &Path,
+    model_overrides: &[crate::compile::overrides::Override],
+) -> Result<Scenario> {
     let ctx = Ctx {
         src,
         params: HashMap::new(),
@@ -494,7 +507,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
             Some("the path is relative to the scenario file".into()),
         ));
     }
-    let model = crate::load_model(&model_path)?;
+    let model = crate::compile::overrides::load_model_with(&model_path, model_overrides)?;
     if model.nq() == 0 {
         return Err(ctx.err(
             pos(&spec.model),
@@ -890,6 +903,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
         qdot0,
         convergence_check: spec.convergence_check.unwrap_or(true),
         controller,
+        overrides: Vec::new(),
     })
 }
 

@@ -8,6 +8,7 @@ mod ik;
 mod plot;
 mod selfmotion;
 mod simulate;
+mod sweep;
 mod util;
 mod view;
 
@@ -47,6 +48,8 @@ enum Cmd {
     View(view::Args),
     /// Time the dynamics terms, forward dynamics, formulation right-hand sides and a chart evaluation.
     Bench(bench::Args),
+    /// Run a scenario over a grid or random samples of overrides, in parallel: DIR/sweep.csv.
+    Sweep(sweep::Args),
 }
 
 fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
@@ -60,6 +63,7 @@ fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
         Cmd::Selfmotion(a) => selfmotion::run(a)?,
         Cmd::View(a) => view::run(a)?,
         Cmd::Bench(a) => bench::run(a, stdout)?,
+        Cmd::Sweep(a) => sweep::run(a)?,
     }
     stdout.flush()?;
     Ok(())

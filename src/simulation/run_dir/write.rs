@@ -288,6 +288,7 @@ pub fn summary(scn: &Scenario, run: &Run) -> serde_json::Value {
         "flags": flags,
         "meaningless": flags.iter().any(|f| f.meaningless),
         "wall_time_s": tr.wall_time,
+        "overrides": crate::simulation::overrides::overrides_json(&scn.overrides),
     })
 }
 
