@@ -1,8 +1,8 @@
 //! Run a simulation of a model under force elements with any formulation and
 //! integrator, recording q, q̇, energies and the constraint residual at a fixed rate.
 
-pub mod run_dir;
 pub mod overrides;
+pub mod run_dir;
 pub mod scenario;
 pub mod sweep;
 

@@ -24,8 +24,8 @@ use crate::compile::overrides::{override_error, Override};
 use crate::description::spec::{Num, Spanned};
 use crate::error::{did_you_mean, Error, Result, Source};
 use crate::simulation::scenario::{
-    BaumgarteSpec, ControllerSpec, ForceSpec, GainsSpec, LimitAvoidanceSpec, RecordSpec, Scenario,
-    ScenarioSpec,
+    BaumgarteSpec, ControllerSpec, ForceSpec, GainsSpec, KineticDampingSpec, LimitAvoidanceSpec,
+    RecordSpec, Scenario, ScenarioSpec,
 };
 use crate::simulation::IntegratorSpec;
 use serde_saphyr::Location;
@@ -185,6 +185,14 @@ fn integrator_name(i: &IntegratorSpec) -> &'static str {
     }
 }
 
+/// `controller.kinetic_damping` (the rate c, keeping the form if one is given).
+fn kinetic_damping_rate(c: &mut ControllerSpec, o: &Override) {
+    match &mut c.kinetic_damping {
+        Some(KineticDampingSpec::Full(f)) => set(&mut f.c, o),
+        slot => *slot = Some(KineticDampingSpec::Rate(unplaced(o))),
+    }
+}
+
 /// `controller.*` keys; `None` for an unknown one.
 fn apply_controller(c: &mut ControllerSpec, key: &str, o: &Override) -> Option<()> {
     fn la(c: &mut ControllerSpec) -> &mut LimitAvoidanceSpec {
@@ -197,7 +205,7 @@ fn apply_controller(c: &mut ControllerSpec, key: &str, o: &Override) -> Option<(
     match key {
         "kp" => set(&mut gains(&mut c.gains).kp, o),
         "kd" => set(&mut gains(&mut c.gains).kd, o),
-        "kinetic_damping" => set(&mut c.kinetic_damping, o),
+        "kinetic_damping" | "kinetic_damping.c" => kinetic_damping_rate(c, o),
         "limit_avoidance.margin" => set(&mut la(c).margin, o),
         "limit_avoidance.stiffness" => set(&mut la(c).stiffness, o),
         "limit_avoidance.delta" => set(&mut la(c).delta, o),
