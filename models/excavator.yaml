@@ -104,4 +104,15 @@ outputs:
   - {name: tip_z, point: {body: bucket, point: tip}, component: z}
   - {name: bucket_angle, coordinate: bucket_angle}
 
+# Hydraulics of the class: main relief 34.3 MPa, two pumps of about 205 L/min
+# (3.4e-3 m^3/s each, one per function here); the two boom cylinders (bore 120 mm,
+# rod 85 mm) as one of equal areas; arm 140/100 mm, bucket 120/85 mm; swing motor
+# and reduction gear 16 L per revolution of the upper structure at 28 MPa
+# (about 71 kN m of swing torque).
+hydraulics:
+  - {coordinate: boom_cyl, bore: "0.12 * sqrt(2)", rod: "0.085 * sqrt(2)", pressure_limit: 34.3e6, flow_limit: 3.4e-3}
+  - {coordinate: arm_cyl, bore: 0.14, rod: 0.10, pressure_limit: 34.3e6, flow_limit: 3.4e-3}
+  - {coordinate: bucket_cyl, bore: 0.12, rod: 0.085, pressure_limit: 34.3e6, flow_limit: 3.4e-3}
+  - {coordinate: swing, displacement: 0.016, pressure_limit: 28.0e6, flow_limit: 3.4e-3}
+
 initial: {swing: 0, boom_angle: 0.7, arm_angle: -2.1, rocker_angle: 1.2, bucket_angle: -0.5, boom_cyl: 2.444048608070, arm_cyl: 3.091303627848, bucket_cyl: 2.411542725359}

@@ -90,4 +90,14 @@ outputs:
   - {name: tip_y, point: {body: extension, point: tip}, component: y}
   - {name: tip_z, point: {body: extension, point: tip}, component: z}
 
+# Hydraulics of the class: 24 MPa system pressure, a 180 L/min load-sensing pump
+# (3e-3 m^3/s); boom (lift) cylinder bore 125 mm, rod 70 mm; jib (folding)
+# cylinder 110/60 mm; telescope cylinder 70/40 mm; slewing motor and gear 6 L per
+# revolution of the column (about 23 kN m at 24 MPa).
+hydraulics:
+  - {coordinate: boom_cyl, bore: 0.125, rod: 0.07, pressure_limit: 24.0e6, flow_limit: 3.0e-3}
+  - {coordinate: jib_cyl, bore: 0.11, rod: 0.06, pressure_limit: 24.0e6, flow_limit: 3.0e-3}
+  - {coordinate: extension, bore: 0.07, rod: 0.04, pressure_limit: 24.0e6, flow_limit: 3.0e-3}
+  - {coordinate: slew, displacement: 0.006, pressure_limit: 24.0e6, flow_limit: 3.0e-3}
+
 initial: {slew: 0, boom_angle: 0.6, rocker_angle: 1.0, jib_angle: -1.9, extension: 0.5, boom_cyl: 1.959873303372, jib_cyl: 2.415599049416}

@@ -29,6 +29,7 @@ pub mod description;
 pub mod dynamics;
 pub mod error;
 pub mod formulation;
+pub mod hydraulics;
 pub mod integrate;
 pub mod kinematics;
 pub mod math;

@@ -275,6 +275,7 @@ fn machines_track_their_work_cycles() {
         let mut scn = scenario(name);
         scn.convergence_check = false;
         let run = scn.run(&mut |_| {}).unwrap();
+        hydraulic_outputs_agree(&scn, &run);
         let c = run.control.unwrap();
         let err =
             c.z.iter()
@@ -297,4 +298,195 @@ fn machines_track_their_work_cycles() {
         let max_res = run.trajectory.residual.iter().copied().fold(0.0, f64::max);
         assert!(max_res < 1e-8, "{name}: max |Φ| = {max_res:e}");
     }
+}
+
+#[test]
+fn static_cylinder_forces_hold_the_machines_at_rest() {
+    use compound::dynamics::forces::{Forces, TimeFunction};
+    for (file, _, _, _) in MACHINES {
+        let model = load(file);
+        let (q0, _) = compound::kinematics::assembly::assemble_initial(&model).unwrap();
+        let f = compound::analysis::static_forces::static_input_forces(&model, &q0).unwrap();
+        // Applied as constant input forces from rest, they give q̈ = 0.
+        let forces = Forces {
+            elements: f
+                .iter()
+                .enumerate()
+                .map(|(i, x)| ForceElement::Input {
+                    input: i,
+                    value: TimeFunction::Constant(x.force),
+                })
+                .collect(),
+        };
+        let mut plant = compound::formulation::BaumgarteSystem::new(&model, &forces);
+        plant.alpha = 0.0;
+        plant.beta = 0.0;
+        let mut qdd = vec![0.0; model.nq()];
+        plant
+            .acceleration(0.0, &q0, &vec![0.0; model.nq()], &mut qdd)
+            .unwrap();
+        let a = qdd.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        assert!(
+            a < 1e-9,
+            "{file}: held by the static forces, max |q̈| = {a:e}"
+        );
+        // Without them it falls (so the check above can fail).
+        let free = Forces::default();
+        let mut plant = compound::formulation::BaumgarteSystem::new(&model, &free);
+        plant
+            .acceleration(0.0, &q0, &vec![0.0; model.nq()], &mut qdd)
+            .unwrap();
+        assert!(qdd.iter().any(|x| x.abs() > 0.1), "{file}: {qdd:?}");
+        // The boom cylinder pushes (cap side) at a plausible pressure of the class,
+        // below the relief setting; nothing holds the vertical swing/slew axis.
+        let boom = f.iter().find(|x| x.input == "boom_cyl").unwrap();
+        let p = boom.pressure.unwrap();
+        eprintln!("{file}: {f:#?}");
+        assert!(
+            boom.force > 0.0 && p > 2e6 && p < boom.pressure_limit.unwrap(),
+            "{file}: {boom:?}"
+        );
+        assert_eq!(boom.chamber, Some(compound::hydraulics::Chamber::Cap));
+        let rot = &f[0];
+        assert_eq!(rot.unit, "N m");
+        assert!(rot.force.abs() < 1e-6, "{file}: {rot:?}");
+    }
+}
+
+#[test]
+fn self_motion_basis_in_words_moves_no_output() {
+    for file in [
+        "excavator_tip.yaml",
+        "forestry_crane.yaml",
+        "material_loader.yaml",
+    ] {
+        let model = load(file);
+        let (q0, _) = compound::kinematics::assembly::assemble_initial(&model).unwrap();
+        let dirs =
+            compound::analysis::self_motion_words::self_motion_directions(&model, &q0).unwrap();
+        assert_eq!(dirs.len(), model.nv(), "{file}");
+        let mut d = Data::new(&model);
+        d.update_jacobians(&model, &q0);
+        let z0 = d.s.clone();
+        for (c, moves) in dirs.iter().enumerate() {
+            eprintln!(
+                "{file}: {}",
+                compound::analysis::self_motion_words::describe(c, moves)
+            );
+            // Along the reported rates z and Φ change only at second order.
+            let eps = 1e-4;
+            let mut q = q0.clone();
+            for m in moves {
+                q[model.coord(&m.coordinate).unwrap().0] += eps * m.rate;
+            }
+            d.update_jacobians(&model, &q);
+            let dz = (&d.s - &z0).norm();
+            assert!(dz < 1e-6, "{file} v{c}: |Δz| = {dz:e}");
+            assert!(d.phi.norm() < 1e-6, "{file} v{c}: |Φ| = {:e}", d.phi.norm());
+            // and it is a real motion: unit length (V orthonormal).
+            let len: f64 = moves.iter().map(|m| m.rate * m.rate).sum::<f64>().sqrt();
+            assert!((len - 1.0).abs() < 1e-3, "{file} v{c}: |V e| = {len}");
+        }
+    }
+}
+
+#[test]
+fn bad_hydraulics_entries_are_located_errors() {
+    let base = common::text("forestry_crane.yaml");
+    for (from, to, says) in [
+        (
+            "bore: 0.125, rod: 0.07",
+            "bore: 0.07, rod: 0.125",
+            "rod < bore",
+        ),
+        (
+            "coordinate: boom_cyl, bore",
+            "coordinate: boom_cly, bore",
+            "no coordinate 'boom_cly'",
+        ),
+        (
+            "coordinate: slew, displacement",
+            "coordinate: boom_cyl, displacement",
+            "second hydraulic actuator",
+        ),
+        (
+            "coordinate: slew, displacement: 0.006",
+            "coordinate: slew, bore: 0.1, displacement: 0.006",
+            "either",
+        ),
+        (
+            "pressure_limit: 24.0e6, flow_limit: 3.0e-3}\n  - {coordinate: jib_cyl",
+            "pressure_limit: -1, flow_limit: 3.0e-3}\n  - {coordinate: jib_cyl",
+            "must be > 0",
+        ),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let text = base.replacen(from, to, 1);
+        let e = compound::compile_str(&text, "crane.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(says), "{to}: {e}");
+        assert!(e.contains("crane.yaml:"), "not located: {e}");
+    }
+}
+
+/// trajectory.csv's per-actuator pressure and flow columns are P/A and A|q̇| of the
+/// recorded force and rate; metrics.json's peaks are the columns' maxima.
+fn hydraulic_outputs_agree(scn: &Scenario, run: &compound::simulation::scenario::Run) {
+    use compound::simulation::scenario::{compute_metrics, write_outputs};
+    let dir = std::env::temp_dir().join(format!(
+        "compound_machines_{}_{}",
+        scn.name,
+        std::process::id()
+    ));
+    write_outputs(scn, run, &dir).unwrap();
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| *h == n)
+            .unwrap_or_else(|| panic!("no column {n}"))
+    };
+    let (ip, ipr, iq, iqd) = (
+        col("P_boom_cyl"),
+        col("boom_cyl_pressure"),
+        col("boom_cyl_flow"),
+        col("boom_cyl_dot"),
+    );
+    let h = scn
+        .model
+        .hydraulics
+        .iter()
+        .find(|h| scn.model.coordinates[h.coord.0].name == "boom_cyl")
+        .unwrap();
+    let mut peak = 0.0f64;
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let (a, _) = h.area(v[ip]);
+        assert!(
+            (v[ipr] - v[ip].abs() / a).abs() <= 1e-8 * v[ipr].abs() + 1e-6,
+            "{l}"
+        );
+        let (aq, _) = h.area(v[iqd]);
+        assert!(
+            (v[iq] - aq * v[iqd].abs()).abs() <= 1e-8 * v[iq].abs() + 1e-15,
+            "{l}"
+        );
+        peak = peak.max(v[ipr]);
+    }
+    let m = compute_metrics(scn, run).unwrap();
+    let mp = m["hydraulics"]["boom_cyl"]["peak_pressure"]
+        .as_f64()
+        .unwrap();
+    eprintln!(
+        "{}: boom cylinder peak pressure {:.2} MPa, metrics {}",
+        scn.name,
+        peak / 1e6,
+        m["hydraulics"]
+    );
+    assert!((mp - peak).abs() <= 1e-8 * peak, "{mp} vs {peak}");
+    assert!(peak > 1e6, "{}: peak pressure {peak}", scn.name);
+    let _ = std::fs::remove_dir_all(&dir);
 }

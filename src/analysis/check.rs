@@ -61,6 +61,12 @@ pub struct CheckReport {
     pub phi_q_min_singular_value: f64,
     /// Outputs at q0.
     pub z0: Vec<f64>,
+    /// Input forces holding the machine at rest at q0 against gravity, with the
+    /// chamber pressures of hydraulic inputs (None: Ω_q singular).
+    pub static_forces: Option<Vec<crate::analysis::static_forces::StaticForce>>,
+    /// For each self-motion coordinate, the coordinates it moves per unit (the
+    /// columns of V at q0).
+    pub self_motion_basis: Option<Vec<Vec<crate::analysis::self_motion_words::CoordinateRate>>>,
 }
 
 /// Smallest singular value (0 for an empty matrix).
@@ -126,6 +132,8 @@ pub fn check_report(model: &Model, q0: &[f64], assembled: bool) -> CheckReport {
         lambda_q_min_singular_value: min_singular_value(&la),
         phi_q_min_singular_value: min_singular_value(&d.phi_q),
         z0: d.s.iter().copied().collect(),
+        static_forces: crate::analysis::static_forces::static_input_forces(model, q0),
+        self_motion_basis: crate::analysis::self_motion_words::self_motion_directions(model, q0),
     }
 }
 
@@ -187,6 +195,16 @@ impl CheckReport {
             "min singular value of Lambda_q(q0) = {:.6e}",
             self.lambda_q_min_singular_value
         );
+        self.static_forces_text(&mut s);
+        if let Some(b) = &self.self_motion_basis {
+            for (c, moves) in b.iter().enumerate() {
+                let _ = write!(
+                    s,
+                    "\n{}",
+                    crate::analysis::self_motion_words::describe(c, moves)
+                );
+            }
+        }
         let warn = |s: &mut String, v: f64, what: &str| {
             if v < 1e-8 {
                 let _ = write!(s, "\nwarning: {what} is singular at q0");
@@ -203,6 +221,34 @@ impl CheckReport {
             "Lambda_q (the outputs are dependent or the task is singular)",
         );
         s
+    }
+}
+
+impl CheckReport {
+    fn static_forces_text(&self, s: &mut String) {
+        let Some(f) = &self.static_forces else {
+            return;
+        };
+        let _ = write!(s, "\nstatic input forces holding q0 against gravity:");
+        for x in f {
+            let _ = write!(s, "\n  {:<10} {:>+14.1} {}", x.input, x.force, x.unit);
+            if let (Some(p), Some(ch)) = (x.pressure, x.chamber) {
+                let side = match ch {
+                    crate::hydraulics::Chamber::Cap => "cap side",
+                    crate::hydraulics::Chamber::Rod => "rod side",
+                    crate::hydraulics::Chamber::Motor => "motor",
+                };
+                let _ = write!(s, "  p = {:.2} MPa ({side})", p / 1e6);
+                if let Some(pl) = x.pressure_limit {
+                    let _ = write!(
+                        s,
+                        ", {:.0} % of the {:.1} MPa limit",
+                        100.0 * p / pl,
+                        pl / 1e6
+                    );
+                }
+            }
+        }
     }
 }
 

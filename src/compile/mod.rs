@@ -1337,10 +1337,12 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         initial,
         q_guess,
         proximity,
+        hydraulics: Vec::new(),
         n_constraints,
     };
     check_dimensions(&model, &ctx, spec)?;
     let mut model = model;
+    model.hydraulics = crate::hydraulics::compile::compile_hydraulics(&ctx, spec, &model)?;
     // Actuator lengths not given: take them from the geometry of the guess.
     let poses = crate::kinematics::maps::body_poses_f64(&model, &model.q_guess);
     for a in &model.actuators {

@@ -96,6 +96,33 @@ pub struct ModelSpec {
     /// Pairs of bodies with proximity limits (geometry-based).
     #[serde(default)]
     pub proximity: Vec<ProximitySpec>,
+    /// Hydraulic cylinders and motors on coordinates (docs/format.md, `hydraulics`).
+    #[serde(default)]
+    pub hydraulics: Vec<HydraulicSpec>,
+}
+
+/// A hydraulic cylinder (`bore`, `rod`) or motor (`displacement`) on a coordinate.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydraulicSpec {
+    /// The driven coordinate (an actuator length for a cylinder, a revolute
+    /// coordinate for a motor).
+    pub coordinate: Name,
+    /// Bore diameter (m), cylinders.
+    #[serde(default)]
+    pub bore: Option<Num>,
+    /// Rod diameter (m), cylinders.
+    #[serde(default)]
+    pub rod: Option<Num>,
+    /// Displacement per revolution of the coordinate (m³/rev), motors.
+    #[serde(default)]
+    pub displacement: Option<Num>,
+    /// Pressure limit (Pa).
+    #[serde(default)]
+    pub pressure_limit: Option<Num>,
+    /// Flow limit (m³/s).
+    #[serde(default)]
+    pub flow_limit: Option<Num>,
 }
 
 /// Points and geometry fixed to the ground.

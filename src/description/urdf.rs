@@ -1627,6 +1627,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             outputs,
             initial,
             proximity,
+            hydraulics: Vec::new(),
         })
     }
 

@@ -348,6 +348,8 @@ pub struct Model {
     pub q_guess: Vec<f64>,
     /// Proximity pairs.
     pub proximity: Vec<ProximityPair>,
+    /// Hydraulic cylinders and motors (`hydraulics:`).
+    pub hydraulics: Vec<crate::hydraulics::Hydraulic>,
     /// Number of rows of Φ.
     pub n_constraints: usize,
 }

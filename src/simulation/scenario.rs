@@ -1154,6 +1154,7 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
         }
         header.extend(names.iter().map(|n| format!("P_{n}")));
         header.push("power".into());
+        header.extend(crate::hydraulics::record::hydraulic_columns(&scn.model));
         if c.tracks_self_motion {
             for i in 0..scn.model.nv() {
                 header.push(format!("v{}", i + 1));
@@ -1175,6 +1176,7 @@ pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
             }
             row.extend(c.p[i].iter().map(|v| format!("{v:.15e}")));
             row.push(format!("{:.15e}", c.power[i]));
+            crate::hydraulics::record::hydraulic_row(&scn.model, &c.p[i], &tr.qdot[i], &mut row);
             if c.tracks_self_motion {
                 for j in 0..scn.model.nv() {
                     row.push(format!("{:.15e}", c.v0[i][j]));
@@ -1310,5 +1312,6 @@ pub fn compute_metrics(scn: &Scenario, run: &Run) -> Result<serde_json::Value> {
         "cumulative_sample_entropy": cumulative,
         "peak_force": peaks,
         "controller_chart_transitions": c.chart_transitions,
+        "hydraulics": crate::hydraulics::record::hydraulic_metrics(model, &tr.t, &c.p, &tr.qdot),
     }))
 }

@@ -1,0 +1,85 @@
+//! Per-actuator hydraulic quantities of a recorded run: `trajectory.csv` columns
+//! (pressure, flow, hydraulic power per actuator) and the metrics (peak pressure,
+//! time at the pressure limit, peak flow, time at the flow limit, hydraulic energy).
+
+use crate::model::Model;
+
+/// Column names: `<coordinate>_pressure` (Pa), `<coordinate>_flow` (m³/s),
+/// `<coordinate>_hydraulic_power` (W), for each hydraulic actuator of `model`.
+pub fn hydraulic_columns(model: &Model) -> Vec<String> {
+    let mut out = Vec::new();
+    for h in &model.hydraulics {
+        let n = &model.coordinates[h.coord.0].name;
+        out.push(format!("{n}_pressure"));
+        out.push(format!("{n}_flow"));
+        out.push(format!("{n}_hydraulic_power"));
+    }
+    out
+}
+
+/// The values of [`hydraulic_columns`] for generalized force `p` and rates `qdot`.
+pub fn hydraulic_row(model: &Model, p: &[f64], qdot: &[f64], out: &mut Vec<String>) {
+    for h in &model.hydraulics {
+        let (f, v) = (p[h.coord.0], qdot[h.coord.0]);
+        out.push(format!("{:.9e}", h.pressure(f).0));
+        out.push(format!("{:.9e}", h.flow(v)));
+        out.push(format!("{:.9e}", super::hydraulic_power(f, v)));
+    }
+}
+
+/// Per actuator: `peak_pressure` (Pa), `time_at_pressure_limit` (s, samples at or
+/// above the limit, each standing for its recording interval), `peak_flow`
+/// (m³/s), `time_at_flow_limit` (s), `energy` (J, ∫ max(P q̇, 0) dt by the
+/// trapezoidal rule: the energy the hydraulics delivered).
+pub fn hydraulic_metrics(
+    model: &Model,
+    t: &[f64],
+    p: &[Vec<f64>],
+    qdot: &[Vec<f64>],
+) -> serde_json::Value {
+    let mut out = serde_json::Map::new();
+    let n = t.len().min(p.len()).min(qdot.len());
+    let dt = |i: usize| {
+        if n < 2 {
+            0.0
+        } else if i + 1 < n {
+            t[i + 1] - t[i]
+        } else {
+            t[i] - t[i - 1]
+        }
+    };
+    for h in &model.hydraulics {
+        let c = h.coord.0;
+        let (mut peak_p, mut peak_q, mut t_p, mut t_q, mut energy) =
+            (0.0f64, 0.0f64, 0.0, 0.0, 0.0);
+        for i in 0..n {
+            let (pr, q) = (h.pressure(p[i][c]).0, h.flow(qdot[i][c]));
+            peak_p = peak_p.max(pr);
+            peak_q = peak_q.max(q);
+            if h.pressure_limit.is_some_and(|l| pr >= l) {
+                t_p += dt(i);
+            }
+            if h.flow_limit.is_some_and(|l| q >= l) {
+                t_q += dt(i);
+            }
+            if i + 1 < n {
+                let w0 = super::hydraulic_power(p[i][c], qdot[i][c]).max(0.0);
+                let w1 = super::hydraulic_power(p[i + 1][c], qdot[i + 1][c]).max(0.0);
+                energy += 0.5 * (w0 + w1) * (t[i + 1] - t[i]);
+            }
+        }
+        out.insert(
+            model.coordinates[c].name.clone(),
+            serde_json::json!({
+                "peak_pressure": peak_p,
+                "pressure_limit": h.pressure_limit,
+                "time_at_pressure_limit": t_p,
+                "peak_flow": peak_q,
+                "flow_limit": h.flow_limit,
+                "time_at_flow_limit": t_q,
+                "energy": energy,
+            }),
+        );
+    }
+    serde_json::Value::Object(out)
+}
