@@ -1646,6 +1646,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             outputs,
             initial,
             proximity,
+            hydraulics: Vec::new(),
         })
     }
 

@@ -1369,5 +1369,6 @@ pub fn compute_metrics(scn: &Scenario, run: &Run) -> Result<serde_json::Value> {
         "cumulative_sample_entropy": cumulative,
         "peak_force": peaks,
         "controller_chart_transitions": c.chart_transitions,
+        "hydraulics": crate::hydraulics::record::hydraulic_metrics(model, &tr.t, &c.p, &tr.qdot),
     }))
 }

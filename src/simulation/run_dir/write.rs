@@ -229,7 +229,8 @@ pub fn write_file_atomic(
 
 /// The columns of `trajectory.csv`: t, q, q̇, energies and the constraint
 /// residual; for controlled runs z and z_d per output, the input powers P and the
-/// total power, and v, v_d when the self-motion is tracked. Extensible: a new
+/// total power, pressure, flow and hydraulic power per hydraulic actuator, and
+/// v, v_d when the self-motion is tracked. Extensible: a new
 /// quantity is one more named [`Column`].
 pub fn trajectory_columns<'a>(scn: &'a Scenario, run: &'a Run) -> Vec<Column<'a>> {
     let tr = &run.trajectory;
@@ -255,6 +256,14 @@ pub fn trajectory_columns<'a>(scn: &'a Scenario, run: &'a Run) -> Vec<Column<'a>
         cols.push(Column::new(format!("P_{n}"), move |i| c.p[i][j]));
     }
     cols.push(Column::new("power", |i| c.power[i]));
+    for h in &scn.model.hydraulics {
+        let (j, n) = (h.coord.0, &names[h.coord.0]);
+        cols.push(Column::new(format!("{n}_pressure"), move |i| h.pressure(c.p[i][j]).0));
+        cols.push(Column::new(format!("{n}_flow"), move |i| h.flow(tr.qdot[i][j])));
+        cols.push(Column::new(format!("{n}_hydraulic_power"), move |i| {
+            crate::hydraulics::hydraulic_power(c.p[i][j], tr.qdot[i][j])
+        }));
+    }
     if c.tracks_self_motion {
         for j in 0..scn.model.nv() {
             cols.push(Column::new(format!("v{}", j + 1), move |i| c.v0[i][j]));
