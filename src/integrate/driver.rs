@@ -75,7 +75,7 @@ where
 /// `t_end` (which is also recorded when `t_end − t0` is not a multiple of `record_dt`).
 /// The recorded times are computed as `t0 + k·record_dt`, so they do not drift.
 ///
-/// * Fixed-step integrators ([`IntegratorState::fixed_step`] is `Some(dt)`): `record_dt`
+/// * Fixed-step integrators ([`IntegratorState::fixed_step`](crate::integrate::IntegratorState::fixed_step) is `Some(dt)`): `record_dt`
 ///   must be an integer multiple of `dt` (within `1e-9` relative); steps land exactly
 ///   on the recording instants, and the last step is shortened if `t_end − t0` is not a
 ///   multiple of `dt`.

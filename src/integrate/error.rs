@@ -2,10 +2,10 @@
 
 use thiserror::Error;
 
-/// Error type an observer passed to [`integrate`] may return. Any `std::error::Error +
+/// Error type an observer passed to [`integrate`](crate::integrate::integrate) may return. Any `std::error::Error +
 /// Send + Sync` converts into it with `?` or `.into()`.
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync + 'static>;
-/// An invalid parameter of an integrator or of [`integrate`].
+/// An invalid parameter of an integrator or of [`integrate`](crate::integrate::integrate).
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("invalid parameter {name} = {value}: {reason}")]
 pub struct InvalidParameter {
@@ -39,7 +39,7 @@ pub struct DenseOutputError {
     pub available: &'static str,
 }
 
-/// Errors of the integrators and of [`integrate`]; `E` is the system's error type.
+/// Errors of the integrators and of [`integrate`](crate::integrate::integrate); `E` is the system's error type.
 #[derive(Debug, Error)]
 pub enum IntegrateError<E: std::error::Error + 'static> {
     /// The system's `rhs` or `after_step` failed.
@@ -113,9 +113,9 @@ pub enum IntegrateError<E: std::error::Error + 'static> {
     /// A second-order system whose dimension is not `2 * n_pos`.
     #[error("second-order system must have dim = 2 * n_pos, but dim = {dim} and n_pos = {n_pos}")]
     SecondOrderLayout {
-        /// [`OdeSystem::dim`].
+        /// [`OdeSystem::dim`](crate::integrate::OdeSystem::dim).
         dim: usize,
-        /// [`SecondOrderSystem::n_pos`].
+        /// [`SecondOrderSystem::n_pos`](crate::integrate::SecondOrderSystem::n_pos).
         n_pos: usize,
     },
     /// The recording interval is not an integer multiple of the fixed step.

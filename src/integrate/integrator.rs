@@ -39,17 +39,17 @@ pub trait IntegratorState {
     fn invalidate_cache(&mut self);
     /// State at time `t` of the last step, written into an internal buffer.
     ///
-    /// [`DormandPrince54`] interpolates anywhere in `[t_prev, t]` with its 4th-order
+    /// [`DormandPrince54`](crate::integrate::DormandPrince54) interpolates anywhere in `[t_prev, t]` with its 4th-order
     /// continuous extension (after a state-changing `after_step` hook only `t` itself
     /// is available). Fixed-step integrators only answer for `t` itself.
     fn dense_output(&mut self, t: f64) -> Result<&[f64], DenseOutputError>;
 }
 
-/// Stepping interface, generic over the system so that [`PaperScheme`] can require a
-/// [`SecondOrderSystem`].
+/// Stepping interface, generic over the system so that [`PaperScheme`](crate::integrate::PaperScheme) can require a
+/// [`SecondOrderSystem`](crate::integrate::SecondOrderSystem).
 ///
 /// Manual use: `init`, then repeatedly `step` followed by `apply_after_step` (or
-/// [`step_with_hook`](Self::step_with_hook)); [`integrate`] does this for you.
+/// [`step_with_hook`](Self::step_with_hook)); [`integrate`](crate::integrate::integrate) does this for you.
 pub trait Integrator<S: OdeSystem + ?Sized>: IntegratorState {
     /// Sets time and state (copied) and resets the counters and step-size history.
     fn init(&mut self, sys: &mut S, t0: f64, x0: &[f64]) -> Result<(), IntegrateError<S::Error>>;

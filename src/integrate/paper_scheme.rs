@@ -22,7 +22,7 @@ use super::{
 /// globally in both positions and velocities**: on the nonlinear pendulum the measured
 /// order is ≈ 1.0 for both (error halves when `dt` halves; see the test
 /// `paper_scheme_is_first_order`). It is cheap and robust but needs small steps; use
-/// [`Rk4`] or [`DormandPrince54`] for accuracy.
+/// [`Rk4`](crate::integrate::Rk4) or [`DormandPrince54`](crate::integrate::DormandPrince54) for accuracy.
 ///
 /// `dt` is fixed; the last step before a target time may be shortened to land on it.
 #[derive(Debug, Clone)]

@@ -3,7 +3,7 @@
 
 use super::super::{invalid, InvalidParameter};
 
-/// Options of [`DormandPrince54`]. Defaults follow Hairer's `DOPRI5`.
+/// Options of [`DormandPrince54`](crate::integrate::DormandPrince54). Defaults follow Hairer's `DOPRI5`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dp54Options {
     /// Relative tolerance (default `1e-6`).
@@ -15,7 +15,7 @@ pub struct Dp54Options {
     /// Minimum step size (default `0`; the effective minimum is at least `10 ε |t|`).
     /// Proposed steps are raised to it (except a final step landing on `t_max`); a
     /// rejected step of this size ends the integration with
-    /// [`IntegrateError::StepSizeTooSmall`].
+    /// [`IntegrateError::StepSizeTooSmall`](crate::integrate::IntegrateError::StepSizeTooSmall).
     pub h_min: f64,
     /// Maximum step size (default `+∞`).
     pub h_max: f64,
