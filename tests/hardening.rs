@@ -7,6 +7,11 @@ use common::*;
 use compound::compile_str;
 use compound::description::expr::{Expr, MAX_EXPR_DEPTH, MAX_EXPR_NODES};
 
+/// `n` copies of `s` separated by `sep`.
+fn joined(s: &str, n: usize, sep: &str) -> String {
+    std::iter::repeat_n(s, n).collect::<Vec<_>>().join(sep)
+}
+
 fn compile_err(text: &str) -> String {
     match compile_str(text, "m.yaml") {
         Ok(m) => panic!("expected an error, got a model with k = {}", m.nq()),
@@ -66,8 +71,8 @@ fn deep_and_long_expressions_give_located_errors() {
     let nested = format!("{}1{}", "(".repeat(8000), ")".repeat(8000));
     let signs = format!("{}1", "-".repeat(15000));
     let plus = format!("{}1", "+".repeat(15000));
-    let powers = vec!["2"; 5000].join("^");
-    let sum = vec!["1"; 60000].join(" + ");
+    let powers = joined("2", 5000, "^");
+    let sum = joined("1", 60000, " + ");
     for (what, s) in [
         ("parentheses", &nested),
         ("signs", &signs),
@@ -90,7 +95,7 @@ fn deep_and_long_expressions_give_located_errors() {
     );
     assert_eq!(Expr::parse(&ok).unwrap().eval(&|_| None).unwrap(), 1.0);
     let terms = MAX_EXPR_NODES.div_ceil(2);
-    let sum = vec!["1"; terms].join("+");
+    let sum = joined("1", terms, "+");
     assert_eq!(
         Expr::parse(&sum).unwrap().eval(&|_| None).unwrap(),
         terms as f64
@@ -438,7 +443,7 @@ fn xacro_is_refused() {
 #[test]
 fn long_lines_are_cut_in_messages() {
     let src = text("planar_3r.yaml");
-    let long = format!("L1: \"{} + q\"", vec!["1"; 400].join(" + "));
+    let long = format!("L1: \"{} + q\"", joined("1", 400, " + "));
     let bad = src.replacen("L1: 0.5", &long, 1);
     let msg = compile_err(&bad);
     assert!(msg.len() < 2000, "{} bytes:\n{msg}", msg.len());

@@ -95,7 +95,7 @@ proptest! {
             y.push_str(&format!("  - {{name: b{i}, mass: {m}, com: [{}, 0, 0], inertia: {{ixx: 0.01, iyy: 0.01, izz: 0.01}}, points: {{tip: [{l}, 0, 0]}}}}\n", l / 2.0));
         }
         y.push_str("joints:\n");
-        for (i, _) in links.iter().enumerate() {
+        for i in 0..n {
             let parent = if i == 0 { "ground".to_string() } else { format!("b{}", i - 1) };
             let origin = if i == 0 { String::new() } else { format!(", origin: {{xyz: [{}, 0, 0]}}", links[i - 1].0) };
             y.push_str(&format!("  - {{name: j{i}, type: revolute, parent: {parent}, child: b{i}{origin}, axis: [0, 0, 1], coordinate: q{i}}}\n"));

@@ -538,7 +538,7 @@ pub fn compile_scenario(spec: &ScenarioSpec, src: &Source, base: &Path) -> Resul
             if !(rtol > 0.0 && atol > 0.0) {
                 return Err(ctx.err(ip, "integrator", "rtol and atol must be positive", None));
             }
-            if !(rtol >= 1e-14 && rtol < 1.0) {
+            if !(1e-14..1.0).contains(&rtol) {
                 return Err(ctx.err(
                     ip,
                     "integrator",
@@ -1196,8 +1196,8 @@ pub fn run_flags(scn: &Scenario, run: &Run) -> Vec<RunFlag> {
     let tr = &run.trajectory;
     let mut flags = Vec::new();
     let res = tr.residual.iter().copied().fold(0.0, f64::max);
-    if !(res <= RESIDUAL_WARN) {
-        let bad = !(res <= RESIDUAL_MEANINGLESS);
+    if res.is_nan() || res > RESIDUAL_WARN {
+        let bad = res.is_nan() || res > RESIDUAL_MEANINGLESS;
         flags.push(RunFlag {
             what: "max_constraint_residual".into(),
             value: res.is_finite().then_some(res),
@@ -1208,8 +1208,8 @@ pub fn run_flags(scn: &Scenario, run: &Run) -> Vec<RunFlag> {
     }
     if scn.forces.is_conservative() && scn.controller.is_none() {
         let d = tr.energy_drift();
-        if !(d <= DRIFT_WARN) {
-            let bad = !(d <= DRIFT_MEANINGLESS);
+        if d.is_nan() || d > DRIFT_WARN {
+            let bad = d.is_nan() || d > DRIFT_MEANINGLESS;
             flags.push(RunFlag {
                 what: "energy_drift".into(),
                 value: d.is_finite().then_some(d),
