@@ -247,7 +247,7 @@ fn selfmotion_streams_and_keeps_to_the_limits_when_asked() {
     assert!(rf.iter().all(inside));
     assert_eq!(rf.len(), ra.iter().filter(|r| inside(r)).count());
     assert!(
-        0 < rf.len() && rf.len() < ra.len(),
+        !rf.is_empty() && rf.len() < ra.len(),
         "{} of {}",
         rf.len(),
         ra.len()
