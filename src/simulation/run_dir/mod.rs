@@ -1,5 +1,5 @@
 //! The run directory that `simulate` writes and `plot`, `compare` and the viewer
-//! read: its file names, its naming rule, and (in [`write`]) its atomic writer.
+//! read: its file names, its naming rule, and (in [`write`](mod@write)) its atomic writer.
 //!
 //! ```text
 //! DIR/trajectory.csv   one row per recorded sample, one named column per quantity
