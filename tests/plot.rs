@@ -77,6 +77,86 @@ fn controlled_run_gives_every_plot() {
     );
     let svg = std::fs::read_to_string(dir.join("plots/snapshots.svg")).unwrap();
     assert!(svg.contains("10 frames"), "title names the frame count");
+    // Each figure holds its series names and axis labels.
+    let plots = dir.join("plots");
+    svg_has(
+        &plots,
+        "tracking",
+        &[
+            "x_B2 (z)",
+            "x_B2 desired (z_d)",
+            "y_B2 (z)",
+            "q7 desired (z_d)",
+            "x_B2 [m]",
+            "q7 [rad]",
+            "v1 desired",
+            "t [s]",
+        ],
+    );
+    svg_has(
+        &plots,
+        "q",
+        &[
+            "q1 [m]",
+            "q3 [m]",
+            "q4 [rad]",
+            "q7 [rad]",
+            "structural limits",
+            "t [s]",
+        ],
+    );
+    svg_has(
+        &plots,
+        "forces",
+        &[
+            "P_q1 [N]",
+            "P_q4 [N·m]",
+            "P_q4 (passive)",
+            "P_q7 (passive)",
+            "P_q3",
+        ],
+    );
+    svg_has(&plots, "kinetic_energy", &["T [J]", "kinetic energy T(t)"]);
+    svg_has(&plots, "power", &["power [W]", "non-regenerative power"]);
+    svg_has(
+        &plots,
+        "sample_entropy",
+        &["SampEn", "samples N", "q1", "q7"],
+    );
+    // Snapshots: paths, the legend of bodies, axis labels, first and last time.
+    svg_has(
+        &plots,
+        "snapshots",
+        &[
+            "path of B2",
+            "desired path of B2",
+            "carriage",
+            "lift",
+            "boom",
+            "stick",
+            "slider",
+            "bucket",
+            "x [m]",
+            "y [m]",
+            "0.00 s",
+            "3.00 s",
+        ],
+    );
+}
+
+/// The SVG of figure `stem` contains every one of `texts`.
+fn svg_has(dir: &Path, stem: &str, texts: &[&str]) {
+    let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+    for t in texts {
+        let escaped = t
+            .replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;");
+        assert!(
+            svg.contains(t) || svg.contains(&escaped),
+            "{stem}.svg lacks '{t}'"
+        );
+    }
 }
 
 #[test]
@@ -142,6 +222,29 @@ fn comparison_table_and_overlays() {
     ] {
         check_pair(&out, s);
     }
+    // The overlays name both runs and their axes.
+    let both = ["loader_tracking_osc", "loader_tracking_eos"];
+    svg_has(
+        &out,
+        "kinetic_energy",
+        &[&both[..], &["T [J]", "t [s]"]].concat(),
+    );
+    svg_has(&out, "power", &[&both[..], &["power [W]"]].concat());
+    svg_has(
+        &out,
+        "tracking_error",
+        &[&both[..], &["error [m]", "position error"]].concat(),
+    );
+    svg_has(
+        &out,
+        "sample_entropy",
+        &[&both[..], &["SampEn", "q1", "q7", "n/a"]].concat(),
+    );
+    svg_has(
+        &out,
+        "sample_entropy_cumulative",
+        &[&both[..], &["samples N", "q1"]].concat(),
+    );
     assert_eq!(
         std::fs::read_to_string(out.join("comparison.txt")).unwrap(),
         table

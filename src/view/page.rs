@@ -68,9 +68,9 @@ pub fn page(runs: &[RunData]) -> String {
 <section id="stage">
 <canvas id="scene" width="800" height="560" aria-label="machine"></canvas>
 <div id="controls">
-<button id="play" title="play / pause (space)">▶</button>
-<button id="prev" title="previous frame (←)">⏮</button>
-<button id="next" title="next frame (→)">⏭</button>
+<button id="play" title="play / pause (space)">play</button>
+<button id="prev" title="previous frame (←)">&lt; frame</button>
+<button id="next" title="next frame (→)">frame &gt;</button>
 <input id="slider" type="range" min="0" max="1000" value="0" aria-label="time">
 <span id="time">t = 0.000 s</span>
 <label>speed <select id="speed"><option>0.25</option><option>0.5</option><option selected>1</option><option>2</option><option>4</option></select></label>

@@ -266,9 +266,14 @@
     for (const run of runs) drawPaths(run);
     ctx.font = "12px sans-serif"; ctx.fillStyle = "#111";
     for (const [p, s] of labels) ctx.fillText(s, p[0] + 4, p[1] - 4);
-    $("limits").textContent = limitText.length ? "at a structural limit (highlighted red): " + limitText.join("; ") : "";
-    $("time").textContent = `t = ${state.t.toFixed(3)} s`;
+    setText("limits", limitText.length ? "at a structural limit (highlighted red): " + limitText.join("; ") : "");
+    setText("time", `t = ${state.t.toFixed(3)} s`);
     state.rendered++;
+  }
+  // Change text only when it differs: a DOM write forces a layout of the page.
+  const shown = {};
+  function setText(id, text) {
+    if (shown[id] !== text) { shown[id] = text; $(id).textContent = text; }
   }
   function drawItem(it) {
     if (it.kind === "poly") {
@@ -457,7 +462,8 @@
   // ---- controls ----
   function setTime(t) {
     state.t = Math.min(tmax, Math.max(tmin, t));
-    $("slider").value = String(Math.round((state.t - tmin) / ((tmax - tmin) || 1) * nSteps));
+    const v = String(Math.round((state.t - tmin) / ((tmax - tmin) || 1) * nSteps));
+    if ($("slider").value !== v) $("slider").value = v;
     state.dirty = true;
   }
   function step(dir) {
@@ -468,7 +474,7 @@
   function setPlaying(p) {
     state.playing = p;
     if (p && state.t >= tmax) setTime(tmin);
-    $("play").textContent = p ? "⏸" : "▶";
+    $("play").textContent = p ? "pause" : "play";
     state.last = null;
   }
   $("slider").max = String(nSteps);

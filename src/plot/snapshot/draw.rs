@@ -1,11 +1,16 @@
 //! Drawing the snapshot composite: the machine at regular times on equal-aspect
 //! x–y axes, earlier frames fainter, with rails, paths and a legend.
 
+use super::Frame;
 use super::SnapshotFigure;
 use crate::plot::axes::{finite_range, tick};
 use crate::plot::figure::DrawResult;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+/// The chart of the snapshot composite.
+type Chart<'a, 'b, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 const SNAP_W: u32 = 1400;
 const SNAP_MARGIN: u32 = 15;
@@ -87,8 +92,19 @@ where
             RGBColor(90, 90, 90).stroke_width(3),
         ))?;
     }
+    let n = f.frames.len();
+    for (k, fr) in f.frames.iter().enumerate() {
+        let s = if n > 1 {
+            k as f64 / (n - 1) as f64
+        } else {
+            1.0
+        };
+        draw_frame(&mut chart, fr, 0.12 + 0.88 * s * s)?;
+    }
+    // Paths after the machine, each desired path after its actual one, so the
+    // dashed reference stays visible above the recorded path.
     for (label, pts, color, dashed) in &f.paths {
-        let st = color.mix(0.9).stroke_width(if *dashed { 1 } else { 3 });
+        let st = color.mix(0.9).stroke_width(if *dashed { 2 } else { 3 });
         let c = *color;
         let d = *dashed;
         let anno = if *dashed {
@@ -101,52 +117,17 @@ where
             PathElement::new(vec![(x, y), (x + l, y)], c.stroke_width(2))
         });
     }
-    let n = f.frames.len();
-    for (k, fr) in f.frames.iter().enumerate() {
-        let s = if n > 1 {
-            k as f64 / (n - 1) as f64
-        } else {
-            1.0
-        };
-        let alpha = 0.12 + 0.88 * s * s;
-        for (poly, c, _) in &fr.polys {
-            chart.draw_series(std::iter::once(Polygon::new(
-                poly.clone(),
-                c.mix(0.45 * alpha).filled(),
-            )))?;
-            let mut closed = poly.clone();
-            if let Some(&p0) = poly.first() {
-                closed.push(p0);
-            }
-            chart.draw_series(std::iter::once(PathElement::new(
-                closed,
-                c.mix(alpha).stroke_width(2),
-            )))?;
-        }
-        for &(a, b, c, wpx) in &fr.lines {
-            chart.draw_series(std::iter::once(PathElement::new(
-                vec![a, b],
-                c.mix(alpha).stroke_width(wpx),
-            )))?;
-        }
-        for &p in &fr.pins {
-            chart.draw_series(std::iter::once(Circle::new(
-                p,
-                3,
-                BLACK.mix(alpha).filled(),
-            )))?;
-        }
-        if let Some(p) = fr.tag {
-            chart.draw_series(std::iter::once(Text::new(
-                format!("{:.2} s", fr.t),
-                p,
-                ("sans-serif", 12)
-                    .into_font()
-                    .color(&BLACK.mix(0.3 + 0.7 * alpha)),
-            )))?;
-        }
+    for (name, c) in &f.bodies {
+        let c = *c;
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label(name.as_str())
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.mix(0.6).filled())
+            });
     }
-    if !f.paths.is_empty() {
+    draw_time_labels(&mut chart, f, scale)?;
+    if !f.paths.is_empty() || !f.bodies.is_empty() {
         chart
             .configure_series_labels()
             .label_font(("sans-serif", 14))
@@ -156,4 +137,137 @@ where
             .draw()?;
     }
     Ok(())
+}
+
+/// One machine frame with opacity `alpha`: body outlines, lines, pins.
+fn draw_frame<DB: DrawingBackend>(
+    chart: &mut Chart<'_, '_, DB>,
+    fr: &Frame,
+    alpha: f64,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    for (poly, c, _) in &fr.polys {
+        chart.draw_series(std::iter::once(Polygon::new(
+            poly.clone(),
+            c.mix(0.45 * alpha).filled(),
+        )))?;
+        let mut closed = poly.clone();
+        if let Some(&p0) = poly.first() {
+            closed.push(p0);
+        }
+        chart.draw_series(std::iter::once(PathElement::new(
+            closed,
+            c.mix(alpha).stroke_width(2),
+        )))?;
+    }
+    for &(a, b, c, wpx) in &fr.lines {
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![a, b],
+            c.mix(alpha).stroke_width(wpx),
+        )))?;
+    }
+    for &p in &fr.pins {
+        chart.draw_series(std::iter::once(Circle::new(
+            p,
+            3,
+            BLACK.mix(alpha).filled(),
+        )))?;
+    }
+    Ok(())
+}
+
+/// Width and height in pixels reserved for one time label ("12.34 s").
+const LABEL_PX: (f64, f64) = (50.0, 15.0);
+
+/// Positions of the time labels (data coordinates) so that no two overlap:
+/// each label goes at its tag point or, if taken, up to eight label heights
+/// above it; a label with no free place is left out. `scale` is pixels per
+/// metre.
+pub(crate) fn place_labels(tags: &[(f64, f64)], scale: f64) -> Vec<Option<(f64, f64)>> {
+    let (w, h) = (LABEL_PX.0 / scale, LABEL_PX.1 / scale);
+    let mut placed: Vec<(f64, f64)> = Vec::new();
+    tags.iter()
+        .map(|&(x, y)| {
+            let spot = (0..9).map(|j| (x, y + j as f64 * h)).find(|&(px, py)| {
+                placed
+                    .iter()
+                    .all(|&(qx, qy)| (px - qx).abs() >= w || (py - qy).abs() >= h * (1.0 - 1e-9))
+            })?;
+            placed.push(spot);
+            Some(spot)
+        })
+        .collect()
+}
+
+/// The time of each frame beside its output point, without overlaps, later
+/// frames darker; a label moved up from its point gets a leader line.
+fn draw_time_labels<DB: DrawingBackend>(
+    chart: &mut Chart<'_, '_, DB>,
+    f: &SnapshotFigure,
+    scale: f64,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let tagged: Vec<&Frame> = f.frames.iter().filter(|fr| fr.tag.is_some()).collect();
+    let tags: Vec<(f64, f64)> = tagged.iter().filter_map(|fr| fr.tag).collect();
+    let n = tagged.len();
+    for (k, (fr, spot)) in tagged.iter().zip(place_labels(&tags, scale)).enumerate() {
+        let (Some(spot), Some(tag)) = (spot, fr.tag) else {
+            continue;
+        };
+        let s = if n > 1 {
+            k as f64 / (n - 1) as f64
+        } else {
+            1.0
+        };
+        let color = BLACK.mix(0.4 + 0.6 * s);
+        if spot != tag {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![tag, (spot.0, spot.1 - 0.2 * LABEL_PX.1 / scale)],
+                BLACK.mix(0.3).stroke_width(1),
+            )))?;
+        }
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{:.2} s", fr.t),
+            spot,
+            ("sans-serif", 12).into_font().color(&color),
+        )))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_labels_never_overlap() {
+        // Ten tags on nearly the same spot (a machine at rest): every placed
+        // label is at least one label box from every other.
+        let tags: Vec<(f64, f64)> = (0..10).map(|k| (1.0 + 1e-4 * k as f64, 2.0)).collect();
+        let scale = 200.0;
+        let spots = place_labels(&tags, scale);
+        let placed: Vec<(f64, f64)> = spots.iter().flatten().copied().collect();
+        assert_eq!(
+            placed.len(),
+            9,
+            "eight heights above the first, then none free"
+        );
+        assert!(spots[9].is_none());
+        let (w, h) = (LABEL_PX.0 / scale, LABEL_PX.1 / scale);
+        for (i, a) in placed.iter().enumerate() {
+            for b in &placed[..i] {
+                assert!(
+                    (a.0 - b.0).abs() >= w || (a.1 - b.1).abs() >= h - 1e-12,
+                    "{a:?} {b:?}"
+                );
+            }
+        }
+        // Tags far apart stay where they are.
+        let far = place_labels(&[(0.0, 0.0), (1.0, 0.0)], scale);
+        assert_eq!(far, vec![Some((0.0, 0.0)), Some((1.0, 0.0))]);
+    }
 }

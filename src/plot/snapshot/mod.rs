@@ -9,10 +9,10 @@ pub(crate) use draw::{draw_snapshots, snapshot_layout};
 
 use crate::error::Result;
 use crate::math::Pose;
-use crate::model::{Constraint, JointKind, Model, OutputKind, PointId};
+use crate::model::{BodyId, Constraint, JointKind, Model, OutputKind, PointId};
 use crate::plot::axes::MAX_POINTS;
 use crate::simulation::run_dir::read::{content_error, RunDir, Table};
-use outline::shape_outline;
+use outline::{shape_outline, world};
 use plotters::prelude::*;
 
 /// Number of machine frames in the snapshot composite.
@@ -46,6 +46,8 @@ pub(crate) struct SnapshotFigure {
     pub(crate) rails: Vec<((f64, f64), (f64, f64))>,
     /// Paths (label, points, colour, dashed).
     pub(crate) paths: Vec<LabelledPath>,
+    /// Legend of bodies: name and colour of every moving body.
+    pub(crate) bodies: Vec<(String, RGBColor)>,
 }
 
 const BODY_COLORS: [RGBColor; 8] = [
@@ -113,6 +115,11 @@ fn frame_at(model: &Model, q: &[f64], t: f64, tag_point: Option<PointId>) -> Fra
             if poly.len() >= 2 {
                 fr.polys.push((poly, body_color(b), b));
             }
+        }
+        // A body without geometry: its skeleton (joint origin to its points).
+        for (a, e) in crate::view::skeleton::body_skeleton(model, BodyId(b)) {
+            let (pa, pe) = (world(&poses[b], &a), world(&poses[b], &e));
+            fr.lines.push((pa, pe, body_color(b), 6));
         }
     }
     for a in &model.actuators {
@@ -283,10 +290,18 @@ pub(crate) fn snapshot_figure(run: &RunDir, model: &Model) -> Result<SnapshotFig
         run.label(),
         frames.len(),
     );
+    let bodies = model
+        .bodies
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(b, body)| (body.name.clone(), body_color(b)))
+        .collect();
     Ok(SnapshotFigure {
         title,
         frames,
         rails,
         paths,
+        bodies,
     })
 }
