@@ -16,7 +16,7 @@
 //! Run directories are read by [`crate::simulation::run_dir::read`]. Text is
 //! drawn with the bundled DejaVu Sans font, so no system font library is
 //! needed. Bad input (missing files, malformed CSV or JSON) gives an
-//! [`Error`](crate::error::Error) naming the file and what is wrong.
+//! [`Error`] naming the file and what is wrong.
 //!
 //! ```no_run
 //! let files = compound::plot::plot_run("out/loader_tracking_eos".as_ref()).unwrap();
