@@ -63,13 +63,16 @@ pub struct CheckReport {
     pub z0: Vec<f64>,
 }
 
-/// Smallest singular value (0 for an empty matrix).
+/// Smallest singular value ([`crate::math::linalg::min_singular_value`]); +∞ for an
+/// empty matrix (no rows: nothing can lose rank), 0 (treated as singular) where the
+/// matrix has non-finite entries or the SVD does not converge.
 pub fn min_singular_value(a: &DMatrix<f64>) -> f64 {
-    if a.nrows() == 0 || a.ncols() == 0 {
-        return f64::INFINITY;
+    use crate::math::linalg::{min_singular_value, LinalgError};
+    match min_singular_value(a) {
+        Ok(s) => s,
+        Err(LinalgError::Empty { .. }) => f64::INFINITY,
+        Err(_) => 0.0,
     }
-    let sv = a.clone().svd(false, false).singular_values;
-    sv.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 /// Build the report at configuration `q0`.

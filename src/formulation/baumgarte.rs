@@ -1,0 +1,246 @@
+//! The Baumgarte-stabilised DAE plant in q (§5.1), solved through the augmented
+//! (KKT) matrix [M Φ_qᵀ; Φ_q 0].
+
+use super::needs_body_jacobians;
+use super::{force_err, Formulation, FormulationKind};
+use crate::dynamics::forces::Forces;
+use crate::dynamics::Dynamics;
+use crate::error::{Error, Result};
+use crate::integrate::{OdeSystem, SecondOrderSystem};
+use crate::math::linalg::LuWorkspace;
+use crate::model::data::Data;
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector};
+
+/// The Baumgarte-stabilised DAE plant in q (§5.1).
+pub struct BaumgarteSystem<'a> {
+    model: &'a Model,
+    forces: &'a Forces,
+    /// α (default 100).
+    pub alpha: f64,
+    /// β (default 20).
+    pub beta: f64,
+    /// Project q and q̇ back onto Φ = 0, Φ_q q̇ = 0 after each accepted step.
+    pub project: bool,
+    /// Kinematic data of the last evaluation.
+    pub data: Data,
+    /// Dynamics terms of the last evaluation.
+    pub dynamics: Dynamics,
+    /// Generalized applied force P of the last evaluation.
+    pub p: DVector<f64>,
+    /// Constraint multipliers λ of the last evaluation.
+    pub lambda: DVector<f64>,
+    /// A controller whose force P^q is added to the applied forces.
+    pub controller: Option<Box<dyn crate::control::Controller + 'a>>,
+    /// The controller's P^q at the last evaluation.
+    pub control: DVector<f64>,
+    kkt: DMatrix<f64>,
+    rhs: DVector<f64>,
+    lu: LuWorkspace,
+    jjt: DMatrix<f64>,
+    lu_c: LuWorkspace,
+    tmp_c: DVector<f64>,
+    corr: DVector<f64>,
+    qbuf: DVector<f64>,
+    body_jacobians: bool,
+}
+
+impl<'a> BaumgarteSystem<'a> {
+    /// With α = 100, β = 20 and no projection.
+    pub fn new(model: &'a Model, forces: &'a Forces) -> Self {
+        let (k, nc) = (model.nq(), model.nc());
+        BaumgarteSystem {
+            model,
+            forces,
+            alpha: 100.0,
+            beta: 20.0,
+            project: false,
+            data: Data::new(model),
+            dynamics: Dynamics::new(model),
+            p: DVector::zeros(k),
+            lambda: DVector::zeros(nc),
+            controller: None,
+            control: DVector::zeros(k),
+            kkt: DMatrix::zeros(k + nc, k + nc),
+            rhs: DVector::zeros(k + nc),
+            lu: LuWorkspace::new(k + nc),
+            jjt: DMatrix::zeros(nc, nc),
+            lu_c: LuWorkspace::new(nc),
+            tmp_c: DVector::zeros(nc),
+            corr: DVector::zeros(k),
+            qbuf: DVector::zeros(k),
+            body_jacobians: needs_body_jacobians(forces),
+        }
+    }
+
+    /// Initial state [q0; q̇0].
+    pub fn initial_state(&self, q0: &[f64], qdot0: &[f64]) -> Vec<f64> {
+        q0.iter().chain(qdot0).copied().collect()
+    }
+
+    /// q̈ at (t, q, q̇) into `qdd`.
+    pub fn acceleration(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) -> Result<()> {
+        let (k, nc) = (self.model.nq(), self.model.nc());
+        let model = self.model;
+        // The recursive dynamics needs no body Jacobians; only proximity forces do.
+        if self.body_jacobians {
+            self.data.update_jacobians(model, q);
+        } else {
+            self.data.update_kinematic_jacobians(model, q);
+        }
+        self.data.update_second_order(model, q, qd);
+        self.dynamics.assemble_at(model, q, qd);
+        self.forces
+            .generalized(model, t, q, qd, &self.data, &self.dynamics, &mut self.p)
+            .map_err(|e| force_err(e, model, q))?;
+        if let Some(c) = self.controller.as_mut() {
+            c.control(
+                model,
+                t,
+                q,
+                qd,
+                &self.data,
+                &self.dynamics,
+                &mut self.control,
+            )?;
+            self.p += &self.control;
+        }
+        self.kkt.fill(0.0);
+        for i in 0..k {
+            for j in 0..k {
+                self.kkt[(i, j)] = self.dynamics.m[(i, j)];
+            }
+            self.rhs[i] = self.dynamics.s[i] + self.dynamics.qa[i] + self.p[i];
+        }
+        for r in 0..nc {
+            for j in 0..k {
+                let v = self.data.phi_q[(r, j)];
+                self.kkt[(k + r, j)] = v;
+                self.kkt[(j, k + r)] = v;
+            }
+            self.rhs[k + r] = -(self.data.phi_dd[r]
+                + self.alpha * self.data.phi[r]
+                + self.beta * self.data.phi_d[r]);
+        }
+        let solved = self
+            .lu
+            .factor(&self.kkt)
+            .and_then(|()| self.lu.solve_in_place(self.rhs.as_mut_slice()));
+        if let Err(e) = solved {
+            return Err(Error::numerical(
+                "Baumgarte DAE",
+                format!("the augmented matrix [M Φ_qᵀ; Φ_q 0] is singular at t = {t} ({e}): M is not positive definite on ker Φ_q or Φ_q has lost rank"),
+                model.named_configuration(q),
+                Some("check masses and inertias of all bodies, and that the configuration is not a constraint singularity".into()),
+            ));
+        }
+        qdd.copy_from_slice(&self.rhs.as_slice()[..k]);
+        for r in 0..nc {
+            self.lambda[r] = self.rhs[k + r];
+        }
+        Ok(())
+    }
+}
+
+impl BaumgarteSystem<'_> {
+    /// `corr` = Φ_qᵀ(Φ_qΦ_qᵀ)⁻¹ `tmp_c`: the minimum-norm correction that removes the
+    /// constraint violation `tmp_c` (Φ_q from `data`).
+    fn min_norm_correction(&mut self) -> Result<()> {
+        let (k, nc) = (self.model.nq(), self.model.nc());
+        for a in 0..nc {
+            for b in 0..nc {
+                self.jjt[(a, b)] = (0..k)
+                    .map(|j| self.data.phi_q[(a, j)] * self.data.phi_q[(b, j)])
+                    .sum();
+            }
+        }
+        let solved = self
+            .lu_c
+            .factor(&self.jjt)
+            .and_then(|()| self.lu_c.solve_in_place(self.tmp_c.as_mut_slice()));
+        if let Err(e) = solved {
+            return Err(Error::numerical(
+                "projection",
+                format!("Φ_q Φ_qᵀ is singular ({e})"),
+                self.model.named_configuration(self.qbuf.as_slice()),
+                None,
+            ));
+        }
+        for j in 0..k {
+            self.corr[j] = (0..nc)
+                .map(|a| self.data.phi_q[(a, j)] * self.tmp_c[a])
+                .sum();
+        }
+        Ok(())
+    }
+}
+
+impl OdeSystem for BaumgarteSystem<'_> {
+    type Error = Error;
+    fn dim(&self) -> usize {
+        2 * self.model.nq()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<()> {
+        let k = self.model.nq();
+        let (q, qd) = x.split_at(k);
+        dxdt[..k].copy_from_slice(qd);
+        let (_, qdd) = dxdt.split_at_mut(k);
+        self.acceleration(t, q, qd, qdd)
+    }
+    fn after_step(&mut self, _t: f64, x: &mut [f64]) -> Result<bool> {
+        let mut changed = false;
+        if let Some(c) = self.controller.as_mut() {
+            changed = c.after_step(self.model, &x[..self.model.nq()])?;
+        }
+        if !self.project || self.model.nc() == 0 {
+            return Ok(changed);
+        }
+        let k = self.model.nq();
+        let model = self.model;
+        // Positions: Gauss–Newton steps q ← q − Φ_qᵀ(Φ_qΦ_qᵀ)⁻¹Φ.
+        self.qbuf.copy_from_slice(&x[..k]);
+        for _ in 0..5 {
+            self.data.update_jacobians(model, self.qbuf.as_slice());
+            if self.data.phi.norm() < 1e-14 {
+                break;
+            }
+            self.tmp_c.copy_from(&self.data.phi);
+            self.min_norm_correction()?;
+            for j in 0..k {
+                self.qbuf[j] -= self.corr[j];
+            }
+        }
+        x[..k].copy_from_slice(self.qbuf.as_slice());
+        // Velocities: q̇ ← q̇ − Φ_qᵀ(Φ_qΦ_qᵀ)⁻¹Φ_q q̇ (Jacobian at the new q).
+        self.data.update_jacobians(model, self.qbuf.as_slice());
+        for a in 0..self.model.nc() {
+            self.tmp_c[a] = (0..k).map(|j| self.data.phi_q[(a, j)] * x[k + j]).sum();
+        }
+        self.min_norm_correction()?;
+        for j in 0..k {
+            x[k + j] -= self.corr[j];
+        }
+        Ok(true)
+    }
+}
+
+impl SecondOrderSystem for BaumgarteSystem<'_> {
+    fn n_pos(&self) -> usize {
+        self.model.nq()
+    }
+}
+
+impl Formulation for BaumgarteSystem<'_> {
+    fn kind(&self) -> FormulationKind {
+        FormulationKind::Baumgarte
+    }
+    fn configuration(&mut self, x: &[f64], q: &mut [f64], qdot: &mut [f64]) -> Result<()> {
+        let k = self.model.nq();
+        q.copy_from_slice(&x[..k]);
+        qdot.copy_from_slice(&x[k..]);
+        Ok(())
+    }
+    fn model(&self) -> &Model {
+        self.model
+    }
+}

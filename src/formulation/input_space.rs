@@ -1,0 +1,133 @@
+//! The input-space ODE (4.23) in y with q = f(y).
+
+use super::reduced::ReducedEquations;
+use super::{force_err, Formulation, FormulationKind};
+use crate::dynamics::forces::Forces;
+use crate::dynamics::Dynamics;
+use crate::error::{Error, Result};
+use crate::integrate::{OdeSystem, SecondOrderSystem};
+use crate::kinematics::forward_kinematics::ForwardKinematics;
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector};
+
+/// The input-space ODE (4.23): f'ᵀMf' ÿ + f'ᵀ(MK − S − Q^A − P) = 0, q = f(y).
+#[derive(Debug, Clone)]
+pub struct InputSpaceSystem<'a> {
+    model: &'a Model,
+    forces: &'a Forces,
+    /// Forward kinematics solver (warm-started).
+    pub fk: ForwardKinematics,
+    /// Dynamics terms of the last evaluation.
+    pub dynamics: Dynamics,
+    /// Generalized applied force P of the last evaluation.
+    pub p: DVector<f64>,
+    fp: DMatrix<f64>,
+    qdot: DVector<f64>,
+    kterm: DVector<f64>,
+    reduced: ReducedEquations,
+}
+
+impl<'a> InputSpaceSystem<'a> {
+    /// Warm-started at the assembled configuration `q0`.
+    pub fn new(model: &'a Model, forces: &'a Forces, q0: &[f64]) -> Self {
+        let (k, n) = (model.nq(), model.ny());
+        InputSpaceSystem {
+            model,
+            forces,
+            fk: ForwardKinematics::new(model, q0),
+            dynamics: Dynamics::new(model),
+            p: DVector::zeros(k),
+            fp: DMatrix::zeros(k, n),
+            qdot: DVector::zeros(k),
+            kterm: DVector::zeros(k),
+            reduced: ReducedEquations::new(k, n),
+        }
+    }
+
+    /// Initial state [y0; ẏ0] from (q0, q̇0).
+    pub fn initial_state(&self, q0: &[f64], qdot0: &[f64]) -> Vec<f64> {
+        let y: Vec<f64> = self.model.inputs.iter().map(|c| q0[c.0]).collect();
+        let yd: Vec<f64> = self.model.inputs.iter().map(|c| qdot0[c.0]).collect();
+        y.into_iter().chain(yd).collect()
+    }
+
+    fn kinematics(&mut self, x: &[f64]) -> Result<()> {
+        let n = self.model.ny();
+        let (y, yd) = x.split_at(n);
+        self.fk.solve(self.model, y)?;
+        self.fk.f_prime_into(self.model, &mut self.fp)?;
+        self.fk
+            .k_term_into(self.model, yd, &mut self.qdot, &mut self.kterm)
+    }
+}
+
+impl OdeSystem for InputSpaceSystem<'_> {
+    type Error = Error;
+    fn dim(&self) -> usize {
+        2 * self.model.ny()
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<()> {
+        let n = self.model.ny();
+        let model = self.model;
+        self.kinematics(x)?;
+        self.dynamics
+            .assemble(model, &self.fk.data, self.qdot.as_slice());
+        self.forces
+            .generalized(
+                model,
+                t,
+                self.fk.q.as_slice(),
+                self.qdot.as_slice(),
+                &self.fk.data,
+                &self.dynamics,
+                &mut self.p,
+            )
+            .map_err(|e| force_err(e, model, self.fk.q.as_slice()))?;
+        if let Err(e) = self
+            .reduced
+            .solve(&self.dynamics, &self.p, &self.fp, &self.kterm)
+        {
+            return Err(Error::numerical(
+                "input-space ODE",
+                format!("f'ᵀ M f' is not positive definite at t = {t} ({e})"),
+                model.named_configuration(self.fk.q.as_slice()),
+                None,
+            ));
+        }
+        dxdt[..n].copy_from_slice(&x[n..]);
+        dxdt[n..].copy_from_slice(self.reduced.rhs.as_slice());
+        Ok(())
+    }
+}
+
+impl SecondOrderSystem for InputSpaceSystem<'_> {
+    fn n_pos(&self) -> usize {
+        self.model.ny()
+    }
+}
+
+impl Formulation for InputSpaceSystem<'_> {
+    fn kind(&self) -> FormulationKind {
+        FormulationKind::InputSpace
+    }
+    fn configuration(&mut self, x: &[f64], q: &mut [f64], qdot: &mut [f64]) -> Result<()> {
+        self.kinematics(x)?;
+        q.copy_from_slice(self.fk.q.as_slice());
+        qdot.copy_from_slice(self.qdot.as_slice());
+        Ok(())
+    }
+    fn model(&self) -> &Model {
+        self.model
+    }
+}
+
+/// q̇0 = f'(y0) ẏ0 at the assembled configuration q0 (inputs' velocities given).
+pub fn qdot_from_input_velocity(model: &Model, q0: &[f64], ydot0: &[f64]) -> Result<Vec<f64>> {
+    let mut fk = ForwardKinematics::new(model, q0);
+    let y0: Vec<f64> = model.inputs.iter().map(|c| q0[c.0]).collect();
+    fk.solve(model, &y0)?;
+    let mut qd = DVector::zeros(model.nq());
+    let mut kt = DVector::zeros(model.nq());
+    fk.k_term_into(model, ydot0, &mut qd, &mut kt)?;
+    Ok(qd.iter().copied().collect())
+}
