@@ -31,11 +31,11 @@ pub fn velocity_product_force(
         for &c in &j.coords {
             rel = rel.add_scaled(&tree.columns[c.0], qdot[c.0]);
         }
-        let a = acc[p].add(&tree.velocity[p].cross_motion(&rel));
+        let a = acc[p] + tree.velocity[p].cross_motion(&rel);
         acc[b] = a;
         let v = &tree.velocity[b];
         let i = &tree.inertia[b];
-        force[b] = i.apply(&a).add(&v.cross_force(&i.apply(v)));
+        force[b] = i.apply(&a) + v.cross_force(&i.apply(v));
     }
     for j in model.joints.iter().rev() {
         let (p, b) = (j.parent.0, j.child.0);
@@ -44,7 +44,7 @@ pub fn velocity_product_force(
             s[c.0] = -tree.columns[c.0].dot_force(&f);
         }
         if p != 0 {
-            force[p] = force[p].add(&f);
+            force[p] = force[p] + f;
         }
     }
 }

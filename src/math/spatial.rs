@@ -77,15 +77,6 @@ impl Motion {
         }
     }
 
-    /// self + other.
-    #[inline]
-    pub fn add(&self, other: &Motion) -> Motion {
-        Motion {
-            w: add3(&self.w, &other.w),
-            v: add3(&self.v, &other.v),
-        }
-    }
-
     /// The motion cross product self ×ₘ m (Featherstone 2008, Eq. 2.31).
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
@@ -117,10 +108,23 @@ impl Force {
         n: [0.0; 3],
         f: [0.0; 3],
     };
+}
 
-    /// self + other.
+impl std::ops::Add for Motion {
+    type Output = Motion;
     #[inline]
-    pub fn add(&self, other: &Force) -> Force {
+    fn add(self, other: Motion) -> Motion {
+        Motion {
+            w: add3(&self.w, &other.w),
+            v: add3(&self.v, &other.v),
+        }
+    }
+}
+
+impl std::ops::Add for Force {
+    type Output = Force;
+    #[inline]
+    fn add(self, other: Force) -> Force {
         Force {
             n: add3(&self.n, &other.n),
             f: add3(&self.f, &other.f),

@@ -155,32 +155,9 @@ fn measure(m: &Model, q: &[f64], qd: &[f64], batches: usize) -> Result<Report> {
     let x = bs.initial_state(q, qd);
     let mut dx = vec![0.0; 2 * k];
     let baumgarte = time_per_call(batches, || bs.rhs(0.0, black_box(&x), &mut dx));
-    let input = (|| {
-        let mut is = InputSpaceSystem::new(m, &forces, q);
-        let x = is.initial_state(q, qd);
-        let mut dx = vec![0.0; x.len()];
-        is.rhs(0.0, &x, &mut dx)?;
-        time_per_call(batches, || is.rhs(0.0, black_box(&x), &mut dx))
-    })();
-    let operational = (|| {
-        let mut os = OperationalSpaceSystem::new(m, &forces, q)?;
-        let x = os.initial_state(q, qd);
-        let mut dx = vec![0.0; x.len()];
-        os.rhs(0.0, &x, &mut dx)?;
-        time_per_call(batches, || os.rhs(0.0, black_box(&x), &mut dx))
-    })();
-    let chart = (|| {
-        let mut tr = ChartTracker::new(m, q)?;
-        let (nz, n) = (m.nz(), m.ny());
-        let x = OperationalSpaceSystem::new(m, &forces, q)?.initial_state(q, qd);
-        let (w, wd) = x.split_at(n);
-        time_per_call(batches, || {
-            tr.eval.solve(m, &tr.chart, black_box(&w[..nz]), &w[nz..])?;
-            tr.eval.compute_h(m, &tr.chart);
-            tr.eval.compute_e(m, wd);
-            Ok(())
-        })
-    })();
+    let input = time_input_space(m, &forces, q, qd, batches);
+    let operational = time_operational_space(m, &forces, q, qd, batches);
+    let chart = time_chart(m, &forces, q, qd, batches);
     let na =
         |r: Result<Timing>| r.map_err(|e| e.to_string().lines().next().unwrap_or("").to_string());
     Ok(Report {
@@ -191,6 +168,42 @@ fn measure(m: &Model, q: &[f64], qd: &[f64], batches: usize) -> Result<Report> {
         operational: na(operational),
         chart: na(chart),
         qddot,
+    })
+}
+
+fn time_input_space(m: &Model, f: &Forces, q: &[f64], qd: &[f64], b: usize) -> Result<Timing> {
+    let mut is = InputSpaceSystem::new(m, f, q);
+    let x = is.initial_state(q, qd);
+    let mut dx = vec![0.0; x.len()];
+    is.rhs(0.0, &x, &mut dx)?;
+    time_per_call(b, || is.rhs(0.0, black_box(&x), &mut dx))
+}
+
+fn time_operational_space(
+    m: &Model,
+    f: &Forces,
+    q: &[f64],
+    qd: &[f64],
+    b: usize,
+) -> Result<Timing> {
+    let mut os = OperationalSpaceSystem::new(m, f, q)?;
+    let x = os.initial_state(q, qd);
+    let mut dx = vec![0.0; x.len()];
+    os.rhs(0.0, &x, &mut dx)?;
+    time_per_call(b, || os.rhs(0.0, black_box(&x), &mut dx))
+}
+
+/// One chart evaluation: solve on the chart at the state's (z, v), then H and E.
+fn time_chart(m: &Model, f: &Forces, q: &[f64], qd: &[f64], b: usize) -> Result<Timing> {
+    let mut tr = ChartTracker::new(m, q)?;
+    let (nz, n) = (m.nz(), m.ny());
+    let x = OperationalSpaceSystem::new(m, f, q)?.initial_state(q, qd);
+    let (w, wd) = x.split_at(n);
+    time_per_call(b, || {
+        tr.eval.solve(m, &tr.chart, black_box(&w[..nz]), &w[nz..])?;
+        tr.eval.compute_h(m, &tr.chart);
+        tr.eval.compute_e(m, wd);
+        Ok(())
     })
 }
 
