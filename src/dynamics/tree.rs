@@ -94,7 +94,7 @@ fn rotate_inertia(r: &Mat3<f64>, i: &Mat3<f64>) -> Mat3<f64> {
 }
 
 /// Joint model of a spherical joint in Euler parameters, in the joint frame: the
-/// four angular motion columns of ω = 2 E(e) ė, E(e) = [−ē, e0 I + [ē]×] (Haug,
+/// four angular motion columns of ω = 2 E(e) ė, E(e) = `[−ē, e0 I + [ē]×]` (Haug,
 /// Computer-Aided Kinematics and Dynamics of Mechanical Systems, 1989, §6.3; the
 /// world-side form of G(e)). E(e) e = 0, so the radial direction carries no motion
 /// (the normalisation row eᵀ ė = 0 of Φ_q fixes it), and E(ė) ė = 0, so the joint

@@ -27,7 +27,7 @@ pub struct Force {
 
 /// A rigid-body spatial inertia about the world origin in its 10-parameter form:
 /// mass m, first moment h = m c (c the centre of mass) and rotational inertia about
-/// the origin Ī = I_c − m [c]×² (Featherstone 2008, Eq. 2.63). Sums of these are the
+/// the origin Ī = `I_c − m [c]×²` (Featherstone 2008, Eq. 2.63). Sums of these are the
 /// composite inertias of the CRBA.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Inertia {
