@@ -5,7 +5,8 @@
 
 use compound::compile::overrides::{load_model_with, Override};
 use compound::kinematics::chart::{Chart, ChartEvaluator};
-use compound::simulation::sweep::{self, Axis, SweepSpec};
+use compound::simulation::sweep as sw;
+use compound::simulation::sweep::{Axis, SweepSpec};
 use compound::{Data, Model};
 use nalgebra::DMatrix;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
@@ -384,7 +385,7 @@ fn sweep_variants(
     random: usize,
     seed: u64,
 ) -> PyResult<Vec<Vec<(String, f64)>>> {
-    Ok(sweep::variants(&axes_of(grid, uniform)?, random, seed))
+    Ok(sw::variants(&axes_of(grid, uniform)?, random, seed))
 }
 
 fn spec_of(
@@ -426,7 +427,7 @@ fn run_variant(
     convergence_check: bool,
 ) -> PyResult<(std::collections::BTreeMap<String, f64>, Option<String>)> {
     let spec = spec_of(scenario, vec![], 1, 0, overrides, out, 1, summary_only, convergence_check)?;
-    let r = py.detach(|| sweep::run_variant(&spec, index, &values));
+    let r = py.detach(|| sw::run_variant(&spec, index, &values));
     Ok((r.figures, r.error))
 }
 
@@ -449,7 +450,7 @@ fn sweep(
 ) -> PyResult<String> {
     let axes = axes_of(grid, uniform)?;
     let spec = spec_of(scenario, axes, random, seed, overrides, out, jobs, summary_only, convergence_check)?;
-    py.detach(|| sweep::run_sweep(&spec, &|_, _| {})).map_err(err)?;
+    py.detach(|| sw::run_sweep(&spec, &|_, _| {})).map_err(err)?;
     Ok(spec.out.join("sweep.csv").display().to_string())
 }
 
@@ -464,9 +465,9 @@ fn sweep_csv(
         .into_iter()
         .map(|key| Axis::Grid { key, values: vec![] })
         .collect();
-    let rows: Vec<sweep::VariantResult> = rows
+    let rows: Vec<sw::VariantResult> = rows
         .into_iter()
-        .map(|(index, values, figures, error)| sweep::VariantResult {
+        .map(|(index, values, figures, error)| sw::VariantResult {
             index,
             dir: PathBuf::new(),
             values,
@@ -474,7 +475,7 @@ fn sweep_csv(
             error,
         })
         .collect();
-    sweep::sweep_csv(&axes, &rows)
+    sw::sweep_csv(&axes, &rows)
 }
 
 /// The native module.
