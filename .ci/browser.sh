@@ -6,7 +6,7 @@
 # frame rate reported). Screenshots go to target/view-screens/.
 #
 # usage: .ci/browser.sh [RUN_DIR ...]
-#   Without arguments it simulates the loader runs it needs. With arguments it
+#   Without arguments it simulates the loader runs it needs and the excavator's dig cycle. With arguments it
 #   views the given run directories (each alone, and the first two together).
 # Installs what it needs itself: Debian chromium (apt-get) and playwright-core
 # (npm, pinned, into target/browser-test; it never downloads a browser).
@@ -37,10 +37,10 @@ cargo build --release --quiet
 BIN=target/release/compound
 DIRS=("$@")
 if [ ${#DIRS[@]} -eq 0 ]; then
-  for s in loader_tracking_eos loader_free_fall; do
+  for s in loader_tracking_eos loader_free_fall excavator_dig_eos; do
     $BIN simulate "scenarios/$s.yaml" --out "target/view-runs/$s" --quiet --no-convergence-check
   done
-  DIRS=(target/view-runs/loader_tracking_eos target/view-runs/loader_free_fall)
+  DIRS=(target/view-runs/loader_tracking_eos target/view-runs/loader_free_fall target/view-runs/excavator_dig_eos)
 fi
 PAGES=()
 for d in "${DIRS[@]}"; do

@@ -32,6 +32,10 @@ pub struct StaticForce {
 /// singular (the inputs do not hold the configuration).
 pub fn static_input_forces(model: &Model, q: &[f64]) -> Option<Vec<StaticForce>> {
     let (k, nc) = (model.nq(), model.nc());
+    // Ω_q = [Φ_q; r_q] must be square and non-empty for the static balance.
+    if k == 0 || nc + model.ny() != k {
+        return None;
+    }
     let mut d = Data::new(model);
     let mut dy = Dynamics::new(model);
     dy.update(model, &mut d, q, &vec![0.0; k]);

@@ -24,15 +24,18 @@ pub fn load_model(path: impl AsRef<Path>) -> Result<Model> {
     if path.extension().and_then(|e| e.to_str()) == Some("urdf") {
         return crate::description::urdf::compile_urdf_str(&text, &name, path.parent());
     }
-    compile_str(&text, &name).map_err(|e| {
-        wrong_kind(
-            e,
-            &text,
-            &["model:", "duration:"],
-            "this looks like a scenario file (it has `model:` and `duration:`), but a model file was expected",
-            "run scenarios with `compound simulate FILE`; `check`, `fk`, `ik` and `selfmotion` take a model file",
-        )
-    })
+    compile_str(&text, &name).map_err(|e| model_expected(e, &text))
+}
+
+/// [`wrong_kind`] for a file read as a model: say so when it is a scenario.
+pub(crate) fn model_expected(e: Error, text: &str) -> Error {
+    wrong_kind(
+        e,
+        text,
+        &["model:", "duration:"],
+        "this looks like a scenario file (it has `model:` and `duration:`), but a model file was expected",
+        "run scenarios with `compound simulate FILE`; `check`, `fk`, `ik` and `selfmotion` take a model file",
+    )
 }
 
 /// When a file fails with "unknown field" and has all the top-level `keys` of the

@@ -146,11 +146,9 @@ pub fn load_model_with(path: impl AsRef<Path>, overrides: &[Override]) -> Result
             "convert the model to the YAML format (docs/format.md) or edit its <compound:parameter> elements",
         ));
     }
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let (mut spec, src) = crate::compile::parse_model(&text, &name)?;
+    let text = crate::description::input::read_input(path, "model")?;
+    let (mut spec, src) = crate::compile::parse_model(&text, &name)
+        .map_err(|e| crate::compile::model_expected(e, &text))?;
     apply_model_overrides(&mut spec, &src, overrides)?;
     crate::compile::compile(&spec, &src)
 }

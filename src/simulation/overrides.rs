@@ -344,12 +344,7 @@ fn unknown(spec: &ScenarioSpec, src: &Source, o: &Override) -> Error {
 /// [`Scenario::overrides`] (and so in summary.json).
 pub fn load_scenario_with(path: impl AsRef<Path>, overrides: &[Override]) -> Result<Scenario> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let (mut spec, src): (ScenarioSpec, Source) =
-        crate::compile::parse_yaml(&text, &path.display().to_string())?;
+    let (mut spec, src) = crate::simulation::scenario::read_scenario_spec(path)?;
     let model_overrides = apply_scenario_overrides(&mut spec, &src, overrides)?;
     let base = path.parent().unwrap_or(Path::new("."));
     let mut scn =

@@ -462,6 +462,13 @@ fn located(src: &Source, p: Pos, el: &str, e: Error) -> Error {
 /// Load and compile a scenario file.
 pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario> {
     let path = path.as_ref();
+    let (spec, src) = read_scenario_spec(path)?;
+    compile_scenario(&spec, &src, path.parent().unwrap_or(Path::new(".")))
+}
+
+/// Read and parse a scenario file (a regular file of bounded size), saying so
+/// when it is a model file instead.
+pub fn read_scenario_spec(path: &Path) -> Result<(ScenarioSpec, Source)> {
     let text = crate::description::input::read_input(path, "scenario")?;
     let (spec, src): (ScenarioSpec, Source) = parse_yaml(&text, &path.display().to_string())
         .map_err(|e| {
@@ -473,7 +480,7 @@ pub fn load_scenario(path: impl AsRef<Path>) -> Result<Scenario> {
                 "write a scenario that names the model (`model: FILE`, `duration:`, `integrator:`; see docs/format.md), or use `compound check FILE` for a model",
             )
         })?;
-    compile_scenario(&spec, &src, path.parent().unwrap_or(Path::new(".")))
+    Ok((spec, src))
 }
 
 /// Compile a parsed scenario; `base` is the directory model paths are relative to.

@@ -258,8 +258,12 @@ pub fn trajectory_columns<'a>(scn: &'a Scenario, run: &'a Run) -> Vec<Column<'a>
     cols.push(Column::new("power", |i| c.power[i]));
     for h in &scn.model.hydraulics {
         let (j, n) = (h.coord.0, &names[h.coord.0]);
-        cols.push(Column::new(format!("{n}_pressure"), move |i| h.pressure(c.p[i][j]).0));
-        cols.push(Column::new(format!("{n}_flow"), move |i| h.flow(tr.qdot[i][j])));
+        cols.push(Column::new(format!("{n}_pressure"), move |i| {
+            h.pressure(c.p[i][j]).0
+        }));
+        cols.push(Column::new(format!("{n}_flow"), move |i| {
+            h.flow(tr.qdot[i][j])
+        }));
         cols.push(Column::new(format!("{n}_hydraulic_power"), move |i| {
             crate::hydraulics::hydraulic_power(c.p[i][j], tr.qdot[i][j])
         }));
