@@ -55,4 +55,4 @@ fi
 
 echo "== browser: checks"
 uptime
-PLAYWRIGHT_DIR="$PW" node .ci/browser-check.mjs target/view-screens "${PAGES[@]}"
+PLAYWRIGHT_DIR="$PWD/$PW" node .ci/browser-check.mjs target/view-screens "${PAGES[@]}"
