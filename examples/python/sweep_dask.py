@@ -2,7 +2,7 @@
 gathered into the same table as `compound sweep`.
 
     python examples/python/sweep_dask.py                       # a LocalCluster here
-    python examples/python/sweep_dask.py --scheduler tcp://HOST:8786 --out /shared/sweep
+    python examples/python/sweep_dask.py --scheduler tcp://HOST:8786 --out /mnt/cluster/sweep
 
 On a cluster every worker needs the compound package installed and the scenario,
 model and output paths visible at the same place (a shared file system): each task
