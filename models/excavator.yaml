@@ -105,12 +105,13 @@ outputs:
   - {name: bucket_angle, coordinate: bucket_angle}
 
 # Hydraulics of the class: main relief 34.3 MPa, two pumps of about 205 L/min
-# (3.4e-3 m^3/s each, one per function here); the two boom cylinders (bore 120 mm,
+# (3.4e-3 m^3/s each, one per function here, except the boom: both pumps join
+# on boom raise, "boom confluence", 6.8e-3 m^3/s); the two boom cylinders (bore 120 mm,
 # rod 85 mm) as one of equal areas; arm 140/100 mm, bucket 120/85 mm; swing motor
 # and reduction gear 16 L per revolution of the upper structure at 28 MPa
 # (about 71 kN m of swing torque).
 hydraulics:
-  - {coordinate: boom_cyl, bore: "0.12 * sqrt(2)", rod: "0.085 * sqrt(2)", pressure_limit: 34.3e6, flow_limit: 3.4e-3}
+  - {coordinate: boom_cyl, bore: "0.12 * sqrt(2)", rod: "0.085 * sqrt(2)", pressure_limit: 34.3e6, flow_limit: 6.8e-3}
   - {coordinate: arm_cyl, bore: 0.14, rod: 0.10, pressure_limit: 34.3e6, flow_limit: 3.4e-3}
   - {coordinate: bucket_cyl, bore: 0.12, rod: 0.085, pressure_limit: 34.3e6, flow_limit: 3.4e-3}
   - {coordinate: swing, displacement: 0.016, pressure_limit: 28.0e6, flow_limit: 3.4e-3}

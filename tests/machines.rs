@@ -265,38 +265,56 @@ fn machines_fall_onto_their_stroke_limits() {
 #[test]
 fn machines_track_their_work_cycles() {
     // Dig cycle (excavator, n − m = 1) and log loading (crane) under extended and
-    // traditional operational space control with the default controller settings.
+    // traditional operational space control with the default controller settings:
+    // the law itself (saturation off) to 2 mm, and as shipped (the declared
+    // pressure and flow limits enforced) to 2 mm where nothing saturates, 2 cm
+    // where the command was clamped (the crane's telescope at its flow limit).
     for name in [
         "excavator_dig_eos.yaml",
         "excavator_dig_osc.yaml",
         "crane_log_eos.yaml",
         "crane_log_osc.yaml",
     ] {
-        let mut scn = scenario(name);
-        scn.convergence_check = false;
-        let run = scn.run(&mut |_| {}).unwrap();
-        hydraulic_outputs_agree(&scn, &run);
-        let c = run.control.unwrap();
-        let err =
-            c.z.iter()
-                .zip(&c.z_d)
-                .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+        for saturation in [false, true] {
+            let mut scn = scenario(name);
+            scn.convergence_check = false;
+            scn.controller.as_mut().unwrap().saturation = saturation;
+            let run = scn.run(&mut |_| {}).unwrap();
+            hydraulic_outputs_agree(&scn, &run);
+            let m = compound::simulation::scenario::compute_metrics(&scn, &run).unwrap();
+            let saturated: f64 = m["hydraulics"]
+                .as_object()
+                .unwrap()
+                .values()
+                .map(|h| h["time_saturated"].as_f64().unwrap())
+                .sum();
+            let c = run.control.unwrap();
+            let err =
+                c.z.iter()
+                    .zip(&c.z_d)
+                    .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+                    .fold(0.0, f64::max);
+            let travel = c
+                .z_d
+                .iter()
+                .map(|zd| {
+                    (0..3)
+                        .map(|i| (zd[i] - c.z_d[0][i]).powi(2))
+                        .sum::<f64>()
+                        .sqrt()
+                })
                 .fold(0.0, f64::max);
-        let travel = c
-            .z_d
-            .iter()
-            .map(|zd| {
-                (0..3)
-                    .map(|i| (zd[i] - c.z_d[0][i]).powi(2))
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .fold(0.0, f64::max);
-        eprintln!("{name}: max |z − z_d| = {err:.3e} m over a {travel:.2} m path");
-        assert!(travel > 2.0, "{name}: the path is {travel} m");
-        assert!(err < 2e-3, "{name}: max |z − z_d| = {err:e}");
-        let max_res = run.trajectory.residual.iter().copied().fold(0.0, f64::max);
-        assert!(max_res < 1e-8, "{name}: max |Φ| = {max_res:e}");
+            eprintln!(
+                "{name} (saturation {saturation}): max |z − z_d| = {err:.3e} m over a {travel:.2} m path, \
+                 {saturated:.2} s saturated"
+            );
+            assert!(travel > 2.0, "{name}: the path is {travel} m");
+            assert!(saturation || saturated == 0.0);
+            let tol = if saturated > 0.0 { 2e-2 } else { 2e-3 };
+            assert!(err < tol, "{name}: max |z − z_d| = {err:e}");
+            let max_res = run.trajectory.residual.iter().copied().fold(0.0, f64::max);
+            assert!(max_res < 1e-8, "{name}: max |Φ| = {max_res:e}");
+        }
     }
 }
 
@@ -488,5 +506,155 @@ fn hydraulic_outputs_agree(scn: &Scenario, run: &compound::simulation::scenario:
     );
     assert!((mp - peak).abs() <= 1e-8 * peak, "{mp} vs {peak}");
     assert!(peak > 1e6, "{}: peak pressure {peak}", scn.name);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Boom cylinder of the crane's log-loading run, shortened.
+fn crane_boom_run(
+    saturation: bool,
+    boom_limit: Option<f64>,
+) -> (Scenario, compound::simulation::scenario::Run) {
+    let mut scn = scenario("crane_log_eos.yaml");
+    scn.convergence_check = false;
+    scn.options.duration = 3.0;
+    scn.controller.as_mut().unwrap().saturation = saturation;
+    let boom = scn.model.coord("boom_cyl").unwrap();
+    for h in &mut scn.model.hydraulics {
+        if h.coord == boom {
+            if let Some(l) = boom_limit {
+                h.pressure_limit = Some(l);
+            }
+        }
+    }
+    let run = scn.run(&mut |_| {}).unwrap();
+    (scn, run)
+}
+
+#[test]
+fn saturation_clamps_the_command_to_pressure_times_area() {
+    use compound::simulation::scenario::{compute_metrics, write_outputs};
+    // Unlimited law: the boom cylinder's peak pressure.
+    let (scn, free) = crane_boom_run(false, None);
+    let b = scn.model.coord("boom_cyl").unwrap().0;
+    let h = scn
+        .model
+        .hydraulics
+        .iter()
+        .find(|h| h.coord.0 == b)
+        .unwrap()
+        .clone();
+    let c_free = free.control.as_ref().unwrap();
+    let peak = c_free
+        .p
+        .iter()
+        .map(|p| h.pressure(p[b]).0)
+        .fold(0.0, f64::max);
+    assert!(peak > 1e6, "{peak}");
+    // Saturation off is the old law exactly: the same as a model without limits.
+    let mut scn_nolim = scenario("crane_log_eos.yaml");
+    scn_nolim.convergence_check = false;
+    scn_nolim.options.duration = 3.0;
+    for h in &mut scn_nolim.model.hydraulics {
+        h.pressure_limit = None;
+        h.flow_limit = None;
+    }
+    let nolim = scn_nolim.run(&mut |_| {}).unwrap();
+    assert_eq!(nolim.trajectory.q, free.trajectory.q);
+    assert_eq!(nolim.control.as_ref().unwrap().p, c_free.p);
+    assert!(c_free.clamp.iter().all(|r| r.is_empty()));
+    // A relief setting at 80 % of that peak: the controller demands more than p A.
+    let limit = 0.8 * peak;
+    let (scn_off, off) = crane_boom_run(false, Some(limit));
+    assert_eq!(
+        off.control.as_ref().unwrap().p,
+        c_free.p,
+        "off ignores limits"
+    );
+    let demanded = c_free
+        .p
+        .iter()
+        .filter(|p| h.pressure(p[b]).0 > limit)
+        .count();
+    assert!(demanded > 0);
+    let _ = scn_off;
+    let (scn, run) = crane_boom_run(true, Some(limit));
+    let c = run.control.as_ref().unwrap();
+    let mut worst = 0.0f64;
+    for p in &c.p {
+        let (a, _) = h.area(p[b]);
+        worst = worst.max(p[b].abs() / (limit * a));
+    }
+    eprintln!(
+        "saturated crane: max |P| / (p_max A) = {worst:.12}, unlimited peak {:.2} MPa",
+        peak / 1e6
+    );
+    assert!(worst <= 1.0 + 1e-9, "{worst}");
+    assert!(worst > 1.0 - 1e-3, "reaches the limit: {worst}");
+    // Time saturated: > 0, and the trajectory.csv column gives the same figure.
+    let m = compute_metrics(&scn, &run).unwrap();
+    let ts = m["hydraulics"]["boom_cyl"]["time_saturated"]
+        .as_f64()
+        .unwrap();
+    assert!(ts > 0.05, "{ts}");
+    let dir = std::env::temp_dir().join(format!("compound_sat_{}", std::process::id()));
+    write_outputs(&scn, &run, &dir).unwrap();
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|x| *x == n).unwrap();
+    let (it, ir, ip) = (
+        col("t"),
+        col("boom_cyl_saturation"),
+        col("boom_cyl_pressure"),
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let mut from_col = 0.0;
+    for (i, r) in rows.iter().enumerate() {
+        assert!(r[ir] > 0.0 && r[ir] <= 1.0, "{r:?}");
+        assert!(r[ip] <= limit * (1.0 + 1e-9), "{} > {limit}", r[ip]);
+        if r[ir] < 1.0 {
+            from_col += if i + 1 < rows.len() {
+                rows[i + 1][it] - r[it]
+            } else {
+                r[it] - rows[i - 1][it]
+            };
+        }
+    }
+    assert!((from_col - ts).abs() < 1e-9, "{from_col} vs {ts}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["time_saturated"]["boom_cyl"].as_f64(), Some(ts));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn scenario_switch_turns_saturation_off() {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let text = std::fs::read_to_string(p.join("crane_log_eos.yaml")).unwrap();
+    let dir = std::env::temp_dir().join(format!("compound_satsw_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = text.replace(
+        "../models/",
+        &format!("{}/", p.parent().unwrap().join("models").display()),
+    );
+    for (extra, want) in [
+        ("", true),
+        ("hydraulics: {saturation: false}\n", false),
+        ("hydraulics: {saturation: true}\n", true),
+    ] {
+        let f = dir.join("s.yaml");
+        std::fs::write(&f, format!("{text}\n{extra}")).unwrap();
+        let scn = load_scenario(&f).unwrap();
+        assert_eq!(scn.controller.unwrap().saturation, want, "{extra}");
+    }
+    std::fs::write(
+        dir.join("s.yaml"),
+        format!("{text}\nhydraulics: {{saturate: false}}\n"),
+    )
+    .unwrap();
+    let e = load_scenario(dir.join("s.yaml")).unwrap_err().to_string();
+    assert!(e.contains("saturate") && e.contains("s.yaml"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,6 +1,7 @@
 //! Task-space controllers (§5.2–5.4): traditional constrained operational space
 //! control (De Sapio, Khatib & Delp 2006; Eqs. 2.17–2.24, §5.2.1; [`osc`]) and
 //! extended operational space control (Eq. 4.35, §5.2.2 and §5.4; [`eosc`]), with
+//! hydraulic actuator saturation ([`saturation`]) and
 //! controller-side joint-limit avoidance and the kinetic-energy term −c M q̇
 //! ([`null_space`]).
 //!
@@ -12,10 +13,12 @@ pub mod eosc;
 pub mod null_space;
 pub mod osc;
 pub mod reference;
+pub mod saturation;
 
 pub use eosc::{ExtendedOsc, SelfMotionReference};
 pub use null_space::{NullSpaceForm, NullSpaceTerms};
 pub use osc::TraditionalOsc;
+pub use saturation::Saturated;
 
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -85,6 +88,11 @@ pub trait Controller {
     }
     /// State of the last evaluation (for recording).
     fn state(&self) -> &ControlState;
+    /// Per coordinate, the ratio (0, 1] by which the last command was scaled by
+    /// actuator saturation ([`saturation`]); empty when nothing saturates.
+    fn clamp_ratios(&self) -> &[f64] {
+        &[]
+    }
     /// Short name.
     fn name(&self) -> &'static str;
 }

@@ -41,6 +41,20 @@ pub struct Hydraulic {
     pub flow_limit: Option<f64>,
 }
 
+/// The scenario's `hydraulics:` settings (docs/format.md, "Hydraulic saturation").
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydraulicsRunSpec {
+    /// Enforce the declared pressure and flow limits on the controller's command
+    /// (default true; `false` for the unlimited law, e.g. the paper comparison).
+    #[serde(default = "yes")]
+    pub saturation: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
 /// Which chamber carries the load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]

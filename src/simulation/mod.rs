@@ -287,6 +287,9 @@ pub struct ControlRecord {
     pub tracks_self_motion: bool,
     /// Controller chart transitions.
     pub chart_transitions: usize,
+    /// Per sample, the saturation clamp ratio per coordinate (1: not clamped;
+    /// empty samples when no actuator saturates, see [`crate::control::saturation`]).
+    pub clamp: Vec<Vec<f64>>,
 }
 
 /// Simulate the Baumgarte plant (structural forces `forces`) under `controller`
@@ -353,6 +356,7 @@ pub fn simulate_controlled(
             );
             rec.v0.push(st.v0.clone());
             rec.v_d.push(st.v_d.clone());
+            rec.clamp.push(c.clamp_ratios().to_vec());
             rec.chart_transitions = st.chart_transitions;
             progress(t);
             Ok(())

@@ -53,6 +53,9 @@ pub struct ScenarioSpec {
     /// A task-space controller acting on the plant.
     #[serde(default)]
     pub controller: Option<ControllerSpec>,
+    /// Hydraulic run settings (`{saturation: false}` turns the limits off).
+    #[serde(default)]
+    pub hydraulics: Option<crate::hydraulics::HydraulicsRunSpec>,
 }
 
 /// Controller types.
@@ -231,6 +234,8 @@ pub struct ControllerConfig {
         crate::control::Gains,
         Vec<crate::control::reference::SinusoidComponent>,
     )>,
+    /// Enforce the hydraulic pressure and flow limits on the command.
+    pub saturation: bool,
 }
 
 impl ControllerConfig {
@@ -255,6 +260,20 @@ impl ControllerConfig {
 
     /// A fresh controller for a run from `q0`.
     pub fn build(&self, model: &Model, q0: &[f64]) -> Result<Box<dyn crate::control::Controller>> {
+        let c = self.build_unsaturated(model, q0)?;
+        Ok(
+            match self.saturation && crate::control::Saturated::applies_to(model) {
+                true => Box::new(crate::control::Saturated::new(model, c)),
+                false => c,
+            },
+        )
+    }
+
+    fn build_unsaturated(
+        &self,
+        model: &Model,
+        q0: &[f64],
+    ) -> Result<Box<dyn crate::control::Controller>> {
         let reference = self.task_reference()?;
         Ok(match self.kind {
             ControllerType::TraditionalOsc => Box::new(crate::control::TraditionalOsc::new(
@@ -851,7 +870,11 @@ pub fn compile_scenario_with(
     let controller = match &spec.controller {
         Some(c) => Some(compile_controller(&ctx, c, &model, &q0)?),
         None => None,
-    };
+    }
+    .map(|mut c| {
+        c.saturation = spec.hydraulics.as_ref().is_none_or(|h| h.saturation);
+        c
+    });
     if controller.is_some() && formulation != FormulationKind::Baumgarte {
         let p = spec.formulation.as_ref().map(pos).unwrap_or_default();
         return Err(ctx.err(
@@ -1155,6 +1178,7 @@ fn compile_controller(
         values,
         sinusoid,
         self_motion,
+        saturation: true,
     };
     // Build once to validate the reference (increasing times etc.).
     cfg.task_reference()
@@ -1376,6 +1400,6 @@ pub fn compute_metrics(scn: &Scenario, run: &Run) -> Result<serde_json::Value> {
         "cumulative_sample_entropy": cumulative,
         "peak_force": peaks,
         "controller_chart_transitions": c.chart_transitions,
-        "hydraulics": crate::hydraulics::record::hydraulic_metrics(model, &tr.t, &c.p, &tr.qdot),
+        "hydraulics": crate::hydraulics::record::hydraulic_metrics(model, &tr.t, &c.p, &tr.qdot, &c.clamp),
     }))
 }

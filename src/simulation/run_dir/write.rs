@@ -229,7 +229,8 @@ pub fn write_file_atomic(
 
 /// The columns of `trajectory.csv`: t, q, q̇, energies and the constraint
 /// residual; for controlled runs z and z_d per output, the input powers P and the
-/// total power, pressure, flow and hydraulic power per hydraulic actuator, and
+/// total power, pressure, flow and hydraulic power per hydraulic actuator (and
+/// the saturation clamp ratio, 1 = not clamped, when the limits are enforced), and
 /// v, v_d when the self-motion is tracked. Extensible: a new
 /// quantity is one more named [`Column`].
 pub fn trajectory_columns<'a>(scn: &'a Scenario, run: &'a Run) -> Vec<Column<'a>> {
@@ -267,6 +268,11 @@ pub fn trajectory_columns<'a>(scn: &'a Scenario, run: &'a Run) -> Vec<Column<'a>
         cols.push(Column::new(format!("{n}_hydraulic_power"), move |i| {
             crate::hydraulics::hydraulic_power(c.p[i][j], tr.qdot[i][j])
         }));
+        if c.clamp.first().is_some_and(|r| !r.is_empty()) {
+            cols.push(Column::new(format!("{n}_saturation"), move |i| {
+                c.clamp[i][j]
+            }));
+        }
     }
     if c.tracks_self_motion {
         for j in 0..scn.model.nv() {
@@ -298,6 +304,7 @@ pub fn summary(scn: &Scenario, run: &Run) -> serde_json::Value {
         "energy_drift_note": if conservative { "relative change of T + V (conservative forces only)" } else { "not meaningful: dissipative or non-conservative forces act" },
         "final_kinetic_energy": tr.kinetic.last(),
         "convergence": run.convergence.map(|(spec, d)| serde_json::json!({"refined_integrator": spec, "max_q_difference": d.is_finite().then_some(d), "compared": d.is_finite()})),
+        "time_saturated": run.control.as_ref().map(|c| crate::hydraulics::record::time_saturated(&scn.model, &tr.t, &c.clamp)),
         "flags": flags,
         "meaningless": flags.iter().any(|f| f.meaningless),
         "wall_time_s": tr.wall_time,
