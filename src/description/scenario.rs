@@ -49,6 +49,9 @@ pub struct ScenarioSpec {
     /// A task-space controller acting on the plant.
     #[serde(default)]
     pub controller: Option<ControllerSpec>,
+    /// Hydraulic run settings (`{saturation: false}` turns the limits off).
+    #[serde(default)]
+    pub hydraulics: Option<crate::hydraulics::HydraulicsRunSpec>,
 }
 
 /// Controller types.

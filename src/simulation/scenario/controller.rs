@@ -32,6 +32,8 @@ pub struct ControllerConfig {
     pub sinusoid: Vec<reference::SinusoidComponent>,
     /// Self-motion: gains and components (offsets resolved).
     pub self_motion: Option<(control::Gains, Vec<reference::SinusoidComponent>)>,
+    /// Enforce the hydraulic pressure and flow limits on the command.
+    pub saturation: bool,
 }
 
 impl ControllerConfig {
@@ -54,6 +56,17 @@ impl ControllerConfig {
 
     /// A fresh controller for a run from `q0`.
     pub fn build(&self, model: &Model, q0: &[f64]) -> Result<Box<dyn control::Controller>> {
+        let c = self.build_unsaturated(model, q0)?;
+        Ok(
+            match self.saturation && control::Saturated::applies_to(model) {
+                true => Box::new(control::Saturated::new(model, c)),
+                false => c,
+            },
+        )
+    }
+
+    /// The controller without the hydraulic limits.
+    fn build_unsaturated(&self, model: &Model, q0: &[f64]) -> Result<Box<dyn control::Controller>> {
         let reference = self.task_reference()?;
         Ok(match self.kind {
             ControllerType::TraditionalOsc => Box::new(control::TraditionalOsc::new(
@@ -182,6 +195,7 @@ pub(super) fn compile_controller(
         values: r.values,
         sinusoid: r.sinusoid,
         self_motion,
+        saturation: true,
     };
     // Build once to validate the reference (increasing times etc.).
     cfg.task_reference()

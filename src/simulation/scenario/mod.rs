@@ -100,7 +100,11 @@ pub fn compile_scenario_with(
     let controller = match &spec.controller {
         Some(c) => Some(controller::compile_controller(&ctx, c, &model, &q0)?),
         None => None,
-    };
+    }
+    .map(|mut c| {
+        c.saturation = spec.hydraulics.as_ref().is_none_or(|h| h.saturation);
+        c
+    });
     if controller.is_some() && options.formulation != FormulationKind::Baumgarte {
         let p = spec.formulation.as_ref().map(pos).unwrap_or_default();
         return Err(ctx.err(
