@@ -455,6 +455,80 @@ fn long_lines_are_cut_in_messages() {
 }
 
 #[test]
+fn non_ascii_characters_are_printed_whole() {
+    // A byte printed `as char` showed π (bytes CF 80) as 'Ï'; the whole character is
+    // named, with the ASCII spelling to use, and the caret stays under it.
+    let src = text("planar_3r.yaml");
+    let bad = src.replacen("L1: 0.5", "L1: \"π/6\"", 1);
+    assert_ne!(bad, src);
+    let msg = compile_err(&bad);
+    assert!(msg.contains("unexpected character 'π'"), "{msg}");
+    assert!(msg.contains("write `pi`"), "{msg}");
+    assert!(!msg.contains('Ï'), "{msg}");
+    let e = Expr::parse("2π").unwrap_err();
+    assert_eq!(e.offset, 1);
+    assert!(
+        e.message
+            .contains("unexpected 'π' after a complete expression"),
+        "{}",
+        e.message
+    );
+    let e = Expr::parse("a − b").unwrap_err();
+    assert!(
+        e.message.contains("'−'") && e.message.contains("write `-`"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn gravity_that_does_no_work_is_detected() {
+    use compound::analysis::check::{gravity_does_no_work, initial_configuration};
+    let no_work = |text: &str| {
+        let m = compile_str(text, "m.yaml").unwrap();
+        let (q0, _) = initial_configuration(&m).unwrap();
+        gravity_does_no_work(&m, &q0)
+    };
+    let src = text("planar_3r.yaml");
+    let g = "gravity: [0, -9.81, 0]";
+    assert!(src.contains(g));
+    // In its plane, across it (along the joint axes), and absent.
+    assert!(!no_work(&src));
+    assert!(no_work(&src.replacen(g, "gravity: [0, 0, -9.81]", 1)));
+    assert!(no_work(&src.replacen(g, "gravity: [0, 0, 0]", 1)));
+    // Slightly tilted out of the horizontal plane: gravity does work again.
+    assert!(!no_work(&src.replacen(
+        g,
+        "gravity: [0, -1.0e-3, -9.81]",
+        1
+    )));
+    // A pendulum hanging at rest (Q^A(q0) = 0, every first-order motion
+    // horizontal) is not mistaken for one without weight, at 40 kg and at 40 t.
+    for mass in ["40", "4.0e4"] {
+        let pendulum = format!(
+            "name: p\ngravity: [0, -9.81, 0]\nbodies:\n  - {{name: b, mass: {mass}, com: [1, 0, 0], inertia: {{izz: 1}}}}\njoints:\n  - {{name: j, type: revolute, parent: ground, child: b, axis: [0, 0, 1], coordinate: q, initial: \"-pi/2\"}}\ncoordinates: [q]\ninputs: [q]\n"
+        );
+        assert!(!no_work(&pendulum), "{pendulum}");
+        assert!(no_work(&pendulum.replacen(
+            "[0, -9.81, 0]",
+            "[0, 0, 9.81]",
+            1
+        )));
+    }
+    // The shipped machines all do work against gravity.
+    for name in [
+        "material_loader.yaml",
+        "excavator.yaml",
+        "forestry_crane.yaml",
+        "four_bar.yaml",
+        "slider_crank.yaml",
+        "spatial_loop.yaml",
+    ] {
+        assert!(!no_work(&text(name)), "{name}");
+    }
+}
+
+#[test]
 fn inertia_as_a_number_suggests_the_mapping() {
     let src = text("planar_3r.yaml");
     let bad = src.replacen(
@@ -515,4 +589,76 @@ fn a_thousand_body_chain_compiles_and_is_checked() {
     let x: f64 = (1..=n).map(|i| 0.1 * (0.001 * i as f64).cos()).sum();
     let z0 = v["z0"].as_array().unwrap()[0].as_f64().unwrap();
     assert!((z0 - x).abs() < 1e-9, "{z0} vs {x}");
+}
+
+// ---- sweeps (hostile command lines)
+
+#[test]
+fn oversized_sweeps_are_refused_before_allocating() {
+    use compound::simulation::sweep::{variant_count, Axis, MAX_VARIANTS};
+    let g = |s: &str| Axis::grid(s).unwrap();
+    assert_eq!(variant_count(&[g("a=0:1:3"), g("b=1,2")], 1).unwrap(), 6);
+    // 100000^4 = 10^20 wraps a usize product; it is refused with the sizes.
+    let huge: Vec<Axis> = (0..4).map(|i| g(&format!("k{i}=0:1:100000"))).collect();
+    let msg = variant_count(&huge, 1).unwrap_err().to_string();
+    assert!(msg.contains("100000 x 100000 x 100000 x 100000"), "{msg}");
+    assert!(msg.contains(&MAX_VARIANTS.to_string()), "{msg}");
+    let u = Axis::uniform("c=0:1").unwrap();
+    let msg = variant_count(&[u.clone()], usize::MAX)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("more than"), "{msg}");
+    let msg = variant_count(&[u], 0).unwrap_err().to_string();
+    assert!(msg.contains("--random"), "{msg}");
+    // Numbers that are not finite name the flag they came from.
+    for (s, flag) in [("a=nan:1", "--uniform"), ("a=0:inf", "--uniform")] {
+        let msg = Axis::uniform(s).unwrap_err().to_string();
+        assert!(
+            msg.contains(flag) && msg.contains("not a finite number"),
+            "{msg}"
+        );
+    }
+    for s in ["a=0:nan:3", "a=1,inf", "a=0:1:0", "a=0:1:-1", "a=0:1:1e9"] {
+        let msg = Axis::grid(s).unwrap_err().to_string();
+        assert!(msg.contains("--grid"), "{s}: {msg}");
+    }
+}
+
+#[test]
+fn sweep_command_line_refuses_hostile_counts() {
+    let scn = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/loader_free_fall.yaml"
+    );
+    let out = std::env::temp_dir().join(format!("compound_hostile_sweep_{}", std::process::id()));
+    for args in [
+        vec![
+            "--grid",
+            "model.a=0:1:100000",
+            "--grid",
+            "model.b=0:1:100000",
+        ],
+        vec!["--uniform", "model.a=0:1", "--random", "0"],
+        vec![
+            "--uniform",
+            "model.a=0:1",
+            "--random",
+            "18446744073709551615",
+        ],
+        vec!["--jobs", "100000"],
+        vec!["--set", "duration=nan"],
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_compound"))
+            .arg("sweep")
+            .arg(scn)
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.starts_with("error"), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?}: wrote {}", out.display());
+    }
 }

@@ -165,3 +165,39 @@ fn same_seed_same_table_from_the_cli() {
         std::fs::remove_dir_all(d).unwrap();
     }
 }
+
+#[test]
+fn summary_only_runs_never_write_a_trajectory() {
+    use compound::simulation::run_dir::write::{write_outputs_with, WriteOptions};
+    let mut scn = load_scenario_with(SCENARIO, &[Override::number("duration", 0.05)]).unwrap();
+    scn.convergence_check = false;
+    let run = scn.run(&mut |_| {}).unwrap();
+    let names = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let (a, b) = (tmp("opts_summary"), tmp("opts_full"));
+    write_outputs_with(&scn, &run, &a, WriteOptions { trajectory: false }).unwrap();
+    assert_eq!(names(&a), ["metrics.json", "summary.json"]);
+    write_outputs_with(&scn, &run, &b, WriteOptions::default()).unwrap();
+    assert_eq!(
+        names(&b),
+        ["metrics.json", "summary.json", "trajectory.csv"]
+    );
+    // The summary does not depend on whether the trajectory was written.
+    let summary = |d: &Path| {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap())
+                .unwrap();
+        v.as_object_mut().unwrap().remove("wall_time_s");
+        v
+    };
+    assert_eq!(summary(&a), summary(&b));
+    for d in [a, b] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}

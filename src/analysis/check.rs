@@ -261,3 +261,56 @@ impl CheckReport {
 pub fn initial_configuration(model: &Model) -> crate::Result<(Vec<f64>, bool)> {
     crate::kinematics::assembly::assemble_initial(model)
 }
+
+/// Whether gravity does no work on any motion of the model, so that a simulation
+/// without input forces stays at rest: |g| = 0, or no body with mass changes its
+/// height along g when the coordinates move away from `q0` (each coordinate by
+/// ±0.5 alone, then all of them together at 8 pseudo-random offsets in [−1, 1]).
+/// A change below 1 nm counts as none. Constraints are not imposed on the moved
+/// configurations, so the answer errs towards "gravity does work" (no false
+/// warning): V = −Σ m g·c is then constant on the whole coordinate space, which
+/// holds e.g. for a machine whose joints all turn about axes parallel to g and
+/// slide perpendicular to it.
+pub fn gravity_does_no_work(model: &Model, q0: &[f64]) -> bool {
+    let g = model.gravity;
+    let gn = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    if gn == 0.0 {
+        return true;
+    }
+    if !gn.is_finite() || q0.len() != model.nq() {
+        return false;
+    }
+    let height =
+        |d: &Data, b: usize| -(g[0] * d.com[b][0] + g[1] * d.com[b][1] + g[2] * d.com[b][2]) / gn;
+    let mut d = Data::new(model);
+    d.update_values(model, q0);
+    let h0: Vec<f64> = (0..model.bodies.len()).map(|b| height(&d, b)).collect();
+    let k = q0.len();
+    let mut q = q0.to_vec();
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut unit = || {
+        // SplitMix64 (Steele et al. 2014), mapped to [−1, 1].
+        seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = seed;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64 * 2.0 - 1.0
+    };
+    for s in 0..2 * k + 8 {
+        q.copy_from_slice(q0);
+        if s < 2 * k {
+            q[s / 2] += if s % 2 == 0 { 0.5 } else { -0.5 };
+        } else {
+            q.iter_mut().for_each(|x| *x += unit());
+        }
+        d.update_values(model, &q);
+        let moved = model.bodies.iter().enumerate().skip(1).any(|(b, body)| {
+            let dh = height(&d, b) - h0[b];
+            body.mass > 0.0 && !(dh.abs() < 1e-9)
+        });
+        if moved {
+            return false;
+        }
+    }
+    true
+}

@@ -166,6 +166,15 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// The (possibly multi-byte) character at byte `pos`, for messages: a byte
+    /// printed `as char` turns `π` into mojibake.
+    fn char_at(&self, pos: usize) -> char {
+        self.src
+            .get(pos..)
+            .and_then(|s| s.chars().next())
+            .unwrap_or('\u{fffd}')
+    }
+
     fn peek(&mut self) -> Option<u8> {
         self.skip_ws();
         self.bytes.get(self.pos).copied()
@@ -337,7 +346,10 @@ impl<'a> Parser<'a> {
                     self.node(Expr::Var(name.to_string(), start))
                 }
             }
-            Some(c) => self.err(start, format!("unexpected character '{}'", c as char)),
+            Some(_) => {
+                let c = self.char_at(start);
+                self.err(start, format!("unexpected character '{c}'{}", pi_hint(c)))
+            }
         }
     }
 
@@ -402,6 +414,16 @@ impl fmt::Display for Expr {
     }
 }
 
+/// Advice for a character that has an ASCII spelling in expressions.
+fn pi_hint(c: char) -> &'static str {
+    match c {
+        'π' | 'Π' => " (write `pi` for π)",
+        '−' | '–' => " (write `-` for minus)",
+        '×' | '·' | '⋅' => " (write `*` for multiplication)",
+        _ => "",
+    }
+}
+
 impl Expr {
     /// Parse an expression. Refuses expressions nested deeper than
     /// [`MAX_EXPR_DEPTH`] or larger than [`MAX_EXPR_NODES`], so that parsing,
@@ -415,12 +437,13 @@ impl Expr {
             nodes: 0,
         };
         let e = p.expr()?;
-        if let Some(c) = p.peek() {
+        if p.peek().is_some() {
+            let c = p.char_at(p.pos);
             return p.err(
                 p.pos,
                 format!(
-                    "unexpected '{}' after a complete expression (missing operator?)",
-                    c as char
+                    "unexpected '{c}' after a complete expression (missing operator?){}",
+                    pi_hint(c)
                 ),
             );
         }

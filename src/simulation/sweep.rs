@@ -13,7 +13,7 @@
 use crate::compile::overrides::{override_error, Override};
 use crate::error::Result;
 use crate::simulation::overrides::load_scenario_with;
-use crate::simulation::scenario::write_outputs;
+use crate::simulation::run_dir::write::{write_outputs_with, WriteOptions};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -56,7 +56,10 @@ impl Axis {
             let (hi, n) = rest
                 .split_once(':')
                 .ok_or_else(|| bad("expected LO:HI:N"))?;
-            let (lo, hi) = (number(lo, s, help)?, number(hi, s, help)?);
+            let (lo, hi) = (
+                number(lo, s, "--grid", help)?,
+                number(hi, s, "--grid", help)?,
+            );
             let n: usize = n
                 .trim()
                 .parse()
@@ -72,7 +75,7 @@ impl Axis {
             }
         } else {
             spec.split(',')
-                .map(|v| number(v, s, help))
+                .map(|v| number(v, s, "--grid", help))
                 .collect::<Result<Vec<f64>>>()?
         };
         Ok(Axis::Grid { key, values })
@@ -85,7 +88,10 @@ impl Axis {
         let (lo, hi) = spec
             .split_once(':')
             .ok_or_else(|| override_error("--uniform", s, "expected LO:HI", help))?;
-        let (lo, hi) = (number(lo, s, help)?, number(hi, s, help)?);
+        let (lo, hi) = (
+            number(lo, s, "--uniform", help)?,
+            number(hi, s, "--uniform", help)?,
+        );
         if lo >= hi {
             return Err(override_error("--uniform", s, "LO must be below HI", help));
         }
@@ -102,19 +108,68 @@ fn split(s: &str, flag: &str, help: &str) -> Result<(String, String)> {
     }
 }
 
-fn number(v: &str, s: &str, help: &str) -> Result<f64> {
+fn number(v: &str, s: &str, flag: &str, help: &str) -> Result<f64> {
     v.trim()
         .parse::<f64>()
         .ok()
         .filter(|x| x.is_finite())
         .ok_or_else(|| {
             override_error(
-                "--grid",
+                flag,
                 s,
-                &format!("'{}' is not a number", v.trim()),
+                &format!(
+                    "'{}' is not a finite number",
+                    crate::error::excerpt(v.trim(), 40)
+                ),
                 help,
             )
         })
+}
+
+/// The most variants one sweep may have (each is a simulation and a directory).
+pub const MAX_VARIANTS: usize = 100_000;
+
+/// The most worker threads of a sweep.
+pub const MAX_JOBS: usize = 1024;
+
+/// The number of variants of `axes` with `random` samples per grid point, refused
+/// (before anything is allocated) when the product overflows or exceeds
+/// [`MAX_VARIANTS`], or when uniform axes are given with `random` = 0.
+pub fn variant_count(axes: &[Axis], random: usize) -> Result<usize> {
+    let has_uniform = axes.iter().any(|a| matches!(a, Axis::Uniform { .. }));
+    if has_uniform && random == 0 {
+        return Err(override_error(
+            "--random",
+            "0",
+            "no samples of the uniform axes",
+            "give --random 1 or more",
+        ));
+    }
+    let per_point = if has_uniform { random } else { 1 };
+    let n = axes
+        .iter()
+        .filter_map(|a| match a {
+            Axis::Grid { values, .. } => Some(values.len()),
+            Axis::Uniform { .. } => None,
+        })
+        .try_fold(per_point, usize::checked_mul)
+        .filter(|&n| n <= MAX_VARIANTS);
+    n.ok_or_else(|| {
+        let sizes: Vec<String> = axes
+            .iter()
+            .filter_map(|a| match a {
+                Axis::Grid { values, .. } => Some(values.len().to_string()),
+                Axis::Uniform { .. } => None,
+            })
+            .chain(has_uniform.then(|| random.to_string()))
+            .collect();
+        override_error(
+            "--grid",
+            &sizes.join(" x "),
+            &format!("the sweep would have more than {MAX_VARIANTS} variants"),
+            "use fewer grid values or random samples, or split the sweep",
+        )
+    })
 }
 
 /// What to sweep and how.
@@ -169,7 +224,8 @@ impl SplitMix64 {
 }
 
 /// The swept values of every variant, in order: the grid product (last axis fastest)
-/// times `random` samples of the uniform axes.
+/// times `random` samples of the uniform axes. Check the size with
+/// [`variant_count`] first: this allocates every variant.
 pub fn variants(axes: &[Axis], random: usize, seed: u64) -> Vec<Vec<(String, f64)>> {
     let grid: Vec<(&str, &[f64])> = axes
         .iter()
@@ -251,11 +307,10 @@ pub fn run_variant(spec: &SweepSpec, index: usize, values: &[(String, f64)]) -> 
         let mut scn = load_scenario_with(&spec.scenario, &ov)?;
         scn.convergence_check &= spec.convergence_check;
         let run = scn.run(&mut |_| {})?;
-        write_outputs(&scn, &run, &dir)?;
-        if spec.summary_only {
-            // Removing what write_outputs wrote keeps one writer for the run directory.
-            let _ = std::fs::remove_file(dir.join("trajectory.csv"));
-        }
+        let opts = WriteOptions {
+            trajectory: !spec.summary_only,
+        };
+        write_outputs_with(&scn, &run, &dir, opts)?;
         let mut f = BTreeMap::new();
         for (file, prefix) in [("summary.json", "summary"), ("metrics.json", "metrics")] {
             if let Ok(text) = std::fs::read_to_string(dir.join(file)) {
@@ -295,6 +350,15 @@ pub fn run_sweep(
     spec: &SweepSpec,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<VariantResult>> {
+    variant_count(&spec.axes, spec.random)?;
+    if spec.jobs > MAX_JOBS {
+        return Err(override_error(
+            "--jobs",
+            &spec.jobs.to_string(),
+            &format!("more than {MAX_JOBS} worker threads"),
+            "give at most one job per core (0: one per core)",
+        ));
+    }
     let vars = variants(&spec.axes, spec.random, spec.seed);
     // Fail early, before any work, on a bad key: check the first variant's overrides.
     if let Some(first) = vars.first() {

@@ -33,11 +33,8 @@ pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     // Only report an assembly when it actually moved the configuration.
     let changed = assembled && q0 != m.q_guess;
     let report = compound::analysis::check::check_report(&m, &q0, changed);
-    if m.nq() > 0 && m.gravity.iter().all(|g| *g == 0.0) {
-        writeln!(
-            std::io::stderr(),
-            "warning: gravity is [0, 0, 0]: the model has moving coordinates but no weight, so a free simulation stays at rest; give `gravity: [0, 0, -9.81]` unless that is intended"
-        )?;
+    if m.nq() > 0 && compound::analysis::check::gravity_does_no_work(&m, &q0) {
+        writeln!(std::io::stderr(), "{}", no_work_warning(m.gravity))?;
     }
     if a.json {
         writeln!(
@@ -49,4 +46,15 @@ pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
         writeln!(stdout, "{}", report.to_text())?;
     }
     Ok(())
+}
+
+/// The warning for a model on whose motions gravity does no work.
+fn no_work_warning(g: [f64; 3]) -> String {
+    if g.iter().all(|x| *x == 0.0) {
+        "warning: gravity is [0, 0, 0]: the model has moving coordinates but no weight, so a free simulation stays at rest; give `gravity: [0, 0, -9.81]` unless that is intended".into()
+    } else {
+        format!(
+            "warning: gravity {g:?} does no work on any motion of the model (every body with mass moves perpendicular to it), so a free simulation stays at rest; check the direction of `gravity` (e.g. [0, 0, -9.81] for a machine in the x-z plane) unless that is intended"
+        )
+    }
 }

@@ -1,6 +1,10 @@
 //! `compound fk MODEL --y ...`: forward kinematics q = f(y) by continuation from q0.
 
-use crate::util::{check_steps, named, output_names, parse_list, print_named, Failure, MAX_STEPS};
+use crate::util::{
+    check_steps, load_for_kinematics, named, output_names, print_named, Failure, KinematicsSetup,
+    MAX_STEPS,
+};
+use compound::Model;
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
@@ -23,10 +27,8 @@ pub struct Args {
 
 /// Run the command.
 pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
-    let m = compound::load_model(&a.model)?;
-    crate::util::require_coordinates(&m, "fk")?;
-    let y = parse_list(&a.y, "y", m.ny())?;
-    let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
+    let KinematicsSetup { m, target: y, q0 } =
+        load_for_kinematics(&a.model, "fk", ("y", &a.y), Model::ny)?;
     let y0: Vec<f64> = m.inputs.iter().map(|c| q0[c.0]).collect();
     let steps = check_steps(a.steps, MAX_STEPS)?;
     let ys: Vec<Vec<f64>> = (1..=steps)

@@ -1,8 +1,10 @@
 //! `compound ik MODEL --z ... [--v ...]`: inverse kinematics q = g(z, v) on the chart at q0.
 
 use crate::util::{
-    check_steps, input_names, limit_warnings, named, parse_list, print_named, Failure, MAX_STEPS,
+    check_steps, input_names, limit_warnings, load_for_kinematics, named, parse_list, print_named,
+    Failure, KinematicsSetup, MAX_STEPS,
 };
+use compound::Model;
 use serde_json::json;
 use std::io::Write;
 use std::path::PathBuf;
@@ -29,10 +31,8 @@ pub struct Args {
 /// Run the command.
 pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     use compound::kinematics::chart::{Chart, ChartEvaluator};
-    let m = compound::load_model(&a.model)?;
-    crate::util::require_coordinates(&m, "ik")?;
-    let z = parse_list(&a.z, "z", m.nz())?;
-    let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
+    let KinematicsSetup { m, target: z, q0 } =
+        load_for_kinematics(&a.model, "ik", ("z", &a.z), Model::nz)?;
     let chart = Chart::new(&m, &q0)?;
     let v = match a.v {
         Some(v) => parse_list(&v, "v", m.nv())?,

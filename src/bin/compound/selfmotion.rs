@@ -1,7 +1,8 @@
 //! `compound selfmotion MODEL --z ...`: sample the self-motion manifold SMM(z).
 
 use crate::util::{
-    excerpt, input_names, limit_warnings, parse_list, usage, within_limits, Failure,
+    excerpt, input_names, limit_warnings, load_for_kinematics, usage, within_limits, Failure,
+    KinematicsSetup,
 };
 use compound::kinematics::selfmotion::SelfMotionPoint;
 use compound::simulation::run_dir::write::write_file_atomic;
@@ -73,10 +74,8 @@ fn write_row(w: &mut impl Write, p: &SelfMotionPoint) -> std::io::Result<()> {
 
 /// Run the command.
 pub fn run(a: Args) -> std::result::Result<(), Failure> {
-    let m = compound::load_model(&a.model)?;
-    crate::util::require_coordinates(&m, "selfmotion")?;
-    let z = parse_list(&a.z, "z", m.nz())?;
-    let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
+    let KinematicsSetup { m, target: z, q0 } =
+        load_for_kinematics(&a.model, "selfmotion", ("z", &a.z), Model::nz)?;
     let chart = compound::kinematics::chart::Chart::new(&m, &q0)?;
     let ranges = match a.v_range {
         Some(s) => parse_ranges(&s)?,

@@ -74,7 +74,7 @@ pub fn run(a: Args) -> Result<(), Failure> {
         convergence_check: !a.no_convergence_check,
         jobs: a.jobs,
     };
-    let n = compound::simulation::sweep::variants(&spec.axes, spec.random, spec.seed).len();
+    let n = compound::simulation::sweep::variant_count(&spec.axes, spec.random)?;
     let bar = (!a.quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(n as u64);
         if let Ok(style) = indicatif::ProgressStyle::with_template(

@@ -78,6 +78,34 @@ pub fn check_steps(steps: usize, max: usize) -> Result<usize> {
 /// The message for a model without coordinates (k = 0).
 pub const NO_COORDINATES: &str = "the model has no generalized coordinates (k = 0): no joint moves and no actuator is declared, so nothing moves";
 
+/// A model loaded for a kinematics command (`fk`, `ik`, `selfmotion`): the
+/// model, the target values of its flag (`--y` or `--z`) and the assembled
+/// initial configuration q0.
+pub struct KinematicsSetup {
+    /// The compiled model (it has coordinates).
+    pub m: Model,
+    /// The flag's values, one finite number per input or output.
+    pub target: Vec<f64>,
+    /// The initial configuration q0, assembled (Φ(q0) = 0).
+    pub q0: Vec<f64>,
+}
+
+/// Load `model` for `command`: refuse a model without coordinates, parse `--FLAG
+/// values` as `count(m)` finite numbers (before the assembly, which may take
+/// a while), then assemble q0.
+pub fn load_for_kinematics(
+    model: &std::path::Path,
+    command: &str,
+    (flag, values): (&str, &str),
+    count: fn(&Model) -> usize,
+) -> Result<KinematicsSetup> {
+    let m = compound::load_model(model)?;
+    require_coordinates(&m, command)?;
+    let target = parse_list(values, flag, count(&m))?;
+    let (q0, _) = compound::analysis::check::initial_configuration(&m)?;
+    Ok(KinematicsSetup { m, target, q0 })
+}
+
 /// Refuse a model without coordinates for a command that needs motion.
 pub fn require_coordinates(m: &Model, command: &str) -> Result<()> {
     if m.nq() == 0 {

@@ -305,18 +305,45 @@ pub fn summary(scn: &Scenario, run: &Run) -> serde_json::Value {
     })
 }
 
+/// What a run directory holds besides `summary.json` (and `metrics.json` for
+/// controlled runs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WriteOptions {
+    /// Write `trajectory.csv` (`false` for `sweep --summary-only`).
+    pub trajectory: bool,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        WriteOptions { trajectory: true }
+    }
+}
+
 /// Write the run's files (`trajectory.csv` row by row, `summary.json`, and
 /// `metrics.json` for controlled runs) into the staging directory.
 pub fn write_files(scn: &Scenario, run: &Run, stage: &StagedDir) -> Result<()> {
-    let p = stage.path().join(TRAJECTORY);
-    let mut w = stage.create_file(TRAJECTORY)?;
-    write_csv(
-        &mut w,
-        &trajectory_columns(scn, run),
-        run.trajectory.t.len(),
-    )
-    .map_err(io(&p))?;
-    finish(w, &p)?;
+    write_files_with(scn, run, stage, WriteOptions::default())
+}
+
+/// [`write_files`] with options: `trajectory.csv` is skipped (never written)
+/// unless `opts.trajectory`.
+pub fn write_files_with(
+    scn: &Scenario,
+    run: &Run,
+    stage: &StagedDir,
+    opts: WriteOptions,
+) -> Result<()> {
+    if opts.trajectory {
+        let p = stage.path().join(TRAJECTORY);
+        let mut w = stage.create_file(TRAJECTORY)?;
+        write_csv(
+            &mut w,
+            &trajectory_columns(scn, run),
+            run.trajectory.t.len(),
+        )
+        .map_err(io(&p))?;
+        finish(w, &p)?;
+    }
     let text = serde_json::to_string_pretty(&summary(scn, run)).unwrap_or_default();
     stage.write_file(SUMMARY, text.as_bytes())?;
     if run.control.is_some() {
@@ -343,5 +370,12 @@ pub fn write_run(
 
 /// Write the run directory `dir` atomically without plots (see [`write_run`]).
 pub fn write_outputs(scn: &Scenario, run: &Run, dir: &Path) -> Result<()> {
-    write_run(scn, run, dir, &mut |_| Ok(())).map(|_| ())
+    write_outputs_with(scn, run, dir, WriteOptions::default())
+}
+
+/// [`write_outputs`] with options (e.g. no `trajectory.csv`).
+pub fn write_outputs_with(scn: &Scenario, run: &Run, dir: &Path, opts: WriteOptions) -> Result<()> {
+    let stage = StagedDir::create(dir)?;
+    write_files_with(scn, run, &stage, opts)?;
+    stage.commit().map(|_| ())
 }
