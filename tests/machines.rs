@@ -658,3 +658,39 @@ fn scenario_switch_turns_saturation_off() {
     assert!(e.contains("saturate") && e.contains("s.yaml"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn plot_draws_hydraulic_pressure_and_flow_with_limits() {
+    use compound::simulation::scenario::write_outputs;
+    let mut scn = scenario("crane_log_eos.yaml");
+    scn.convergence_check = false;
+    scn.options.duration = 0.5;
+    let run = scn.run(&mut |_| {}).unwrap();
+    let dir = std::env::temp_dir().join(format!("compound_hplot_{}", std::process::id()));
+    write_outputs(&scn, &run, &dir).unwrap();
+    let files = compound::plot::plot_run(&dir).unwrap();
+    for ext in ["png", "svg"] {
+        let f = dir.join(format!("plots/hydraulics.{ext}"));
+        assert!(files.contains(&f), "{files:?}");
+        assert!(
+            std::fs::metadata(&f).unwrap().len() > 1000,
+            "{}",
+            f.display()
+        );
+    }
+    let svg = std::fs::read_to_string(dir.join("plots/hydraulics.svg")).unwrap();
+    for t in [
+        "boom_cyl pressure",
+        "boom_cyl flow",
+        "slew (motor): load pressure",
+        "extension (cylinder): flow",
+        "p [MPa]",
+        "Q [L/min]",
+        "t [s]",
+        "pressure limit 24.0 MPa",
+        "flow limit 180 L/min",
+    ] {
+        assert!(svg.contains(t), "hydraulics.svg lacks '{t}'");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -8,7 +8,7 @@
 //! and, for controlled runs, `metrics.json`.
 //!
 //! * [`plot_run`] writes `DIR/plots/{tracking,q,forces,kinetic_energy,power,
-//!   sample_entropy,snapshots}.{png,svg}`; plots whose columns are absent are
+//!   sample_entropy,hydraulics,snapshots}.{png,svg}`; plots whose columns are absent are
 //!   skipped (an uncontrolled run gives `q`, `kinetic_energy` and `snapshots`).
 //! * [`compare_runs`] returns a text table of the metrics of two runs and writes
 //!   overlay plots (kinetic energy, power, tracking error norms, sample entropy).
@@ -35,6 +35,7 @@ mod bars;
 mod compare;
 pub(crate) mod compare_table;
 mod figure;
+mod hydraulics;
 mod lines;
 mod run;
 mod snapshot;

@@ -173,6 +173,10 @@ fn run_figures(run: &RunDir, model: &Model) -> Result<Vec<(&'static str, Figure)
             "sample_entropy",
             entropy_figure(cumulative, &tr.coordinate_names(), &label),
         ),
+        (
+            "hydraulics",
+            super::hydraulics::hydraulics_figure(tr, t, model, &label),
+        ),
         ("snapshots", Some(Figure::Snapshots(snap))),
     ];
     Ok(figs
@@ -190,6 +194,8 @@ fn run_figures(run: &RunDir, model: &Model) -> Result<Vec<(&'static str, Figure)
 /// * `kinetic_energy` – T(t);
 /// * `power` – the non-regenerative power Σ max(P_i q̇_i, 0) over time;
 /// * `sample_entropy` – the cumulative sample-entropy curves from metrics.json;
+/// * `hydraulics` – per hydraulic cylinder or motor, load pressure and flow
+///   against time with the declared limits dashed (runs with hydraulic columns);
 /// * `snapshots` – the machine's geometry in the x–y plane at
 ///   [`SNAPSHOT_FRAMES`](super::SNAPSHOT_FRAMES) regular times, earlier frames
 ///   fainter, with the path of the output point (and its desired path).
