@@ -604,7 +604,7 @@ fn oversized_sweeps_are_refused_before_allocating() {
     assert!(msg.contains("100000 x 100000 x 100000 x 100000"), "{msg}");
     assert!(msg.contains(&MAX_VARIANTS.to_string()), "{msg}");
     let u = Axis::uniform("c=0:1").unwrap();
-    let msg = variant_count(&[u.clone()], usize::MAX)
+    let msg = variant_count(std::slice::from_ref(&u), usize::MAX)
         .unwrap_err()
         .to_string();
     assert!(msg.contains("more than"), "{msg}");
