@@ -19,6 +19,7 @@
 //! with J̇ q̇ from a second-order dual pass, is kept as
 //! [`Dynamics::assemble_from_body_jacobians`], the test oracle of the recursive one.
 
+pub mod constrained;
 pub mod crba;
 pub mod forces;
 pub mod proximity;

@@ -3,6 +3,7 @@
 
 use super::needs_body_jacobians;
 use super::{force_err, Formulation, FormulationKind};
+use crate::dynamics::constrained::ConstrainedSolve;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -34,9 +35,9 @@ pub struct BaumgarteSystem<'a> {
     pub controller: Option<Box<dyn crate::control::Controller + 'a>>,
     /// The controller's P^q at the last evaluation.
     pub control: DVector<f64>,
-    kkt: DMatrix<f64>,
+    solver: ConstrainedSolve,
     rhs: DVector<f64>,
-    lu: LuWorkspace,
+    rhs_c: DVector<f64>,
     jjt: DMatrix<f64>,
     lu_c: LuWorkspace,
     tmp_c: DVector<f64>,
@@ -61,9 +62,9 @@ impl<'a> BaumgarteSystem<'a> {
             lambda: DVector::zeros(nc),
             controller: None,
             control: DVector::zeros(k),
-            kkt: DMatrix::zeros(k + nc, k + nc),
-            rhs: DVector::zeros(k + nc),
-            lu: LuWorkspace::new(k + nc),
+            solver: ConstrainedSolve::new(k, nc),
+            rhs: DVector::zeros(k),
+            rhs_c: DVector::zeros(nc),
             jjt: DMatrix::zeros(nc, nc),
             lu_c: LuWorkspace::new(nc),
             tmp_c: DVector::zeros(nc),
@@ -76,6 +77,12 @@ impl<'a> BaumgarteSystem<'a> {
     /// Initial state [q0; q̇0].
     pub fn initial_state(&self, q0: &[f64], qdot0: &[f64]) -> Vec<f64> {
         q0.iter().chain(qdot0).copied().collect()
+    }
+
+    /// Whether the last [`BaumgarteSystem::acceleration`] fell back to the dense LU
+    /// of the augmented matrix (the structured solve's Cholesky failed).
+    pub fn used_dense_fallback(&self) -> bool {
+        self.solver.used_fallback
     }
 
     /// q̈ at (t, q, q̇) into `qdd`.
@@ -105,27 +112,30 @@ impl<'a> BaumgarteSystem<'a> {
             )?;
             self.p += &self.control;
         }
-        self.kkt.fill(0.0);
         for i in 0..k {
-            for j in 0..k {
-                self.kkt[(i, j)] = self.dynamics.m[(i, j)];
-            }
             self.rhs[i] = self.dynamics.s[i] + self.dynamics.qa[i] + self.p[i];
         }
         for r in 0..nc {
-            for j in 0..k {
-                let v = self.data.phi_q[(r, j)];
-                self.kkt[(k + r, j)] = v;
-                self.kkt[(j, k + r)] = v;
-            }
-            self.rhs[k + r] = -(self.data.phi_dd[r]
+            self.rhs_c[r] = -(self.data.phi_dd[r]
                 + self.alpha * self.data.phi[r]
                 + self.beta * self.data.phi_d[r]);
         }
-        let solved = self
-            .lu
-            .factor(&self.kkt)
-            .and_then(|()| self.lu.solve_in_place(self.rhs.as_mut_slice()));
+        if let Some(msg) = non_finite_force(model, &self.dynamics, &self.p, &self.rhs_c) {
+            return Err(Error::numerical(
+                "Baumgarte DAE",
+                format!("{msg} at t = {t}"),
+                model.named_configuration(q),
+                Some("a force element or the controller produced it (a limit spring far beyond its limit, a force expression that blows up), or the state itself diverged: reduce the step or check the forces".into()),
+            ));
+        }
+        let solved = self.solver.solve(
+            &self.dynamics.m,
+            &self.data.phi_q,
+            &self.rhs,
+            &self.rhs_c,
+            qdd,
+            &mut self.lambda,
+        );
         if let Err(e) = solved {
             return Err(Error::numerical(
                 "Baumgarte DAE",
@@ -134,12 +144,46 @@ impl<'a> BaumgarteSystem<'a> {
                 Some("check masses and inertias of all bodies, and that the configuration is not a constraint singularity".into()),
             ));
         }
-        qdd.copy_from_slice(&self.rhs.as_slice()[..k]);
-        for r in 0..nc {
-            self.lambda[r] = self.rhs[k + r];
-        }
         Ok(())
     }
+}
+
+/// The first non-finite or enormous (|x| > 1e150, beyond which the solve loses
+/// every digit) term of the right-hand side, named: the force on a coordinate
+/// (velocity-product S, gravity Q^A, applied P) or a constraint's velocity term.
+fn non_finite_force(
+    model: &Model,
+    dy: &Dynamics,
+    p: &DVector<f64>,
+    rhs_c: &DVector<f64>,
+) -> Option<String> {
+    let bad = |v: f64| !v.is_finite() || v.abs() > 1e150;
+    for (i, c) in model.coordinates.iter().enumerate() {
+        for (what, v) in [
+            ("the velocity-product force S", dy.s[i]),
+            ("gravity Q^A", dy.qa[i]),
+            ("the applied force P", p[i]),
+        ] {
+            if bad(v) {
+                return Some(format!(
+                    "{what} on coordinate '{}' is {} ({v:e})",
+                    c.name,
+                    if v.is_finite() {
+                        "enormous"
+                    } else {
+                        "not finite"
+                    }
+                ));
+            }
+        }
+    }
+    if let Some(r) = rhs_c.iter().position(|&v| bad(v)) {
+        return Some(format!(
+            "the constraint acceleration term −(Φ''[q̇, q̇] + αΦ + βΦ_q q̇) of row {r} is {:e} (the velocities diverged?)",
+            rhs_c[r]
+        ));
+    }
+    None
 }
 
 impl BaumgarteSystem<'_> {

@@ -45,13 +45,54 @@ fn coordinate_axis(kind: &JointKind) -> Option<(usize, f64)> {
 pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
     poses[0] = Pose::identity();
     for j in &model.joints {
+        joint_child_pose(j, q, poses);
+    }
+}
+
+/// Body poses where only some bodies carry derivatives: for each joint in
+/// topological order, the child pose is skipped if `named[child]` is false,
+/// copied from the f64 poses `values` (as a constant) if `active[child]` is false,
+/// and propagated in `D` otherwise. Gives the same numbers as [`body_poses`] for
+/// every named body when the inactive bodies do not depend on the seeded
+/// directions ([`crate::model::sparsity::Sparsity`]).
+pub fn body_poses_sparse<D: Real>(
+    model: &Model,
+    q: &[D],
+    values: &[Pose<f64>],
+    named: &[bool],
+    active: &[bool],
+    poses: &mut [Pose<D>],
+) {
+    poses[0] = Pose::identity();
+    for j in &model.joints {
+        let c = j.child.0;
+        if !named[c] {
+            continue;
+        }
+        if active[c] {
+            joint_child_pose(j, q, poses);
+        } else {
+            let v = &values[c];
+            poses[c] = Pose {
+                rot: v.rot.map(|r| r.map(D::cst)),
+                trans: v.trans.map(D::cst),
+            };
+        }
+    }
+}
+
+/// The pose of joint `j`'s child from its parent's pose in `poses` (written into
+/// `poses[j.child]`).
+#[inline]
+fn joint_child_pose<D: Real>(j: &Joint, q: &[D], poses: &mut [Pose<D>]) {
+    {
         let o = &j.origin;
         // Joint motion in the joint frame.
         let o_ident = o.rot == Iso::IDENTITY.rot;
         let ground = j.parent == BodyId::GROUND;
         if coordinate_axis(&j.kind).is_some() {
             revolute_elementary(j, q, poses, o_ident, ground);
-            continue;
+            return;
         }
         let (rj, tj): (Option<Mat3<D>>, Option<Vec3<D>>) = match j.kind {
             JointKind::Revolute { axis } => (Some(axis_angle(&axis, q[j.coords[0].0])), None),
@@ -268,6 +309,12 @@ pub fn outputs<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]
 /// differentiates.
 pub fn stacked<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>], out: &mut [D]) {
     body_poses(model, q, poses);
+    stacked_rows(model, q, poses, out);
+}
+
+/// `out = [Φ(q); r(q); s(q)]` from body poses already in `poses` (only those of the
+/// bodies the rows name and their ancestors are read).
+pub fn stacked_rows<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]) {
     let (nc, n) = (model.nc(), model.ny());
     let (phi, rest) = out.split_at_mut(nc);
     let (r, s) = rest.split_at_mut(n);

@@ -637,6 +637,13 @@ impl CholeskyWorkspace {
         }
     }
 
+    /// Solves `A x = b` in place after a successful [`CholeskyWorkspace::factor`]
+    /// (checked by debug assertions only: for hot paths that just factored).
+    pub fn solve_factored(&self, b: &mut [f64]) {
+        debug_assert!(self.factored && b.len() == self.n);
+        self.solve_slice(b);
+    }
+
     /// Solves `A x = b`, overwriting `b` (length `n`) with `x`.
     ///
     /// # Errors

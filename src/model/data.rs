@@ -2,8 +2,9 @@
 //! evaluation routines (values, Jacobians by chunked forward mode, second
 //! directional derivatives by second-order duals). None of them allocates.
 
-use crate::kinematics::maps::{com_position, stacked, CHUNK, D8};
+use crate::kinematics::maps::{body_poses_sparse, com_position, stacked, stacked_rows, CHUNK, D8};
 use crate::math::*;
+use crate::model::sparsity::Sparsity;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
 use num_dual::Dual2_64;
@@ -63,6 +64,9 @@ pub struct Data {
     /// Per body, the coordinates its pose depends on (those of the joints on its
     /// path to ground), sorted: the structural sparsity of J_v and J_ω.
     pub body_coords: Vec<Vec<usize>>,
+    /// Dependency sets of the rows of [Φ; r; s] and the bodies they name.
+    pub sparsity: Sparsity,
+    every_body: Vec<bool>,
     // scratch
     q8: Vec<D8>,
     poses8: Vec<Pose<D8>>,
@@ -115,18 +119,7 @@ fn mul_tr(a: &Mat3<f64>, b: &Mat3<f64>) -> Mat3<f64> {
 
 /// The coordinates each body's pose depends on (structural sparsity).
 pub fn body_coordinates(model: &Model) -> Vec<Vec<usize>> {
-    let mut out = vec![Vec::new(); model.bodies.len()];
-    for (b, slot) in out.iter_mut().enumerate() {
-        let mut cur = model.bodies[b].parent_joint;
-        while let Some(j) = cur {
-            let joint = &model.joints[j.0];
-            slot.extend(joint.coords.iter().map(|c| c.0));
-            cur = model.bodies[joint.parent.0].parent_joint;
-        }
-        slot.sort_unstable();
-        slot.dedup();
-    }
-    out
+    crate::model::sparsity::ancestor_coordinates(model)
 }
 
 impl Data {
@@ -163,6 +156,8 @@ impl Data {
             v_com: vec![[0.0; 3]; nb],
             omega: vec![[0.0; 3]; nb],
             body_coords: body_coordinates(model),
+            sparsity: Sparsity::new(model),
+            every_body: vec![true; nb],
             q8: vec![D8::constant(0.0); k],
             poses8: vec![Pose::identity(); nb],
             out8: vec![D8::constant(0.0); tot],
@@ -201,7 +196,86 @@ impl Data {
         self.jacobian_passes(model, q, false);
     }
 
+    /// The chunked forward-mode passes. Values come from one f64 pass; a chunk of
+    /// [`CHUNK`] seeded coordinates propagates jets only through the bodies whose
+    /// pose depends on it (and, without body Jacobians, only through the bodies the
+    /// rows name), and writes only the entries in each row's dependency set; the
+    /// other entries are structurally zero and stay zero from [`Data::new`].
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
+        self.update_values(model, q);
+        let k = model.nq();
+        let (nc, n) = (model.nc(), model.ny());
+        let sp = &self.sparsity;
+        let named = if bodies { &self.every_body } else { &sp.named };
+        for (chunk, active) in sp.active.iter().enumerate() {
+            let (start, end) = (chunk * CHUNK, ((chunk + 1) * CHUNK).min(k));
+            if start >= end || (!bodies && !sp.chunk_used[chunk]) {
+                continue;
+            }
+            for (i, qi) in self.q8.iter_mut().enumerate() {
+                *qi = if (start..end).contains(&i) {
+                    D8::variable(q[i], i - start)
+                } else {
+                    D8::constant(q[i])
+                };
+            }
+            body_poses_sparse(
+                model,
+                &self.q8,
+                &self.posesf,
+                named,
+                active,
+                &mut self.poses8,
+            );
+            stacked_rows(model, &self.q8, &self.poses8, &mut self.out8);
+            for (row, v) in self.out8.iter().enumerate() {
+                for &col in &sp.row_coords[row] {
+                    if col < start || col >= end {
+                        continue;
+                    }
+                    let d = eps(v, col - start);
+                    if row < nc {
+                        self.phi_q[(row, col)] = d;
+                    } else if row < nc + n {
+                        self.r_q[(row - nc, col)] = d;
+                    } else {
+                        self.s_q[(row - nc - n, col)] = d;
+                    }
+                }
+            }
+            if !bodies {
+                continue;
+            }
+            for b in 0..model.bodies.len() {
+                if !active[b] {
+                    continue;
+                }
+                let pose = &self.poses8[b];
+                let c = com_position(model, &self.poses8, b);
+                let rre = self.rot[b];
+                for &col in &self.body_coords[b] {
+                    if col < start || col >= end {
+                        continue;
+                    }
+                    let i = col - start;
+                    for a in 0..3 {
+                        self.jv[(3 * b + a, col)] = eps(&c[a], i);
+                    }
+                    let dr = map3(&pose.rot, |x| x.eps[i]);
+                    let w = vee_skew(&mul_tr(&dr, &rre));
+                    for a in 0..3 {
+                        self.jw[(3 * b + a, col)] = w[a];
+                    }
+                }
+            }
+        }
+    }
+
+    /// The former dense chunked passes (every body, every chunk, every entry), kept
+    /// as the test oracle of the sparse passes of [`Data::update_jacobians`].
+    #[doc(hidden)]
+    pub fn update_jacobians_dense(&mut self, model: &Model, q: &[f64]) {
+        let bodies = true;
         let k = model.nq();
         let (nc, n) = (model.nc(), model.ny());
         self.q.copy_from_slice(q);

@@ -4,6 +4,7 @@
 //! evaluating. Mutable state and scratch space live in [`crate::Data`].
 
 pub mod data;
+pub mod sparsity;
 
 use crate::math::{Mat3, Vec3};
 

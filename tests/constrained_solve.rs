@@ -1,0 +1,159 @@
+//! The structured constrained solve of the Baumgarte DAE
+//! (`compound::dynamics::constrained`: Cholesky of M + ρΦ_qᵀΦ_q and the Schur
+//! complement of the constraints) against the former dense LU of the augmented
+//! matrix [M Φ_qᵀ; Φ_q 0], kept as the oracle (`ConstrainedSolve::solve_dense`):
+//! q̈ and λ equal to 1e-12 (relative to the largest entry, at least 1) on every
+//! shipped model — the loader, whose M is singular (massless cylinder length q3),
+//! and the Euler-parameter models, whose M has no radial inertia — and on the
+//! benchmark chains, at random states; the structured path, not the fallback, is
+//! the one that ran. And a force blow-up is reported as such, naming the
+//! coordinate, not as a singular M.
+
+mod common;
+use common::*;
+use compound::dynamics::constrained::ConstrainedSolve;
+use compound::dynamics::forces::Forces;
+use compound::formulation::BaumgarteSystem;
+use compound::Model;
+use nalgebra::DVector;
+use std::path::PathBuf;
+
+fn models() -> Vec<(String, Model)> {
+    let mut v: Vec<(String, Model)> = std::fs::read_dir(model_path(""))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".yaml") || n.ends_with(".urdf"))
+        .map(|n| (n.clone(), load(&n)))
+        .collect();
+    v.sort_by(|a, b| a.0.cmp(&b.0));
+    assert!(v.len() >= 7);
+    for n in [
+        "chain8_closed.urdf",
+        "chain64_closed.urdf",
+        "chain16_open.urdf",
+        "fourbar.urdf",
+    ] {
+        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("benches/data")
+            .join(n);
+        v.push((n.into(), compound::load_model(&p).unwrap()));
+    }
+    v
+}
+
+#[test]
+fn structured_solve_equals_the_dense_lu_of_the_augmented_matrix() {
+    let mut rng = Lcg(0x5C4);
+    for (name, model) in models() {
+        let (k, nc) = (model.nq(), model.nc());
+        let forces = Forces {
+            elements: vec![Forces::limits_from_model(&model, 100.0, 0.01)],
+        };
+        let mut sys = BaumgarteSystem::new(&model, &forces);
+        let mut oracle = ConstrainedSolve::new(k, nc);
+        let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+        let mut worst = 0.0f64;
+        for trial in 0..10 {
+            let q: Vec<f64> = if trial == 0 {
+                q0.clone()
+            } else {
+                q0.iter().map(|v| v + rng.range(-0.05, 0.05)).collect()
+            };
+            let qd = rng.vec(k, 0.8);
+            let mut qdd = vec![0.0; k];
+            sys.acceleration(0.0, &q, &qd, &mut qdd)
+                .unwrap_or_else(|e| panic!("{name} #{trial}: {e}"));
+            // the right-hand side the system solved, rebuilt
+            let f = &sys.dynamics.s + &sys.dynamics.qa + &sys.p;
+            let g = DVector::from_fn(nc, |r, _| {
+                -(sys.data.phi_dd[r] + sys.alpha * sys.data.phi[r] + sys.beta * sys.data.phi_d[r])
+            });
+            let mut x = vec![0.0; k];
+            let mut lam = DVector::zeros(nc);
+            oracle
+                .solve_dense(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
+                .unwrap();
+            let x = DVector::from_vec(x);
+            let res = |xx: &DVector<f64>, ll: &DVector<f64>| {
+                (&sys.dynamics.m * xx + sys.data.phi_q.transpose() * ll - &f).amax()
+                    + (&sys.data.phi_q * xx - &g).amax()
+            };
+            let xs = DVector::from_vec(qdd.clone());
+            let (r_s, r_d) = (res(&xs, &sys.lambda), res(&x, &lam));
+            // Both solves are backward stable: the structured residual is as small as
+            // the LU's (relative to |f|).
+            assert!(
+                r_s <= 20.0 * r_d + 1e-14 * f.amax().max(1.0),
+                "{name} #{trial}: residual {r_s:e} against the LU's {r_d:e}"
+            );
+            let e_x = (DVector::from_vec(qdd) - &x).amax() / x.amax().max(1.0);
+            let e_l = if nc == 0 {
+                0.0
+            } else {
+                (&sys.lambda - &lam).amax() / lam.amax().max(1.0)
+            };
+            // The 64-link chain's M has a condition number near 1e7 (it grows as N⁴):
+            // two backward-stable solves differ by up to cond · ε there.
+            let tol = if name.starts_with("chain64") {
+                1e-10
+            } else {
+                1e-12
+            };
+            assert!(
+                e_x <= tol && e_l <= tol,
+                "{name} #{trial}: q̈ differs by {e_x:e}, λ by {e_l:e}"
+            );
+            worst = worst.max(e_x).max(e_l);
+            assert!(x.amax() > 1e-3, "{name}: vacuous");
+        }
+        eprintln!("{name}: worst relative difference {worst:.1e}");
+    }
+}
+
+/// The structured path runs (no fallback to the LU) on the loader, where M is
+/// singular: M q̈ = … alone has no solution for q3, the constrained problem does.
+#[test]
+fn singular_mass_matrix_goes_through_the_structured_path() {
+    let model = load("material_loader.yaml");
+    let forces = Forces { elements: vec![] };
+    let mut sys = BaumgarteSystem::new(&model, &forces);
+    let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+    let mut qdd = vec![0.0; model.nq()];
+    sys.acceleration(0.0, &q0, &vec![0.1; model.nq()], &mut qdd)
+        .unwrap();
+    let q3 = model
+        .coordinates
+        .iter()
+        .position(|c| c.name == "q3")
+        .unwrap();
+    assert_eq!(sys.dynamics.m[(q3, q3)], 0.0, "q3 is massless");
+    assert!(!sys.used_dense_fallback(), "the Cholesky path ran");
+}
+
+/// A force blow-up names the force and the coordinate instead of blaming M.
+#[test]
+fn enormous_force_is_named_not_blamed_on_the_mass_matrix() {
+    let model = load("material_loader.yaml");
+    let forces = Forces {
+        elements: vec![Forces::limits_from_model(&model, 1e200, 0.01)],
+    };
+    let mut sys = BaumgarteSystem::new(&model, &forces);
+    let (mut q, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+    let q1 = model
+        .coordinates
+        .iter()
+        .position(|c| c.name == "q1")
+        .unwrap();
+    q[q1] = 1.0; // at its upper limit: P = −K
+    let mut qdd = vec![0.0; model.nq()];
+    let e = sys
+        .acceleration(0.0, &q, &vec![0.0; model.nq()], &mut qdd)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("applied force P on coordinate 'q1' is enormous"),
+        "{e}"
+    );
+    assert!(!e.contains("positive definite"), "{e}");
+}
