@@ -5,12 +5,12 @@
 //! validates it. Every error is located: file, line and column, the element, what is
 //! wrong and what would fix it.
 //!
-//! [`compile`] runs one method per section on a [`Compiler`] that holds the lookup
+//! [`compile`] runs one method per section on a `Compiler` that holds the lookup
 //! tables, each section in its own file and in the order they depend on each other:
-//! [`bodies`] (with points; [`inertia`], [`shapes`]), [`joints`] (the tree),
-//! [`actuators`], [`coordinates`], [`constraints`], [`outputs`] (and inputs),
-//! [`initial`], [`proximity`]; then the model is built here and checked
-//! ([`validation`]).
+//! `bodies` (with points; `inertia`, `shapes`), `joints` (the tree),
+//! `actuators`, `coordinates`, `constraints`, `outputs` (and inputs),
+//! `initial`, `proximity`; then the model is built here and checked
+//! (`validation`).
 
 mod actuators;
 mod bodies;
@@ -28,7 +28,7 @@ mod validation;
 use crate::description::expr::Expr;
 use crate::description::spec::*;
 use crate::error::{did_you_mean, Error, Pos, Result, Source};
-use crate::math::{axis_angle, rpy, Mat3, Vec3};
+use crate::math::{axis_angle, rpy, Mat3, Pose, Vec3};
 use crate::model::*;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -375,8 +375,10 @@ impl<'a> Ctx<'a> {
         Ok([v[0], v[1], v[2]])
     }
 
-    pub fn pose(&self, p: &Option<PoseSpec>, element: &str) -> Result<Iso> {
-        let Some(p) = p else { return Ok(Iso::IDENTITY) };
+    pub fn pose(&self, p: &Option<PoseSpec>, element: &str) -> Result<Pose<f64>> {
+        let Some(p) = p else {
+            return Ok(Pose::IDENTITY);
+        };
         let trans = match &p.xyz {
             Some(l) => self.vec3(l, element, "xyz")?,
             None => [0.0; 3],
@@ -386,9 +388,9 @@ impl<'a> Ctx<'a> {
                 let r = self.vec3(l, element, "rpy")?;
                 rpy(r[0], r[1], r[2])
             }
-            None => Iso::IDENTITY.rot,
+            None => Pose::<f64>::IDENTITY.rot,
         };
-        Ok(Iso { rot, trans })
+        Ok(Pose { rot, trans })
     }
 }
 
@@ -536,7 +538,7 @@ struct CoordDecl {
 struct Compiler<'a> {
     spec: &'a ModelSpec,
     ctx: Ctx<'a>,
-    /// Ground first ([`Compiler::ground`], [`Compiler::bodies`]).
+    /// Ground first (`Compiler::ground`, `Compiler::bodies`).
     bodies: Vec<Body>,
     /// Where each body is declared (the ground: unknown).
     body_pos: Vec<Pos>,
@@ -544,10 +546,10 @@ struct Compiler<'a> {
     points: Vec<Point>,
     /// Joint coordinates and actuator lengths in declaration order.
     coord_decls: Vec<CoordDecl>,
-    /// Parents before children ([`Compiler::joints`]).
+    /// Parents before children (`Compiler::joints`).
     joints: Vec<Joint>,
     actuators: Vec<Actuator>,
-    /// In their final order ([`Compiler::coordinates`]).
+    /// In their final order (`Compiler::coordinates`).
     coordinates: Vec<Coordinate>,
     /// Given initial values, by coordinate.
     initial: Vec<Option<f64>>,

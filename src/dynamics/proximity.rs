@@ -30,7 +30,7 @@
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Pose, Vec3};
 use crate::model::data::Data;
-use crate::model::{BodyId, Iso, Model, ProximityPair, Shape};
+use crate::model::{BodyId, Model, ProximityPair, Shape};
 use nalgebra::DVector;
 use parry3d_f64::math::{Matrix, Pose as PPose, Rotation, Vector};
 use parry3d_f64::query::{contact, Contact};
@@ -78,7 +78,7 @@ pub fn to_parry_pose(rot: &Mat3<f64>, trans: &Vec3<f64>) -> PPose {
     )
 }
 
-fn iso_pose(p: &Iso) -> PPose {
+fn iso_pose(p: &Pose<f64>) -> PPose {
     to_parry_pose(&p.rot, &p.trans)
 }
 

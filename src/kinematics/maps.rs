@@ -47,7 +47,7 @@ pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
     for j in &model.joints {
         let o = &j.origin;
         // Joint motion in the joint frame.
-        let o_ident = o.rot == Iso::IDENTITY.rot;
+        let o_ident = o.rot == Pose::<f64>::IDENTITY.rot;
         let ground = j.parent == BodyId::GROUND;
         if coordinate_axis(&j.kind).is_some() {
             revolute_elementary(j, q, poses, o_ident, ground);

@@ -81,13 +81,22 @@ pub type Vec3<D> = [D; 3];
 /// A 3x3 matrix, row-major: `m[row][col]`.
 pub type Mat3<D> = [[D; 3]; 3];
 
-/// A rigid pose with scalar type D: `x_world = rot * x_local + trans`.
-#[derive(Debug, Clone, Copy)]
+/// A rigid pose with scalar type D: `x_world = rot * x_local + trans`. With f64
+/// entries it is also the pose of joint frames and shapes in the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose<D> {
     /// Rotation matrix.
     pub rot: Mat3<D>,
     /// Translation.
     pub trans: Vec3<D>,
+}
+
+impl Pose<f64> {
+    /// The identity pose.
+    pub const IDENTITY: Pose<f64> = Pose {
+        rot: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        trans: [0.0; 3],
+    };
 }
 
 impl<D: Real> Pose<D> {

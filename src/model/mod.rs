@@ -5,7 +5,7 @@
 
 pub mod data;
 
-use crate::math::{Mat3, Vec3};
+use crate::math::{Mat3, Pose, Vec3};
 
 /// Index of a body; `BodyId(0)` is the ground.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -28,23 +28,6 @@ pub struct CoordId(pub usize);
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct PointId(pub usize);
 
-/// A rigid pose with f64 entries: `x_world = rot * x_local + trans`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Iso {
-    /// Rotation matrix.
-    pub rot: Mat3<f64>,
-    /// Translation.
-    pub trans: Vec3<f64>,
-}
-
-impl Iso {
-    /// The identity pose.
-    pub const IDENTITY: Iso = Iso {
-        rot: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-        trans: [0.0; 3],
-    };
-}
-
 /// Geometry attached to a body (used by proximity queries).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
@@ -53,14 +36,14 @@ pub enum Shape {
         /// Half edge lengths.
         half_extents: Vec3<f64>,
         /// Pose in the body frame.
-        pose: Iso,
+        pose: Pose<f64>,
     },
     /// Sphere of radius at `pose`.
     Ball {
         /// Radius.
         radius: f64,
         /// Pose in the body frame.
-        pose: Iso,
+        pose: Pose<f64>,
     },
     /// Capsule around the segment a–b (body frame).
     Capsule {
@@ -78,7 +61,7 @@ pub enum Shape {
         /// Full length.
         length: f64,
         /// Pose in the body frame.
-        pose: Iso,
+        pose: Pose<f64>,
     },
 }
 
@@ -141,7 +124,7 @@ pub struct Joint {
     /// Child body.
     pub child: BodyId,
     /// Joint frame in the parent frame.
-    pub origin: Iso,
+    pub origin: Pose<f64>,
     /// First coordinate of the joint (its coordinates are consecutive in the joint's
     /// own list, not necessarily in q: see `coords`).
     pub coords: Vec<CoordId>,

@@ -2,11 +2,12 @@
 //! body its link belongs to. Meshes are skipped (and named, for the messages of
 //! proximity elements on mesh-only bodies).
 
-use super::frames::Tf;
+use super::frames::transform_point;
 use super::{Reader, Target};
 use crate::description::spec::*;
 use crate::error::{did_you_mean, Result};
 use crate::math::Vec3;
+use nalgebra::Isometry3;
 use roxmltree::Node;
 use std::ops::Range;
 
@@ -43,7 +44,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
         let s = shapes[0];
         let range = self.tag_range(&s);
-        let tf = t.tf.then(&origin.tf);
+        let tf = t.tf * origin.tf;
         // The shape's pose in the body frame: as written unless the link is merged.
         let pose = if t.merged {
             Some(self.fixed_pose(&tf, &range))
@@ -105,7 +106,7 @@ impl<'a, 'i> Reader<'a, 'i> {
     fn capsule(
         &self,
         s: &Node<'a, 'i>,
-        tf: &Tf,
+        tf: &Isometry3<f64>,
         range: &Range<usize>,
         el: &str,
         spec: &mut GeometrySpec,
@@ -130,8 +131,8 @@ impl<'a, 'i> Reader<'a, 'i> {
                 .collect();
             self.spanned(nums, range)
         };
-        spec.from = Some(list(&tf.point(&[0.0, 0.0, -0.5 * len])));
-        spec.to = Some(list(&tf.point(&[0.0, 0.0, 0.5 * len])));
+        spec.from = Some(list(&transform_point(tf, &[0.0, 0.0, -0.5 * len])));
+        spec.to = Some(list(&transform_point(tf, &[0.0, 0.0, 0.5 * len])));
         Ok(())
     }
 }

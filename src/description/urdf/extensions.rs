@@ -2,8 +2,8 @@
 //! dispatched in file order. Parameters are read first (they are needed to place
 //! the points of merged links); the others after the links and joints.
 //!
-//! A new top-level element: its name in [`super::EXT_ROBOT`], a field in
-//! [`Extensions`], a match arm in [`Reader::extensions`] calling its method.
+//! A new top-level element: its name in `super::EXT_ROBOT`, a field in
+//! `Extensions`, a match arm in `Reader::extensions` calling its method.
 
 use super::{Extensions, Reader};
 use crate::description::spec::*;

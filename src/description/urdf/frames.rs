@@ -4,42 +4,32 @@
 use super::Reader;
 use crate::description::spec::*;
 use crate::error::Result;
-use crate::math::{mat_mul, rpy, Mat3, Vec3};
+use crate::math::{Mat3, Vec3};
+use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
 use roxmltree::Node;
 use std::ops::Range;
 
 /// An `<origin>`: the transform and the spec pose (with locations).
 pub(super) struct Origin {
-    pub(super) tf: Tf,
+    pub(super) tf: Isometry3<f64>,
     pub(super) spec: Option<PoseSpec>,
 }
 
-/// A rigid transform with f64 entries.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Tf {
-    pub(super) rot: Mat3<f64>,
-    pub(super) trans: Vec3<f64>,
+/// The rotation matrix of a transform.
+pub(super) fn rotation_matrix(tf: &Isometry3<f64>) -> Mat3<f64> {
+    let m = tf.rotation.to_rotation_matrix();
+    let m = m.matrix();
+    [
+        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+        [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+    ]
 }
 
-impl Tf {
-    pub(super) const IDENTITY: Tf = Tf {
-        rot: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-        trans: [0.0; 3],
-    };
-    pub(super) fn point(&self, p: &Vec3<f64>) -> Vec3<f64> {
-        let r = &self.rot;
-        let mut out = self.trans;
-        for i in 0..3 {
-            out[i] += r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2];
-        }
-        out
-    }
-    pub(super) fn then(&self, b: &Tf) -> Tf {
-        Tf {
-            rot: mat_mul(&self.rot, &b.rot),
-            trans: self.point(&b.trans),
-        }
-    }
+/// tf · p for a point p.
+pub(super) fn transform_point(tf: &Isometry3<f64>, p: &Vec3<f64>) -> Vec3<f64> {
+    let w = tf.transform_point(&Point3::new(p[0], p[1], p[2]));
+    [w.x, w.y, w.z]
 }
 
 /// Roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll).
@@ -52,46 +42,31 @@ fn rpy_of(r: &Mat3<f64>) -> Vec3<f64> {
     }
 }
 
-/// Rotation matrix of a quaternion (x, y, z, w), normalised.
-fn quat_matrix(q: [f64; 4]) -> Option<Mat3<f64>> {
+/// The rotation of a quaternion (x, y, z, w), normalised; `None` if it is zero.
+fn unit_quaternion(q: [f64; 4]) -> Option<UnitQuaternion<f64>> {
     let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
     if n.is_nan() || n <= 1e-12 {
         return None;
     }
-    let (x, y, z, w) = (q[0] / n, q[1] / n, q[2] / n, q[3] / n);
-    Some([
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - z * w),
-            2.0 * (x * z + y * w),
-        ],
-        [
-            2.0 * (x * y + z * w),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - x * w),
-        ],
-        [
-            2.0 * (x * z - y * w),
-            2.0 * (y * z + x * w),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ])
+    Some(UnitQuaternion::from_quaternion(Quaternion::new(
+        q[3], q[0], q[1], q[2],
+    )))
 }
 
 impl<'a, 'i> Reader<'a, 'i> {
     pub(super) fn origin(&self, n: Option<Node<'a, 'i>>, el: &str) -> Result<Origin> {
         let Some(o) = n else {
             return Ok(Origin {
-                tf: Tf::IDENTITY,
+                tf: Isometry3::identity(),
                 spec: None,
             });
         };
         self.check_attrs(&o, &["xyz", "rpy", "quat_xyzw"], &[], el)?;
         let mut spec = PoseSpec::default();
-        let mut tf = Tf::IDENTITY;
+        let mut tf = Isometry3::identity();
         if let Some(a) = self.attr(&o, "xyz") {
             let (v, l) = self.std_list(&a, 3, el)?;
-            tf.trans = [v[0], v[1], v[2]];
+            tf.translation = Translation3::new(v[0], v[1], v[2]);
             spec.xyz = Some(l);
         }
         let rpy_a = self.attr(&o, "rpy");
@@ -117,11 +92,11 @@ impl<'a, 'i> Reader<'a, 'i> {
             for (i, (t, r)) in toks.iter().enumerate() {
                 q[i] = self.std_number(t, r, el, "quat_xyzw")?;
             }
-            let Some(rot) = quat_matrix(q) else {
+            let Some(rot) = unit_quaternion(q) else {
                 return Err(self.err(&a.range_value(), el, "the quaternion is zero", None));
             };
-            let e = rpy_of(&rot);
-            tf.rot = rot;
+            tf.rotation = rot;
+            let e = rpy_of(&rotation_matrix(&tf));
             let nums = e
                 .iter()
                 .map(|v| self.spanned(NumSpec::Value(*v), &a.range_value()))
@@ -129,7 +104,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             spec.rpy = Some(self.spanned(nums, &a.range_value()));
         } else if let Some(a) = rpy_a {
             let (v, l) = self.std_list(&a, 3, el)?;
-            tf.rot = rpy(v[0], v[1], v[2]);
+            tf.rotation = UnitQuaternion::from_euler_angles(v[0], v[1], v[2]);
             spec.rpy = Some(l);
         }
         Ok(Origin {
@@ -140,10 +115,11 @@ impl<'a, 'i> Reader<'a, 'i> {
 
     /// The spec pose of a transform computed here (a merged link's frame): plain
     /// numbers located at `range`.
-    pub(super) fn fixed_pose(&self, tf: &Tf, range: &Range<usize>) -> PoseSpec {
-        let e = rpy_of(&tf.rot);
+    pub(super) fn fixed_pose(&self, tf: &Isometry3<f64>, range: &Range<usize>) -> PoseSpec {
+        let e = rpy_of(&rotation_matrix(tf));
         let xyz = tf
-            .trans
+            .translation
+            .vector
             .iter()
             .map(|v| self.spanned(NumSpec::Value(*v), range))
             .collect();

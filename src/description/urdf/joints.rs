@@ -164,7 +164,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
         let pt = &self.targets[link_index(&j.parent)];
         let origin = if pt.merged {
-            Some(self.fixed_pose(&pt.tf.then(&j.origin.tf), &j.name_range))
+            Some(self.fixed_pose(&(pt.tf * j.origin.tf), &j.name_range))
         } else {
             j.origin.spec.clone()
         };

@@ -1,6 +1,7 @@
 //! Links: their declaration, their inertia, and what they carry (points and
 //! collision geometry), gathered per body of the model.
 
+use super::frames::rotation_matrix;
 use super::{LinkContents, LinkInfo, Reader, STD_LINK};
 use crate::compile::Ctx;
 use crate::description::spec::*;
@@ -145,7 +146,7 @@ impl<'a, 'i> Reader<'a, 'i> {
                 Some("add <inertia ixx=\"..\" ixy=\"..\" ixz=\"..\" iyy=\"..\" iyz=\"..\" izz=\"..\"/> (about the centre of mass, in the inertial frame)".into()),
             ));
         };
-        let inertia = self.inertia(&inode, &origin.tf.rot, el)?;
+        let inertia = self.inertia(&inode, &rotation_matrix(&origin.tf), el)?;
         let com = origin.spec.as_ref().and_then(|s| s.xyz.clone());
         Ok(BodySpec {
             name: self.spanned(l.name.clone(), &l.name_range),

@@ -21,13 +21,13 @@
 //! parent: its collision geometry, points and child joints move to the parent.
 //!
 //! The reader works in the order of the file's dependencies, one method per
-//! section, each in its own file: the links ([`links`]: declarations, inertia and
-//! the points and collision geometry they carry, [`collision`]), the joints and the
-//! tree they form ([`joints`], [`tree`]: which body each link becomes), the
-//! extension elements at the top level ([`extensions`]: parameters, gravity,
-//! coordinates, inputs, initial values, proximity; [`actuators`], [`loops`],
-//! [`outputs`]; point references in [`points`]). Locations and attribute parsing
-//! are in [`positions`] and [`attributes`], transforms in [`frames`].
+//! section, each in its own file: the links (`links`: declarations, inertia and
+//! the points and collision geometry they carry, `collision`), the joints and the
+//! tree they form (`joints`, `tree`: which body each link becomes), the
+//! extension elements at the top level (`extensions`: parameters, gravity,
+//! coordinates, inputs, initial values, proximity; `actuators`, `loops`,
+//! `outputs`; point references in `points`). Locations and attribute parsing
+//! are in `positions` and `attributes`, transforms in `frames`.
 
 mod actuators;
 mod attributes;
@@ -46,7 +46,8 @@ use crate::compile::resolve_parameters;
 use crate::description::spec::*;
 use crate::error::{Pos, Result, Source};
 use crate::model::Model;
-use frames::{Origin, Tf};
+use frames::Origin;
+use nalgebra::Isometry3;
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -161,7 +162,7 @@ struct Target {
     /// Body name in the spec (`ground` for the root link).
     body: String,
     /// Pose of the link frame in the body frame (identity unless merged).
-    tf: Tf,
+    tf: Isometry3<f64>,
     /// The link is merged into `body`.
     merged: bool,
 }
@@ -197,19 +198,19 @@ struct Reader<'a, 'i> {
     text: &'i str,
     line_starts: Vec<usize>,
     base_dir: Option<&'a Path>,
-    /// The `<link>` elements in file order ([`Reader::links`]).
+    /// The `<link>` elements in file order (`Reader::links`).
     links: Vec<LinkInfo<'a, 'i>>,
-    /// The `<joint>` elements in file order ([`Reader::joints`]).
+    /// The `<joint>` elements in file order (`Reader::joints`).
     joints: Vec<JointInfo<'a, 'i>>,
-    /// The root link (the fixed `ground`), an index into `links` ([`Reader::tree`]).
+    /// The root link (the fixed `ground`), an index into `links` (`Reader::tree`).
     root_link: usize,
-    /// What each link becomes, by index of `links` ([`Reader::tree`]).
+    /// What each link becomes, by index of `links` (`Reader::tree`).
     targets: Vec<Target>,
     /// Points declared on each body: (body, point) -> (link it was declared on,
-    /// range of its name) ([`Reader::link_contents`]).
+    /// range of its name) (`Reader::link_contents`).
     point_owner: HashMap<(String, String), (String, Range<usize>)>,
     /// Bodies whose only collision geometry is meshes, with the mesh files
-    /// ([`Reader::link_contents`]).
+    /// (`Reader::link_contents`).
     mesh_only: HashMap<String, String>,
 }
 

@@ -2,6 +2,7 @@
 //! references to them (`link` and `point` attributes) resolved to the body they
 //! belong to.
 
+use super::frames::transform_point;
 use super::{LinkInfo, Reader, Target};
 use crate::compile::Ctx;
 use crate::description::spec::*;
@@ -71,7 +72,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
         let xyz = if t.merged {
             let v = ctx.vec3(&xyz, &pel, "xyz")?;
-            let w = t.tf.point(&v);
+            let w = transform_point(&t.tf, &v);
             let nums = w
                 .iter()
                 .map(|x| Spanned::new(NumSpec::Value(*x), xyz.referenced, xyz.defined))

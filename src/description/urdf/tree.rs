@@ -2,9 +2,9 @@
 //! link becomes — a body of its own, or merged into its parent's body when it has
 //! no mass and hangs on a fixed joint.
 
-use super::frames::Tf;
 use super::{Reader, Target};
 use crate::error::Result;
+use nalgebra::Isometry3;
 use roxmltree::Node;
 
 impl<'a, 'i> Reader<'a, 'i> {
@@ -17,7 +17,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         let mut targets: Vec<Option<Target>> = vec![None; links.len()];
         targets[root_link] = Some(Target {
             body: "ground".into(),
-            tf: Tf::IDENTITY,
+            tf: Isometry3::identity(),
             merged: false,
         });
         let link_index = |name: &str| links.iter().position(|l| l.name == name).unwrap_or(0);
@@ -37,13 +37,13 @@ impl<'a, 'i> Reader<'a, 'i> {
                 targets[c] = Some(if links[c].massive {
                     Target {
                         body: j.child.clone(),
-                        tf: Tf::IDENTITY,
+                        tf: Isometry3::identity(),
                         merged: false,
                     }
                 } else if j.kind == "fixed" {
                     Target {
                         body: pt.body.clone(),
-                        tf: pt.tf.then(&j.origin.tf),
+                        tf: pt.tf * j.origin.tf,
                         merged: true,
                     }
                 } else {
@@ -85,7 +85,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             .map(|t| {
                 t.unwrap_or(Target {
                     body: "ground".into(),
-                    tf: Tf::IDENTITY,
+                    tf: Isometry3::identity(),
                     merged: false,
                 })
             })

@@ -1,7 +1,7 @@
 //! x–y outlines of body shapes for the snapshot composite.
 
 use crate::math::Pose;
-use crate::model::{Iso, Shape};
+use crate::model::Shape;
 
 /// The x–y projection of body point `p` (body coordinates) at `pose`.
 pub(crate) fn world(pose: &Pose<f64>, p: &[f64; 3]) -> (f64, f64) {
@@ -10,7 +10,7 @@ pub(crate) fn world(pose: &Pose<f64>, p: &[f64; 3]) -> (f64, f64) {
 }
 
 /// The x–y projection of `p` given in a shape frame `local` on a body at `body`.
-fn compose(body: &Pose<f64>, local: &Iso, p: &[f64; 3]) -> (f64, f64) {
+fn compose(body: &Pose<f64>, local: &Pose<f64>, p: &[f64; 3]) -> (f64, f64) {
     let mut b = local.trans;
     for i in 0..3 {
         b[i] += local.rot[i][0] * p[0] + local.rot[i][1] * p[1] + local.rot[i][2] * p[2];
