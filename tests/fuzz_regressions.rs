@@ -77,3 +77,22 @@ fn every_kept_fuzz_input_is_an_error_not_a_panic() {
         "files under tests/data/fuzz without an EXPECTED entry"
     );
 }
+
+#[test]
+fn the_fuzz_seeds_are_valid_inputs() {
+    // fuzz/seeds/ holds the shipped models and scenarios without comments and small
+    // scenarios on small models: each must still compile, or the fuzzers start from
+    // error paths only.
+    let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/seeds");
+    let mut n = 0;
+    for target in ["model_yaml", "scenario_yaml"] {
+        for f in std::fs::read_dir(seeds.join(target)).unwrap().flatten() {
+            let text = std::fs::read_to_string(f.path()).unwrap();
+            if let Err(m) = run_target(target, &text) {
+                panic!("{}: {m}", f.path().display());
+            }
+            n += 1;
+        }
+    }
+    assert!(n >= 20, "only {n} seeds");
+}

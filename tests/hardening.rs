@@ -604,7 +604,7 @@ fn oversized_sweeps_are_refused_before_allocating() {
     assert!(msg.contains("100000 x 100000 x 100000 x 100000"), "{msg}");
     assert!(msg.contains(&MAX_VARIANTS.to_string()), "{msg}");
     let u = Axis::uniform("c=0:1").unwrap();
-    let msg = variant_count(&[u.clone()], usize::MAX)
+    let msg = variant_count(std::slice::from_ref(&u), usize::MAX)
         .unwrap_err()
         .to_string();
     assert!(msg.contains("more than"), "{msg}");
@@ -661,4 +661,28 @@ fn sweep_command_line_refuses_hostile_counts() {
         assert!(err.starts_with("error"), "{args:?}: {err}");
         assert!(!out.exists(), "{args:?}: wrote {}", out.display());
     }
+}
+
+#[test]
+fn check_warns_when_gravity_does_no_work() {
+    let d = tmp("gravity_cli");
+    let src = text("planar_3r.yaml");
+    let run = |name: &str, text: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_compound"))
+            .arg("check")
+            .arg(&p)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    assert!(!run("a.yaml", &src).contains("warning: gravity"));
+    let across = src.replacen("gravity: [0, -9.81, 0]", "gravity: [0, 0, -9.81]", 1);
+    let err = run("b.yaml", &across);
+    assert!(err.contains("does no work on any motion"), "{err}");
+    let none = src.replacen("gravity: [0, -9.81, 0]", "gravity: [0, 0, 0]", 1);
+    let err = run("c.yaml", &none);
+    assert!(err.contains("gravity is [0, 0, 0]"), "{err}");
 }

@@ -306,7 +306,7 @@ pub fn gravity_does_no_work(model: &Model, q0: &[f64]) -> bool {
         d.update_values(model, &q);
         let moved = model.bodies.iter().enumerate().skip(1).any(|(b, body)| {
             let dh = height(&d, b) - h0[b];
-            body.mass > 0.0 && !(dh.abs() < 1e-9)
+            body.mass > 0.0 && (dh.is_nan() || dh.abs() >= 1e-9)
         });
         if moved {
             return false;
