@@ -694,3 +694,61 @@ fn plot_draws_hydraulic_pressure_and_flow_with_limits() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The loader's free-fall scenario with `initial` replaced, written to a temporary file.
+fn loader_with_initial(initial: &str, tag: &str) -> compound::Result<Scenario> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios/loader_free_fall.yaml"))
+        .unwrap()
+        .replace("../models/", &format!("{}/", root.join("models").display()));
+    let dir = std::env::temp_dir().join(format!("compound_pin_{tag}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("pinned.yaml");
+    std::fs::write(&f, format!("{text}\ninitial: {initial}\n")).unwrap();
+    let r = load_scenario(&f);
+    let _ = std::fs::remove_dir_all(&dir);
+    r
+}
+
+#[test]
+fn scenario_initial_values_on_passive_coordinates_are_pinned_or_refused() {
+    // A passive coordinate (the boom angle q4) is kept exactly; the inputs the
+    // scenario does not set are solved for, and Φ(q0) = 0.
+    let scn = loader_with_initial("{q: {q4: 0.1}}", "ok").unwrap();
+    let q4 = scn.model.coord("q4").unwrap().0;
+    assert!(!scn.model.inputs.iter().any(|c| c.0 == q4), "q4 is passive");
+    assert_eq!(scn.q0[q4], 0.1);
+    let mut d = Data::new(&scn.model);
+    d.update_values(&scn.model, &scn.q0);
+    assert!(d.phi.norm() < 1e-12, "|Φ(q0)| = {:e}", d.phi.norm());
+    // Passive and input values together: both kept.
+    let scn = loader_with_initial("{q: {q4: 0.1, q1: 0.3}}", "ok2").unwrap();
+    let q1 = scn.model.coord("q1").unwrap().0;
+    assert_eq!((scn.q0[q4], scn.q0[q1]), (0.1, 0.3));
+    // Inputs only: as before (the other inputs keep the model's values).
+    let base = loader_with_initial("{q: {q1: 0.3}}", "in").unwrap();
+    let q2 = base.model.coord("q2").unwrap().0;
+    assert_eq!((base.q0[q1], base.q0[q2]), (0.3, 2.0));
+    // Over-determined: six values for five degrees of freedom.
+    let e = loader_with_initial(
+        "{q: {q1: 0, q2: 2, q3: 2.2, q4: 0.1, q5: 0.5, q6: 1.1}}",
+        "over",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("over-determined") && e.contains("5 degrees of freedom"),
+        "{e}"
+    );
+    assert!(e.contains("q4") && e.contains("pinned.yaml:"), "{e}");
+    // No solution: the lift cylinder length fixes the boom angle for a given lift.
+    let e = loader_with_initial("{q: {q2: 2, q3: 2.2360679775, q4: 0.5}}", "nosol")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no configuration with"), "{e}");
+    assert!(
+        e.contains("q2") && e.contains("q3") && e.contains("q4"),
+        "{e}"
+    );
+    assert!(e.contains("pinned.yaml:"), "{e}");
+}

@@ -182,3 +182,68 @@ pub fn assemble_initial(model: &Model) -> Result<(Vec<f64>, bool)> {
     let changed = a.q.iter().zip(&model.q_guess).any(|(x, y)| x != y);
     Ok((a.q, changed))
 }
+
+/// Complete an initial configuration in which the coordinates `pinned` (set by a
+/// scenario, docs/format.md §14) keep their values exactly: Φ(q) = 0 is solved for
+/// the other coordinates with the pinned ones held ([`assemble`]). The model's
+/// inputs with initial values are held as well unless a passive coordinate is
+/// pinned: then the inputs the scenario did not set are released (they become
+/// guesses), since the inputs alone already fix the configuration.
+///
+/// Errors, naming the coordinates: more coordinates held than the mechanism's
+/// k − n_c degrees of freedom (over-determined), or no configuration with the
+/// held values (the assembly error, with the closest configuration reached).
+pub fn assemble_pinned(model: &Model, pinned: &[CoordId]) -> Result<(Vec<f64>, bool)> {
+    let passive_pinned = pinned.iter().any(|c| !model.inputs.contains(c));
+    let mut held: Vec<CoordId> = pinned.to_vec();
+    if !passive_pinned {
+        held.extend(
+            model
+                .inputs
+                .iter()
+                .copied()
+                .filter(|c| model.initial[c.0].is_some() && !pinned.contains(c)),
+        );
+    }
+    let names = |cs: &[CoordId]| {
+        cs.iter()
+            .map(|c| model.coordinates[c.0].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let dof = model.nq().saturating_sub(model.nc());
+    if held.len() > dof {
+        return Err(Error::numerical(
+            "assembly",
+            format!(
+                "over-determined: {} coordinates are fixed ({}) but the mechanism has {dof} degrees of freedom (k = {} coordinates, {} constraints)",
+                held.len(),
+                names(&held),
+                model.nq(),
+                model.nc()
+            ),
+            model.named_configuration(&model.q_guess),
+            Some(format!("set at most {dof} coordinates in `initial.q`")),
+        ));
+    }
+    let mut d = Data::new(model);
+    d.update_values(model, &model.q_guess);
+    if d.phi.norm() <= 1e-12 && model.initial.iter().all(|v| v.is_some()) {
+        return Ok((model.q_guess.clone(), false));
+    }
+    let a = assemble(model, &model.q_guess, &held, &AssemblyOptions::default()).map_err(
+        |e| match e {
+            Error::Numerical(mut n) => {
+                n.message = format!(
+                    "no configuration with {} fixed at the given values: {}",
+                    names(&held),
+                    n.message
+                );
+                Error::Numerical(n)
+            }
+            e => e,
+        },
+    )?;
+    let changed = a.q.iter().zip(&model.q_guess).any(|(x, y)| x != y);
+    Ok((a.q, changed))
+}

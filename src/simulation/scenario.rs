@@ -652,12 +652,14 @@ pub fn compile_scenario_with(
         })
     };
     let mut model_for_q = model.clone();
+    let mut pinned = Vec::new();
     if let Some(init) = &spec.initial {
         for (k, v) in &init.q {
             let i = find_coord(k, "initial")?;
             let val = ctx.num(v, "initial")?;
             model_for_q.initial[i] = Some(val);
             model_for_q.q_guess[i] = val;
+            pinned.push(crate::model::CoordId(i));
         }
     }
     let ipos = spec
@@ -665,7 +667,7 @@ pub fn compile_scenario_with(
         .as_ref()
         .and_then(|i| i.q.keys().next().map(pos))
         .unwrap_or_else(|| pos(&spec.model));
-    let (q0, _) = crate::kinematics::assembly::assemble_initial(&model_for_q)
+    let (q0, _) = crate::kinematics::assembly::assemble_pinned(&model_for_q, &pinned)
         .map_err(|e| located(src, ipos, "initial", e))?;
     let qdot0 = match spec.initial.as_ref().and_then(|i| i.ydot.as_ref()) {
         Some(l) => {
