@@ -1,5 +1,7 @@
 //! The initial state of a scenario: the model's initial configuration with the
-//! scenario's coordinate values, assembled holding the inputs (paper §4.1), and
+//! scenario's coordinate values, assembled holding the inputs (paper §4.1) and
+//! every coordinate the scenario sets (passive ones included: they are pinned,
+//! never moved silently; an impossible set is refused), and
 //! the initial velocity q̇(0) = f'(y0) ẏ(0) from the input velocities.
 
 use super::located;
@@ -34,12 +36,14 @@ pub(super) fn initial_state(
     model: &Model,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
     let mut model_for_q = model.clone();
+    let mut pinned = Vec::new();
     if let Some(init) = &spec.initial {
         for (k, v) in &init.q {
             let i = find_coordinate(ctx, model, k, "initial")?;
             let val = ctx.num(v, "initial")?;
             model_for_q.initial[i] = Some(val);
             model_for_q.q_guess[i] = val;
+            pinned.push(crate::model::CoordId(i));
         }
     }
     let ipos = spec
@@ -47,7 +51,7 @@ pub(super) fn initial_state(
         .as_ref()
         .and_then(|i| i.q.keys().next().map(pos))
         .unwrap_or_else(|| pos(&spec.model));
-    let (q0, _) = crate::kinematics::assembly::assemble_initial(&model_for_q)
+    let (q0, _) = crate::kinematics::assembly::assemble_pinned(&model_for_q, &pinned)
         .map_err(|e| located(ctx.src, ipos, "initial", e))?;
     let qdot0 = match spec.initial.as_ref().and_then(|i| i.ydot.as_ref()) {
         Some(l) => {
