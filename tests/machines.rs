@@ -506,6 +506,52 @@ fn hydraulic_outputs_agree(scn: &Scenario, run: &compound::simulation::scenario:
     );
     assert!((mp - peak).abs() <= 1e-8 * peak, "{mp} vs {peak}");
     assert!(peak > 1e6, "{}: peak pressure {peak}", scn.name);
+    // The rotary motor (swing / slew): Δp = 2π|T| / V_g, Q = V_g|ω| / 2π, and
+    // metrics.json's peak Δp and peak flow are the columns' maxima.
+    let motor = scn
+        .model
+        .hydraulics
+        .iter()
+        .find(|h| matches!(h.kind, compound::hydraulics::HydraulicKind::Motor { .. }))
+        .unwrap();
+    let mn = &scn.model.coordinates[motor.coord.0].name;
+    let compound::hydraulics::HydraulicKind::Motor { displacement } = motor.kind else {
+        unreachable!()
+    };
+    let (it, iw, ipm, iqm) = (
+        col(&format!("P_{mn}")),
+        col(&format!("{mn}_dot")),
+        col(&format!("{mn}_pressure")),
+        col(&format!("{mn}_flow")),
+    );
+    let (mut peak_dp, mut peak_q) = (0.0f64, 0.0f64);
+    for l in csv.lines().skip(1) {
+        let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let dp = two_pi * v[it].abs() / displacement;
+        assert!((v[ipm] - dp).abs() <= 1e-8 * dp + 1e-6, "{mn}: {l}");
+        let q = displacement * v[iw].abs() / two_pi;
+        assert!((v[iqm] - q).abs() <= 1e-8 * q + 1e-15, "{mn}: {l}");
+        peak_dp = peak_dp.max(v[ipm]);
+        peak_q = peak_q.max(v[iqm]);
+    }
+    let hm = &m["hydraulics"][mn.as_str()];
+    let (mdp, mq) = (
+        hm["peak_pressure"].as_f64().unwrap(),
+        hm["peak_flow"].as_f64().unwrap(),
+    );
+    assert!(
+        (mdp - peak_dp).abs() <= 1e-8 * peak_dp,
+        "{mn}: {mdp} vs {peak_dp}"
+    );
+    assert!(
+        (mq - peak_q).abs() <= 1e-8 * peak_q,
+        "{mn}: {mq} vs {peak_q}"
+    );
+    assert!(
+        peak_dp > 1e6 && hm["energy"].as_f64().unwrap() > 0.0,
+        "{mn}: {hm}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
