@@ -222,7 +222,7 @@ impl EoscWorkspace {
             for a in 0..n {
                 self.n_buf[a] = self.h[(s.coord, a)];
             }
-            let _ = self.chol_n.solve_in_place(self.n_buf.as_mut_slice());
+            self.chol_n.solve_factored(self.n_buf.as_mut_slice());
             self.mobility[s.coord] = (0..n).map(|a| self.h[(s.coord, a)] * self.n_buf[a]).sum();
         }
         Ok(())

@@ -82,8 +82,7 @@ pub trait Controller {
     ) -> Result<()>;
     /// Called after each accepted step; returns true if the control law changed
     /// (e.g. a chart switch), so that integrators drop cached derivatives.
-    fn after_step(&mut self, model: &Model, q: &[f64]) -> Result<bool> {
-        let _ = (model, q);
+    fn after_step(&mut self, _model: &Model, _q: &[f64]) -> Result<bool> {
         Ok(false)
     }
     /// State of the last evaluation (for recording).
@@ -154,5 +153,5 @@ fn sym_inverse(
 
 /// out = a · b (dimensions by the operands; out preallocated).
 fn mm(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    let _ = crate::math::linalg::mat_mul_into(a, b, out);
+    crate::math::linalg::mat_mul_into(a, b, out);
 }

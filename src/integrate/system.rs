@@ -21,8 +21,7 @@ pub trait OdeSystem {
     /// longer the function used for the step just taken (a chart switch or a new
     /// control input); integrators then discard cached derivatives (FSAL stage) and
     /// their dense output beyond the current instant. The default does nothing.
-    fn after_step(&mut self, t: f64, x: &mut [f64]) -> Result<bool, Self::Error> {
-        let _ = (t, x);
+    fn after_step(&mut self, _t: f64, _x: &mut [f64]) -> Result<bool, Self::Error> {
         Ok(false)
     }
 }

@@ -251,7 +251,7 @@ impl ChartEvaluator {
         self.v.copy_from(&chart.v_bar);
         self.data.update_jacobians(model, chart.q_bar.as_slice());
         self.data.lambda_q_into(&mut self.lam_q);
-        let _ = mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
+        mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
         self.condition = chart.base_condition;
         self.valid = true;
     }
@@ -277,12 +277,12 @@ impl ChartEvaluator {
     /// Newton–Schulz (Eq. 4.38) for B at the current Λ_q; falls back to a direct
     /// inverse when the iteration cannot contract. Returns iterations.
     fn update_b(&mut self, model: &Model, chart: &Chart) -> Result<usize> {
-        let _ = mat_mul_into(&self.lam_q, &chart.u_mat, &mut self.p);
+        mat_mul_into(&self.lam_q, &chart.u_mat, &mut self.p);
         let p = self.p.nrows();
         let mut it = 0;
         loop {
             // t1 = P B − I
-            let _ = mat_mul_into(&self.p, &self.b, &mut self.t1);
+            mat_mul_into(&self.p, &self.b, &mut self.t1);
             for i in 0..p {
                 self.t1[(i, i)] -= 1.0;
             }
@@ -302,7 +302,7 @@ impl ChartEvaluator {
                 break;
             }
             // B ← 2B − B (P B) = B − B (P B − I)
-            let _ = mat_mul_into(&self.b, &self.t1, &mut self.t2);
+            mat_mul_into(&self.b, &self.t1, &mut self.t2);
             self.b -= &self.t2;
             it += 1;
         }
@@ -411,7 +411,7 @@ impl ChartEvaluator {
         self.data.update_jacobians(model, self.q.as_slice());
         self.data.lambda_q_into(&mut self.lam_q);
         self.last_b_iterations = self.update_b(model, chart)?;
-        let _ = mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
+        mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
         self.z.copy_from_slice(z);
         self.v.copy_from_slice(v);
         self.last_u_iterations = iters;
@@ -422,10 +422,10 @@ impl ChartEvaluator {
     /// H(w) = [U B [0; I_m], (I − U B Λ_q) V] (k × n), Eq. (4.28), at the last solve.
     pub fn compute_h(&mut self, model: &Model, chart: &Chart) {
         let (nc, m, nv) = (model.nc(), model.nz(), model.nv());
-        let _ = mat_mul_into(&chart.u_mat, &self.b, &mut self.ub);
+        mat_mul_into(&chart.u_mat, &self.b, &mut self.ub);
         self.h.columns_mut(0, m).copy_from(&self.ub.columns(nc, m));
         // D = V − U B (Λ_q V)
-        let _ = mat_mul_into(&self.ub, &self.lam_q_v, &mut self.ubv);
+        mat_mul_into(&self.ub, &self.lam_q_v, &mut self.ubv);
         for j in 0..nv {
             for i in 0..self.h.nrows() {
                 self.h[(i, m + j)] = chart.v_mat[(i, j)] - self.ubv[(i, j)];

@@ -7,11 +7,10 @@
 //!   inverse and determinant.
 //! * [`CholeskyWorkspace`] — Cholesky factorisation of symmetric positive definite
 //!   matrices (e.g. mass matrices, operational space inertia).
-//! * Product helpers ([`mat_mul_into`], [`mat_tr_mul_into`], [`mat_mul_tr_into`],
-//!   [`mat_vec_into`], [`mat_tr_vec_into`], [`quad_form`]) that write into a caller-owned
-//!   output.
+//! * [`mat_mul_into`], a product that writes into a caller-owned output (infallible:
+//!   its shapes are fixed at construction).
 //! * SVD based diagnostics ([`singular_values`], [`min_singular_value`],
-//!   [`null_space`], [`null_space_basis`]) — these allocate and are meant for set-up and
+//!   [`null_space`]) — these allocate and are meant for set-up and
 //!   diagnostics, not for the per-step hot path.
 //!
 //! # Allocation
@@ -23,8 +22,9 @@
 //!
 //! # Errors instead of panics
 //!
-//! Every dimension mismatch is reported as [`LinalgError::Dimension`] (checked in
-//! release builds too — the checks are O(1)); non-finite input is reported as
+//! Every dimension mismatch of a factorisation or solve is reported as
+//! [`LinalgError::Dimension`] (checked in release builds too — the checks are O(1));
+//! non-finite input is reported as
 //! [`LinalgError::NonFinite`] instead of silently producing NaN.
 
 use nalgebra::DMatrix;
@@ -245,14 +245,6 @@ impl LuWorkspace {
         }
     }
 
-    /// Allocates a workspace with a custom relative pivot threshold: a pivot is rejected
-    /// when `|pivot| <= rel_tol * max_ij |a_ij|`.
-    pub fn with_tolerance(n: usize, rel_tol: f64) -> Result<Self, LinalgError> {
-        let mut ws = Self::new(n);
-        ws.set_tolerance(rel_tol)?;
-        Ok(ws)
-    }
-
     /// Changes the relative pivot threshold (see [`with_tolerance`](Self::with_tolerance)).
     pub fn set_tolerance(&mut self, rel_tol: f64) -> Result<(), LinalgError> {
         self.rel_tol = check_tolerance("rel_tol", rel_tol)?;
@@ -267,11 +259,6 @@ impl LuWorkspace {
     /// The matrix dimension `n` this workspace was created for.
     pub fn dim(&self) -> usize {
         self.n
-    }
-
-    /// Whether the last call to [`factor`](Self::factor) succeeded.
-    pub fn is_factored(&self) -> bool {
-        self.factored
     }
 
     /// Factors `a` (copied into the workspace; `a` is not modified).
@@ -419,42 +406,6 @@ impl LuWorkspace {
         Ok(())
     }
 
-    /// Solves `Aᵀ x = b`, overwriting `b` (length `n`) with `x`.
-    ///
-    /// # Errors
-    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `b.len() != n`.
-    pub fn solve_transpose_in_place(&self, b: &mut [f64]) -> Result<(), LinalgError> {
-        const OP: &str = "LuWorkspace::solve_transpose_in_place";
-        self.ensure_factored(OP)?;
-        check_len(OP, "b", b, self.n)?;
-        let n = self.n;
-        let lu = &self.lu;
-        // Aᵀ = Uᵀ Lᵀ P: solve Uᵀ y = b (forward), Lᵀ z = y (backward), x = Pᵀ z.
-        for k in 0..n {
-            let col = &lu[k * n..(k + 1) * n];
-            let mut s = b[k];
-            for i in 0..k {
-                s -= col[i] * b[i];
-            }
-            b[k] = s / col[k];
-        }
-        for k in (0..n).rev() {
-            let col = &lu[k * n..(k + 1) * n];
-            let mut s = b[k];
-            for i in (k + 1)..n {
-                s -= col[i] * b[i];
-            }
-            b[k] = s;
-        }
-        for k in (0..n).rev() {
-            let p = self.piv[k];
-            if p != k {
-                b.swap(k, p);
-            }
-        }
-        Ok(())
-    }
-
     /// Writes `A⁻¹` into `out` (`n × n`).
     ///
     /// Prefer the solves when only `A⁻¹ b` is needed.
@@ -467,17 +418,6 @@ impl LuWorkspace {
         check_shape(OP, "out", out, (self.n, self.n))?;
         out.fill_with_identity();
         self.solve_matrix_in_place(out)
-    }
-
-    /// Determinant of the factored matrix.
-    ///
-    /// # Errors
-    /// [`LinalgError::NotFactored`] without a successful factorisation (a matrix rejected
-    /// as singular has determinant ≈ 0, but no value is reported for it).
-    pub fn determinant(&self) -> Result<f64, LinalgError> {
-        self.ensure_factored("LuWorkspace::determinant")?;
-        let n = self.n;
-        Ok((0..n).fold(self.perm_sign, |d, k| d * self.lu[k * n + k]))
     }
 }
 
@@ -517,12 +457,6 @@ impl CholeskyWorkspace {
     /// rejected when `d <= rel_tol · max_i a_ii`.
     pub fn set_tolerance(&mut self, rel_tol: f64) -> Result<(), LinalgError> {
         self.rel_tol = check_tolerance("rel_tol", rel_tol)?;
-        Ok(())
-    }
-
-    /// Sets the relative symmetry tolerance (`0` disables the symmetry check).
-    pub fn set_symmetry_tolerance(&mut self, sym_tol: f64) -> Result<(), LinalgError> {
-        self.sym_tol = check_tolerance("sym_tol", sym_tol)?;
         Ok(())
     }
 
@@ -692,56 +626,25 @@ impl CholeskyWorkspace {
         out.fill_with_identity();
         self.solve_matrix_in_place(out)
     }
-
-    /// Determinant of the factored matrix, `Π l_ii²`.
-    ///
-    /// # Errors
-    /// [`LinalgError::NotFactored`] without a successful factorisation.
-    pub fn determinant(&self) -> Result<f64, LinalgError> {
-        self.ensure_factored("CholeskyWorkspace::determinant")?;
-        let n = self.n;
-        Ok((0..n).fold(1.0, |d, k| {
-            let v = self.l[k * n + k];
-            d * v * v
-        }))
-    }
-
-    /// The Cholesky factor `L` written into `out` (`n × n`, upper triangle zeroed).
-    ///
-    /// # Errors
-    /// [`LinalgError::NotFactored`], or [`LinalgError::Dimension`] if `out` is not `n × n`.
-    pub fn l_into(&self, out: &mut DMatrix<f64>) -> Result<(), LinalgError> {
-        const OP: &str = "CholeskyWorkspace::l_into";
-        self.ensure_factored(OP)?;
-        check_shape(OP, "out", out, (self.n, self.n))?;
-        let n = self.n;
-        for j in 0..n {
-            for i in 0..n {
-                out[(i, j)] = if i >= j { self.l[j * n + i] } else { 0.0 };
-            }
-        }
-        Ok(())
-    }
 }
 
 // ---------------------------------------------------------------------------
 // Products
 // ---------------------------------------------------------------------------
 
-/// `out = a · b` for `a: m × k`, `b: k × n`, `out: m × n`. Allocation-free.
-///
-/// # Errors
-/// [`LinalgError::Dimension`] on incompatible shapes (`out` is then untouched).
-pub fn mat_mul_into(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    out: &mut DMatrix<f64>,
-) -> Result<(), LinalgError> {
-    const OP: &str = "mat_mul_into";
+/// `out = a · b` for `a: m × k`, `b: k × n`, `out: m × n`. Allocation-free. The
+/// shapes are fixed when the workspaces are made, so a mismatch is a programming
+/// error: checked by debug assertions (and by slice bounds in release builds).
+pub fn mat_mul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let (m, k) = a.shape();
-    check_shape(OP, "b", b, (k, b.ncols()))?;
     let n = b.ncols();
-    check_shape(OP, "out", out, (m, n))?;
+    debug_assert_eq!(
+        b.nrows(),
+        k,
+        "mat_mul_into: b has {} rows, a has {k} columns",
+        b.nrows()
+    );
+    debug_assert_eq!(out.shape(), (m, n), "mat_mul_into: out shape");
     let (ad, bd) = (a.as_slice(), b.as_slice());
     let od = out.as_mut_slice();
     for j in 0..n {
@@ -757,120 +660,6 @@ pub fn mat_mul_into(
             }
         }
     }
-    Ok(())
-}
-
-fn dot(x: &[f64], y: &[f64]) -> f64 {
-    x.iter().zip(y).map(|(a, b)| a * b).sum()
-}
-
-/// `out = aᵀ · b` for `a: k × m`, `b: k × n`, `out: m × n`. Allocation-free.
-///
-/// # Errors
-/// [`LinalgError::Dimension`] on incompatible shapes.
-pub fn mat_tr_mul_into(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    out: &mut DMatrix<f64>,
-) -> Result<(), LinalgError> {
-    const OP: &str = "mat_tr_mul_into";
-    let (k, m) = a.shape();
-    check_shape(OP, "b", b, (k, b.ncols()))?;
-    let n = b.ncols();
-    check_shape(OP, "out", out, (m, n))?;
-    let (ad, bd) = (a.as_slice(), b.as_slice());
-    for j in 0..n {
-        let b_col = &bd[j * k..(j + 1) * k];
-        for i in 0..m {
-            out[(i, j)] = dot(&ad[i * k..(i + 1) * k], b_col);
-        }
-    }
-    Ok(())
-}
-
-/// `out = a · bᵀ` for `a: m × k`, `b: n × k`, `out: m × n`. Allocation-free.
-///
-/// # Errors
-/// [`LinalgError::Dimension`] on incompatible shapes.
-pub fn mat_mul_tr_into(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    out: &mut DMatrix<f64>,
-) -> Result<(), LinalgError> {
-    const OP: &str = "mat_mul_tr_into";
-    let (m, k) = a.shape();
-    check_shape(OP, "b", b, (b.nrows(), k))?;
-    let n = b.nrows();
-    check_shape(OP, "out", out, (m, n))?;
-    let (ad, bd) = (a.as_slice(), b.as_slice());
-    let od = out.as_mut_slice();
-    od.fill(0.0);
-    for p in 0..k {
-        let a_col = &ad[p * m..(p + 1) * m];
-        let b_col = &bd[p * n..(p + 1) * n];
-        for (j, &b_jp) in b_col.iter().enumerate() {
-            if b_jp != 0.0 {
-                let out_col = &mut od[j * m..(j + 1) * m];
-                for (o, &av) in out_col.iter_mut().zip(a_col) {
-                    *o += av * b_jp;
-                }
-            }
-        }
-    }
-    Ok(())
-}
-
-/// `y = a · x` for `a: m × n`, `x: n`, `y: m`. Allocation-free.
-///
-/// # Errors
-/// [`LinalgError::Dimension`] on incompatible lengths.
-pub fn mat_vec_into(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) -> Result<(), LinalgError> {
-    const OP: &str = "mat_vec_into";
-    let (m, n) = a.shape();
-    check_len(OP, "x", x, n)?;
-    check_len(OP, "y", y, m)?;
-    let ad = a.as_slice();
-    y.fill(0.0);
-    for (j, &xj) in x.iter().enumerate() {
-        if xj != 0.0 {
-            for (yi, &av) in y.iter_mut().zip(&ad[j * m..(j + 1) * m]) {
-                *yi += av * xj;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// `y = aᵀ · x` for `a: m × n`, `x: m`, `y: n`. Allocation-free.
-///
-/// # Errors
-/// [`LinalgError::Dimension`] on incompatible lengths.
-pub fn mat_tr_vec_into(a: &DMatrix<f64>, x: &[f64], y: &mut [f64]) -> Result<(), LinalgError> {
-    const OP: &str = "mat_tr_vec_into";
-    let (m, n) = a.shape();
-    check_len(OP, "x", x, m)?;
-    check_len(OP, "y", y, n)?;
-    let ad = a.as_slice();
-    for (j, yj) in y.iter_mut().enumerate() {
-        *yj = dot(&ad[j * m..(j + 1) * m], x);
-    }
-    Ok(())
-}
-
-/// Quadratic form `xᵀ a x` for a square `a: n × n` and `x: n`. Allocation-free.
-///
-/// # Errors
-/// [`LinalgError::Dimension`] if `a` is not square or `x.len() != n`.
-pub fn quad_form(a: &DMatrix<f64>, x: &[f64]) -> Result<f64, LinalgError> {
-    const OP: &str = "quad_form";
-    let n = a.nrows();
-    check_shape(OP, "a", a, (n, n))?;
-    check_len(OP, "x", x, n)?;
-    let ad = a.as_slice();
-    Ok(x.iter()
-        .enumerate()
-        .map(|(j, &xj)| xj * dot(&ad[j * n..(j + 1) * n], x))
-        .sum())
 }
 
 // ---------------------------------------------------------------------------
@@ -937,18 +726,6 @@ pub struct NullSpace {
 }
 
 impl NullSpace {
-    /// Largest singular value whose right singular vector went into the basis
-    /// (`0.0` if `dim == 0`). Should be ≈ 0 for a genuine null space.
-    pub fn largest_discarded(&self) -> f64 {
-        let k = self.singular_values.len();
-        let dim = self.basis.ncols();
-        if dim == 0 {
-            0.0
-        } else {
-            self.singular_values[k - dim]
-        }
-    }
-
     /// Smallest singular value kept out of the basis (`+∞` if the basis is the whole
     /// space). This is the smallest non-zero singular value when the rank is `k − dim`.
     pub fn smallest_retained(&self) -> f64 {
@@ -958,16 +735,6 @@ impl NullSpace {
             f64::INFINITY
         } else {
             self.singular_values[k - dim - 1]
-        }
-    }
-
-    /// `largest_discarded / smallest_retained`: ≪ 1 when `a` really has rank `k − dim`.
-    pub fn rank_gap_ratio(&self) -> f64 {
-        let retained = self.smallest_retained();
-        if retained == 0.0 {
-            f64::INFINITY
-        } else {
-            self.largest_discarded() / retained
         }
     }
 }
@@ -1023,15 +790,6 @@ pub fn null_space(a: &DMatrix<f64>, dim: usize) -> Result<NullSpace, LinalgError
         basis,
         singular_values,
     })
-}
-
-/// Orthonormal `k × dim` null-space basis of `a`; see [`null_space`], which also returns
-/// the singular values for checking the rank gap.
-///
-/// # Errors
-/// As [`null_space`].
-pub fn null_space_basis(a: &DMatrix<f64>, dim: usize) -> Result<DMatrix<f64>, LinalgError> {
-    null_space(a, dim).map(|ns| ns.basis)
 }
 
 #[cfg(test)]
@@ -1090,11 +848,6 @@ mod tests {
                 lu.solve_in_place(&mut x).unwrap();
                 assert!(max_abs_diff(&x, x_ref.as_slice()) < 1e-12, "n = {n}");
 
-                let xt_ref = a.transpose().lu().solve(&b).unwrap();
-                let mut xt = b.as_slice().to_vec();
-                lu.solve_transpose_in_place(&mut xt).unwrap();
-                assert!(max_abs_diff(&xt, xt_ref.as_slice()) < 1e-12, "n = {n}");
-
                 let bm = rng.matrix(n, 3);
                 let mut xm = bm.clone();
                 lu.solve_matrix_in_place(&mut xm).unwrap();
@@ -1105,10 +858,6 @@ mod tests {
                 lu.inverse_into(&mut inv).unwrap();
                 let inv_ref = reference.try_inverse().unwrap();
                 assert!(max_abs_diff(inv.as_slice(), inv_ref.as_slice()) < 1e-12);
-
-                let det = lu.determinant().unwrap();
-                let det_ref = a.determinant();
-                assert_relative_eq!(det, det_ref, max_relative = 1e-12);
             }
         }
     }
@@ -1122,7 +871,6 @@ mod tests {
         let mut x = vec![3.0, 2.0, 4.0]; // A·[1,1,1]
         lu.solve_in_place(&mut x).unwrap();
         assert!(max_abs_diff(&x, &[1.0, 1.0, 1.0]) < 1e-14);
-        assert_relative_eq!(lu.determinant().unwrap(), a.determinant(), epsilon = 1e-14);
     }
 
     #[test]
@@ -1134,7 +882,6 @@ mod tests {
             Err(LinalgError::Singular { pivot_index, .. }) => assert_eq!(pivot_index, 2),
             other => panic!("expected Singular, got {other:?}"),
         }
-        assert!(!lu.is_factored());
         let mut b = vec![1.0; 3];
         assert!(matches!(
             lu.solve_in_place(&mut b),
@@ -1172,7 +919,6 @@ mod tests {
         }
         lu.factor(&DMatrix::identity(2, 2)).unwrap();
         assert!(lu.solve_in_place(&mut [1.0; 3]).is_err());
-        assert!(lu.solve_transpose_in_place(&mut [1.0; 1]).is_err());
         assert!(lu.solve_matrix_in_place(&mut DMatrix::zeros(3, 2)).is_err());
         assert!(lu.inverse_into(&mut DMatrix::zeros(2, 3)).is_err());
         let msg = lu.solve_in_place(&mut [1.0; 3]).unwrap_err().to_string();
@@ -1183,7 +929,6 @@ mod tests {
         // Empty system is fine.
         let mut lu0 = LuWorkspace::new(0);
         lu0.factor(&DMatrix::zeros(0, 0)).unwrap();
-        assert_eq!(lu0.determinant().unwrap(), 1.0);
         lu0.solve_matrix_in_place(&mut DMatrix::zeros(0, 2))
             .unwrap();
     }
@@ -1209,18 +954,9 @@ mod tests {
                 let xm_ref = reference.solve(&bm);
                 assert!(max_abs_diff(xm.as_slice(), xm_ref.as_slice()) < 1e-12);
 
-                let mut l = DMatrix::zeros(n, n);
-                ch.l_into(&mut l).unwrap();
-                assert!(max_abs_diff(l.as_slice(), reference.l().as_slice()) < 1e-12);
-
                 let mut inv = DMatrix::zeros(n, n);
                 ch.inverse_into(&mut inv).unwrap();
                 assert!(max_abs_diff(inv.as_slice(), reference.inverse().as_slice()) < 1e-12);
-                assert_relative_eq!(
-                    ch.determinant().unwrap(),
-                    a.determinant(),
-                    max_relative = 1e-11
-                );
             }
         }
     }
@@ -1247,8 +983,6 @@ mod tests {
             ch.factor(&a),
             Err(LinalgError::NotSymmetric { row: 1, col: 0, .. })
         ));
-        ch.set_symmetry_tolerance(0.0).unwrap();
-        ch.factor(&a).unwrap(); // lower triangle only
         let mut semi = DMatrix::from_element(2, 2, 1.0);
         semi[(1, 1)] = 1.0;
         assert!(ch.factor(&semi).is_err());
@@ -1256,50 +990,13 @@ mod tests {
     }
 
     #[test]
-    fn products_match_nalgebra() {
+    fn product_matches_nalgebra() {
         let mut rng = Lcg(3);
         let a = rng.matrix(7, 4);
         let b = rng.matrix(4, 9);
-        let c = rng.matrix(7, 9);
-        let d = rng.matrix(9, 4);
-        let mut out = DMatrix::zeros(7, 9);
-        mat_mul_into(&a, &b, &mut out).unwrap();
-        assert!(max_abs_diff(out.as_slice(), (&a * &b).as_slice()) < 1e-14);
-        let mut out = DMatrix::zeros(4, 9);
-        mat_tr_mul_into(&a, &c, &mut out).unwrap();
-        assert!(max_abs_diff(out.as_slice(), (a.transpose() * &c).as_slice()) < 1e-14);
         let mut out = DMatrix::from_element(7, 9, f64::NAN); // output is overwritten
-        mat_mul_tr_into(&a, &d, &mut out).unwrap();
-        assert!(max_abs_diff(out.as_slice(), (&a * d.transpose()).as_slice()) < 1e-14);
-
-        let x = rng.matrix(4, 1);
-        let mut y = vec![f64::NAN; 7];
-        mat_vec_into(&a, x.as_slice(), &mut y).unwrap();
-        assert!(max_abs_diff(&y, (&a * &x).as_slice()) < 1e-14);
-        let z = rng.matrix(7, 1);
-        let mut w = vec![0.0; 4];
-        mat_tr_vec_into(&a, z.as_slice(), &mut w).unwrap();
-        assert!(max_abs_diff(&w, (a.transpose() * &z).as_slice()) < 1e-14);
-
-        let s = rng.matrix(5, 5);
-        let v = rng.matrix(5, 1);
-        let q = quad_form(&s, v.as_slice()).unwrap();
-        assert_relative_eq!(q, (v.transpose() * &s * &v)[(0, 0)], epsilon = 1e-14);
-
-        // Dimension errors.
-        let mut bad = DMatrix::zeros(7, 8);
-        assert!(matches!(
-            mat_mul_into(&a, &b, &mut bad),
-            Err(LinalgError::Dimension { operand: "out", .. })
-        ));
-        assert!(mat_mul_into(&a, &a, &mut bad).is_err());
-        assert!(mat_tr_mul_into(&a, &b, &mut bad).is_err());
-        assert!(mat_mul_tr_into(&a, &b, &mut bad).is_err());
-        assert!(mat_vec_into(&a, &[0.0; 3], &mut y).is_err());
-        assert!(mat_vec_into(&a, x.as_slice(), &mut [0.0; 6]).is_err());
-        assert!(mat_tr_vec_into(&a, &[0.0; 4], &mut w).is_err());
-        assert!(quad_form(&a, &[0.0; 4]).is_err());
-        assert!(quad_form(&s, &[0.0; 4]).is_err());
+        mat_mul_into(&a, &b, &mut out);
+        assert!(max_abs_diff(out.as_slice(), (&a * &b).as_slice()) < 1e-14);
     }
 
     #[test]
@@ -1340,35 +1037,28 @@ mod tests {
         // Wide, full row rank: 4 x 7 -> null space dim 3.
         let a = rng.matrix(4, 7);
         let ns = check_null_space(&a, 3);
-        assert!(ns.rank_gap_ratio() < 1e-12);
         assert!(ns.smallest_retained() > 1e-3);
         // Tall but rank deficient: 8 x 5 of rank 3 -> null space dim 2.
         let b = rng.matrix(8, 3) * rng.matrix(3, 5);
-        let ns = check_null_space(&b, 2);
-        assert!(ns.largest_discarded() < 1e-12);
+        check_null_space(&b, 2);
         // Wide and rank deficient: 4 x 6 of rank 2 -> null space dim 4.
         let c = rng.matrix(4, 2) * rng.matrix(2, 6);
         check_null_space(&c, 4);
         // Square full rank: dim 0.
         let d = rng.well_conditioned(4);
-        let ns = check_null_space(&d, 0);
-        assert_eq!(ns.largest_discarded(), 0.0);
+        check_null_space(&d, 0);
         // A wrong dimension shows in the singular values: too small a null space
         // retains a zero singular value, too large a one discards a non-zero one.
         let ns = null_space(&a, 2).unwrap();
         assert!(ns.smallest_retained() < 1e-12);
-        let ns = null_space(&a, 4).unwrap();
-        assert!(ns.largest_discarded() > 1e-3);
-        assert!(ns.rank_gap_ratio() > 1e-3);
         // Whole space.
         let ns = null_space(&DMatrix::zeros(1, 3), 3).unwrap();
         assert_eq!(ns.smallest_retained(), f64::INFINITY);
         // Errors.
         assert!(matches!(
-            null_space_basis(&a, 8),
+            null_space(&a, 8),
             Err(LinalgError::NullSpaceDimension { dim: 8, cols: 7 })
         ));
-        assert!(null_space_basis(&DMatrix::zeros(2, 0), 0).is_err());
-        assert_eq!(null_space_basis(&a, 3).unwrap().shape(), (7, 3));
+        assert!(null_space(&DMatrix::zeros(2, 0), 0).is_err());
     }
 }
