@@ -6,14 +6,12 @@
 //!   [`resample_uniform`] builds the equally spaced series `X^N` it is applied to.
 //! * [`non_regenerative_power`] – `Σ max(pᵢ q̇ᵢ, 0)`, the power actuators must
 //!   supply when they cannot recover energy (the paper's *Ramp*).
-//! * [`kinetic_energy`] – `½ q̇ᵀ M q̇`.
 //! * Accumulators fed one sample at a time during a simulation:
 //!   [`TrackingError`], [`LimitTime`], [`PeakTracker`], [`RunningMean`].
 //!
 //! Nothing here panics on bad input or returns NaN silently: invalid input
 //! gives a [`MetricsError`].
 
-use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -366,34 +364,6 @@ pub fn non_regenerative_power(p: &[f64], qdot: &[f64]) -> Result<f64, MetricsErr
     check_finite("qdot", qdot)?;
     let power: f64 = p.iter().zip(qdot).map(|(a, b)| (a * b).max(0.0)).sum();
     finite_result("non-regenerative power", power)
-}
-
-/// Kinetic energy `½ q̇ᵀ M q̇` for a square mass matrix `M`.
-///
-/// Errors: `M` not square or not matching `q̇`, non-finite input or result.
-pub fn kinetic_energy(m: &DMatrix<f64>, qdot: &[f64]) -> Result<f64, MetricsError> {
-    if m.nrows() != m.ncols() {
-        return Err(MetricsError::LengthMismatch {
-            what: "mass matrix must be square (columns vs rows)",
-            expected: m.nrows(),
-            got: m.ncols(),
-        });
-    }
-    if m.nrows() != qdot.len() {
-        return Err(MetricsError::LengthMismatch {
-            what: "qdot must have one entry per mass-matrix row",
-            expected: m.nrows(),
-            got: qdot.len(),
-        });
-    }
-    check_finite("qdot", qdot)?;
-    check_finite("mass matrix (column-major)", m.as_slice())?;
-    let mut sum = 0.0;
-    for (j, &vj) in qdot.iter().enumerate() {
-        let col: f64 = m.column(j).iter().zip(qdot).map(|(mij, vi)| mij * vi).sum();
-        sum += vj * col;
-    }
-    finite_result("kinetic energy", 0.5 * sum)
 }
 
 fn finite_result(what: &'static str, value: f64) -> Result<f64, MetricsError> {
@@ -993,7 +963,7 @@ mod tests {
     }
 
     #[test]
-    fn power_and_kinetic_energy_hand_values() {
+    fn power_hand_values() {
         assert_eq!(
             non_regenerative_power(&[1.0, -2.0, 3.0], &[2.0, 1.0, -1.0]),
             Ok(2.0)
@@ -1005,11 +975,6 @@ mod tests {
         assert!(non_regenerative_power(&[1.0], &[1.0, 2.0]).is_err());
         assert!(non_regenerative_power(&[f64::NAN], &[1.0]).is_err());
         assert!(non_regenerative_power(&[1e300], &[1e300]).is_err());
-        let m = DMatrix::from_row_slice(2, 2, &[2.0, 0.5, 0.5, 1.0]);
-        assert_eq!(kinetic_energy(&m, &[1.0, 2.0]), Ok(4.0));
-        assert!(kinetic_energy(&m, &[1.0]).is_err());
-        assert!(kinetic_energy(&DMatrix::zeros(2, 3), &[1.0, 2.0]).is_err());
-        assert!(kinetic_energy(&m, &[f64::INFINITY, 0.0]).is_err());
     }
 
     #[test]
