@@ -90,12 +90,18 @@ impl<'a> BaumgarteSystem<'a> {
         let (k, nc) = (self.model.nq(), self.model.nc());
         let model = self.model;
         // The recursive dynamics needs no body Jacobians; only proximity forces do.
+        // Without constraints, controller or force elements (an open tree under
+        // gravity) nothing reads Φ, r, s or their derivatives: M, S and Q^A suffice.
+        let constrained_or_driven =
+            nc > 0 || self.controller.is_some() || !self.forces.elements.is_empty();
         if self.body_jacobians {
             self.data.update_jacobians(model, q);
-        } else {
+        } else if constrained_or_driven {
             self.data.update_kinematic_jacobians(model, q);
         }
-        self.data.update_second_order(model, q, qd);
+        if constrained_or_driven {
+            self.data.update_second_order(model, q, qd);
+        }
         self.dynamics.assemble_at(model, q, qd);
         self.forces
             .generalized(model, t, q, qd, &self.data, &self.dynamics, &mut self.p)
