@@ -3,8 +3,8 @@
 //! Everything here works on [`nalgebra::DMatrix<f64>`] and plain `f64` slices and is
 //! aimed at small dense systems (dimension up to a few dozen):
 //!
-//! * [`LuWorkspace`] — LU factorisation with partial pivoting, solves with `A` and `Aᵀ`,
-//!   inverse and determinant.
+//! * [`LuWorkspace`] — LU factorisation with partial pivoting, solves with `A` and the
+//!   inverse.
 //! * [`CholeskyWorkspace`] — Cholesky factorisation of symmetric positive definite
 //!   matrices (e.g. mass matrices, operational space inertia).
 //! * [`mat_mul_into`], a product that writes into a caller-owned output (infallible:
@@ -16,8 +16,8 @@
 //! # Allocation
 //!
 //! The workspaces allocate their storage once in `new`; `factor`, the solves, the
-//! inverse, the determinant and all product helpers never touch the heap. The product
-//! helpers are written as plain loops on purpose: nalgebra's `gemm` hands matrices
+//! inverse and the product helper never touch the heap. The product
+//! helper is written as a plain loop on purpose: nalgebra's `gemm` hands matrices
 //! larger than 5×5 to `matrixmultiply`, which allocates packing buffers on every call.
 //!
 //! # Errors instead of panics
@@ -245,7 +245,7 @@ impl LuWorkspace {
         }
     }
 
-    /// Changes the relative pivot threshold (see [`with_tolerance`](Self::with_tolerance)).
+    /// Changes the relative pivot threshold (default [`DEFAULT_PIVOT_TOLERANCE`]).
     pub fn set_tolerance(&mut self, rel_tol: f64) -> Result<(), LinalgError> {
         self.rel_tol = check_tolerance("rel_tol", rel_tol)?;
         Ok(())
