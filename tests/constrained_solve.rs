@@ -16,28 +16,16 @@ use compound::dynamics::forces::Forces;
 use compound::formulation::BaumgarteSystem;
 use compound::Model;
 use nalgebra::DVector;
-use std::path::PathBuf;
 
 fn models() -> Vec<(String, Model)> {
-    let mut v: Vec<(String, Model)> = std::fs::read_dir(model_path(""))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".yaml") || n.ends_with(".urdf"))
-        .map(|n| (n.clone(), load(&n)))
-        .collect();
-    v.sort_by(|a, b| a.0.cmp(&b.0));
-    assert!(v.len() >= 7);
+    let mut v = shipped_models_loaded();
     for n in [
         "chain8_closed.urdf",
         "chain64_closed.urdf",
         "chain16_open.urdf",
         "fourbar.urdf",
     ] {
-        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("benches/data")
-            .join(n);
-        v.push((n.into(), compound::load_model(&p).unwrap()));
+        v.push((n.into(), bench_model(n)));
     }
     v
 }

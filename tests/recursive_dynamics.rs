@@ -52,19 +52,7 @@ inputs: [q1, q2, e1, e2, e3, q5, q6]
 "#;
 
 fn models() -> Vec<(String, Model)> {
-    let mut v: Vec<(String, Model)> = std::fs::read_dir(model_path(""))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".yaml") || n.ends_with(".urdf"))
-        .map(|n| (n.clone(), load(&n)))
-        .collect();
-    v.sort_by(|a, b| a.0.cmp(&b.0));
-    assert!(
-        v.len() >= 7,
-        "shipped models: {:?}",
-        v.iter().map(|m| &m.0).collect::<Vec<_>>()
-    );
+    let mut v = shipped_models_loaded();
     v.push((
         "every_joint".into(),
         compound::compile_str(EVERY_JOINT, "every_joint.yaml").unwrap(),

@@ -12,7 +12,6 @@ mod common;
 use common::*;
 use compound::{Data, Model};
 use nalgebra::DMatrix;
-use std::path::PathBuf;
 
 /// Two branches of four links each closed by a pin between their tips, an output
 /// on one branch and a coordinate output: rows that depend on some chunks and not
@@ -48,23 +47,8 @@ outputs:
   - {name: qs_out, coordinate: qs}
 "#;
 
-fn bench_model(name: &str) -> Model {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("benches/data")
-        .join(name);
-    compound::load_model(&p).unwrap_or_else(|e| panic!("{name}: {e}"))
-}
-
 fn models() -> Vec<(String, Model)> {
-    let mut v: Vec<(String, Model)> = std::fs::read_dir(model_path(""))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.ends_with(".yaml") || n.ends_with(".urdf"))
-        .map(|n| (n.clone(), load(&n)))
-        .collect();
-    v.sort_by(|a, b| a.0.cmp(&b.0));
-    assert!(v.len() >= 7);
+    let mut v = shipped_models_loaded();
     for n in [
         "chain16_closed.urdf",
         "chain64_closed.urdf",
