@@ -315,11 +315,10 @@ impl EoscWorkspace {
                 self.v0t_d[(c, c2)] = (0..k).map(|j| v0_mat[(j, c)] * self.h[(j, m + c2)]).sum();
             }
         }
-        if self.lu_v.factor(&self.v0t_d).is_err()
-            || self
-                .lu_v
-                .solve_in_place(self.nv_buf.as_mut_slice())
-                .is_err()
+        if self
+            .lu_v
+            .factor_solve(&self.v0t_d, self.nv_buf.as_mut_slice())
+            .is_err()
         {
             return Err(Error::numerical(
                 "controller",
@@ -349,8 +348,10 @@ impl EoscWorkspace {
                 self.rq_h_t[(a, i)] = self.h[(c.0, a)];
             }
         }
-        if self.lu_n.factor(&self.rq_h_t).is_err()
-            || self.lu_n.solve_in_place(self.rhs.as_mut_slice()).is_err()
+        if self
+            .lu_n
+            .factor_solve(&self.rq_h_t, self.rhs.as_mut_slice())
+            .is_err()
         {
             return Err(Error::numerical(
                 "controller",

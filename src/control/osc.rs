@@ -313,11 +313,10 @@ impl OscWorkspace {
             self.nc_vec[r] = out[p];
         }
         if nc > 0 {
-            if self.lu_nc.factor(&self.sp_phi_t).is_err()
-                || self
-                    .lu_nc
-                    .solve_in_place(self.nc_vec.as_mut_slice())
-                    .is_err()
+            if self
+                .lu_nc
+                .factor_solve(&self.sp_phi_t, self.nc_vec.as_mut_slice())
+                .is_err()
             {
                 return Err(Error::numerical(
                     "controller",

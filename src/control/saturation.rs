@@ -121,20 +121,7 @@ impl Controller for Saturated<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hydraulics::HydraulicKind;
-    use crate::model::CoordId;
-
-    fn cyl() -> Hydraulic {
-        Hydraulic {
-            coord: CoordId(0),
-            kind: HydraulicKind::Cylinder {
-                bore: 0.1,
-                rod: 0.06,
-            },
-            pressure_limit: Some(30e6),
-            flow_limit: Some(2e-3),
-        }
-    }
+    use crate::hydraulics::tests::cyl;
 
     #[test]
     fn pressure_clamp_by_chamber_area() {

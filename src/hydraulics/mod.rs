@@ -123,10 +123,11 @@ pub fn hydraulic_power(force: f64, rate: f64) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn cyl() -> Hydraulic {
+    /// A 100/60 mm cylinder, 30 MPa, 2 L/s (shared with the saturation tests).
+    pub(crate) fn cyl() -> Hydraulic {
         Hydraulic {
             coord: CoordId(0),
             kind: HydraulicKind::Cylinder {

@@ -245,6 +245,13 @@ impl LuWorkspace {
         }
     }
 
+    /// Factors `a` and solves `a x = b` in place: [`LuWorkspace::factor`] then
+    /// [`LuWorkspace::solve_in_place`], for a system used once.
+    pub fn factor_solve(&mut self, a: &DMatrix<f64>, b: &mut [f64]) -> Result<(), LinalgError> {
+        self.factor(a)?;
+        self.solve_in_place(b)
+    }
+
     /// Changes the relative pivot threshold (default [`DEFAULT_PIVOT_TOLERANCE`]).
     pub fn set_tolerance(&mut self, rel_tol: f64) -> Result<(), LinalgError> {
         self.rel_tol = check_tolerance("rel_tol", rel_tol)?;
