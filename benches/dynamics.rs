@@ -443,7 +443,12 @@ fn verify_closed_form(model: &Model, forces: &Forces, n: usize) -> [f64; 7] {
             .map(|(i, j)| data.phi_q[(i, j)])
             .collect();
         worst[0] = worst[0].max(check("M", state, &m_hand, &m_lib));
-        worst[1] = worst[1].max(check("S", state, &terms.s, dynamics.s.as_slice()));
+        worst[1] = worst[1].max(check(
+            "S",
+            state,
+            &terms.s,
+            dynamics.velocity_product.as_slice(),
+        ));
         worst[2] = worst[2].max(check("Q^A", state, &terms.qa, dynamics.qa.as_slice()));
         worst[3] = worst[3].max(check("Φ", state, &terms.phi, data.phi.as_slice()));
         worst[4] = worst[4].max(check("Φ_q", state, &phiq_hand, &phiq_lib));

@@ -53,7 +53,7 @@ fn structured_solve_equals_the_dense_lu_of_the_augmented_matrix() {
             sys.acceleration(0.0, &q, &qd, &mut qdd)
                 .unwrap_or_else(|e| panic!("{name} #{trial}: {e}"));
             // the right-hand side the system solved, rebuilt
-            let f = &sys.dynamics.s + &sys.dynamics.qa + &sys.p;
+            let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
             let g = DVector::from_fn(nc, |r, _| {
                 -(sys.data.phi_dd[r] + sys.alpha * sys.data.phi[r] + sys.beta * sys.data.phi_d[r])
             });

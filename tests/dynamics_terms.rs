@@ -47,7 +47,7 @@ fn eval(model: &Model, q: &[f64], qd: &[f64]) -> Terms {
     dy.update(model, &mut data, q, qd);
     Terms {
         m: dy.m.clone(),
-        s: dy.s.clone(),
+        s: dy.velocity_product.clone(),
         qa: dy.qa.clone(),
         t: dy.kinetic_energy(),
         v: potential_energy(model, &data),
@@ -337,7 +337,7 @@ fn material_loader_mass_matrix_is_singular_but_kkt_is_regular() {
             assert!(dy.m[(i3, j)].abs() <= 1e-15 * mmax, "M[q3, {j}] ≠ 0");
             assert!(dy.m[(j, i3)].abs() <= 1e-15 * mmax, "M[{j}, q3] ≠ 0");
         }
-        assert!(dy.s[i3].abs() <= 1e-15 * dy.s.amax().max(1.0));
+        assert!(dy.velocity_product[i3].abs() <= 1e-15 * dy.velocity_product.amax().max(1.0));
         assert!(dy.qa[i3].abs() <= 1e-15 * dy.qa.amax());
         let ev = sym_eigenvalues(&dy.m);
         assert!(ev.min().abs() <= 1e-13 * ev.max(), "M not singular: {ev:?}");
@@ -693,7 +693,7 @@ fn heavy_top_matches_closed_form() {
         let mut edd = Vector4::from_iterator(rng.vec(4, 3.0));
         edd -= e * e.dot(&edd);
         edd -= e * ed.norm_squared();
-        let slib = Vector4::from_fn(|i, _| dy.s[i]);
+        let slib = Vector4::from_fn(|i, _| dy.velocity_product[i]);
         let lhs = p4 * (mlib * edd - slib);
         let wdot = 2.0 * g * edd;
         let rhs = p4 * (2.0 * g.transpose() * (jp * wdot + wb.cross(&(jp * wb))));
@@ -712,7 +712,7 @@ fn heavy_top_matches_closed_form() {
         // S against the Lagrangian of the library's own M (tangent directions)
         let (s_ref, scale) = lagrangian_s(&model, &q, &qd, 1e-5);
         let p = tangent_projector(&model, &q);
-        assert!((&p * (&dy.s - &s_ref)).amax() <= 1e-6 * scale);
+        assert!((&p * (&dy.velocity_product - &s_ref)).amax() <= 1e-6 * scale);
     }
 }
 

@@ -97,7 +97,7 @@ fn check_robot(robot: &str) {
             .collect();
         let em = rel(&m_ours, &m_ref);
         let pick = |v: &dyn Fn(usize) -> f64| -> Vec<f64> { perm.iter().map(|&c| v(c)).collect() };
-        let nle = pick(&|c| -(dy.s[c] + dy.qa[c]));
+        let nle = pick(&|c| -(dy.velocity_product[c] + dy.qa[c]));
         let en = rel(&nle, &vector(&st["nle"]));
         let g = pick(&|c| -dy.qa[c]);
         let eg = rel(&g, &vector(&st["gravity_torque"]));

@@ -141,10 +141,11 @@ fn recursive_terms_equal_body_jacobian_assembly_on_every_model() {
             oracle.assemble_from_body_jacobians(&model, &data, &qd);
             fast.assemble_at(&model, &q, &qd);
             let (p, qdd) = projector_and_consistent_qdd(&model, &q, &qd, &mut rng);
-            let eom = |d: &Dynamics| &p * (&d.m * &qdd - &d.s - &d.qa);
+            let eom = |d: &Dynamics| &p * (&d.m * &qdd - &d.velocity_product - &d.qa);
             let em = (&p * (&fast.m - &oracle.m) * &p).amax() / max_abs(&oracle.m);
             let es = if euler_blocks(&model).is_empty() {
-                (&fast.s - &oracle.s).amax() / max_abs_v(&oracle.s)
+                (&fast.velocity_product - &oracle.velocity_product).amax()
+                    / max_abs_v(&oracle.velocity_product)
             } else {
                 (eom(&fast) - eom(&oracle)).amax() / max_abs_v(&eom(&oracle))
             };
@@ -152,10 +153,13 @@ fn recursive_terms_equal_body_jacobian_assembly_on_every_model() {
             assert!(
                 em <= 1e-12 && es <= 1e-12 && eq <= 1e-12,
                 "{name} #{trial}: M {em:e}, S {es:e}, Q^A {eq:e}\nM fast {}\nM oracle {}\nS fast {}\nS oracle {}",
-                fast.m, oracle.m, fast.s, oracle.s
+                fast.m, oracle.m, fast.velocity_product, oracle.velocity_product
             );
             // the comparison is not vacuous
-            assert!(oracle.m.amax() > 1e-6 && oracle.s.amax() > 1e-9, "{name}");
+            assert!(
+                oracle.m.amax() > 1e-6 && oracle.velocity_product.amax() > 1e-9,
+                "{name}"
+            );
             worst = [worst[0].max(em), worst[1].max(es), worst[2].max(eq)];
         }
         eprintln!(
@@ -191,5 +195,5 @@ fn mass_matrix_zero_across_branches_and_for_actuator_lengths() {
     for j in 0..loader.nq() {
         assert_eq!((dy.m[(q3, j)], dy.m[(j, q3)]), (0.0, 0.0));
     }
-    assert_eq!((dy.s[q3], dy.qa[q3]), (0.0, 0.0));
+    assert_eq!((dy.velocity_product[q3], dy.qa[q3]), (0.0, 0.0));
 }

@@ -94,7 +94,7 @@ fn loader_urdf_is_the_yaml_loader() {
         assert!(max_abs(&du.r_q, &dy.r_q) <= 1e-12);
         assert!(max_abs(&du.s_q, &dy.s_q) <= 1e-12);
         assert!(max_abs(&mu.m, &my.m) <= 1e-12, "M differs at {q:?}");
-        assert!((&mu.s - &my.s).amax() <= 1e-12);
+        assert!((&mu.velocity_product - &my.velocity_product).amax() <= 1e-12);
         assert!((&mu.qa - &my.qa).amax() <= 1e-12);
     }
 }

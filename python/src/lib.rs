@@ -195,12 +195,12 @@ impl PyModel {
         let q = self.vector(q, self.model.nq(), "q")?;
         let qdot = self.vector(qdot, self.model.nq(), "qdot")?;
         let mut d = Data::new(&self.model);
-        let mut dy = compound::dynamics::Dynamics::new(&self.model);
-        dy.update(&self.model, &mut d, &q, &qdot);
+        let mut dynamics = compound::dynamics::Dynamics::new(&self.model);
+        dynamics.update(&self.model, &mut d, &q, &qdot);
         Ok((
-            mat(py, &dy.m)?,
-            vec1(py, dy.s.iter().copied()),
-            vec1(py, dy.qa.iter().copied()),
+            mat(py, &dynamics.m)?,
+            vec1(py, dynamics.velocity_product.iter().copied()),
+            vec1(py, dynamics.qa.iter().copied()),
         ))
     }
     /// q = f(y), continued from q0 in `steps` steps (as `compound fk`).

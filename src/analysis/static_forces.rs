@@ -37,11 +37,11 @@ pub fn static_input_forces(model: &Model, q: &[f64]) -> Option<Vec<StaticForce>>
         return None;
     }
     let mut d = Data::new(model);
-    let mut dy = Dynamics::new(model);
-    dy.update(model, &mut d, q, &vec![0.0; k]);
+    let mut dynamics = Dynamics::new(model);
+    dynamics.update(model, &mut d, q, &vec![0.0; k]);
     let mut omega = DMatrix::zeros(k, k);
     d.omega_q_into(&mut omega);
-    let rhs: DVector<f64> = -&dy.qa;
+    let rhs: DVector<f64> = -&dynamics.qa;
     let x = omega.transpose().lu().solve(&rhs)?;
     if x.iter().any(|v| !v.is_finite()) {
         return None;

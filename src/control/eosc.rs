@@ -186,13 +186,13 @@ impl EoscWorkspace {
     }
 
     /// M H, HᵀMH and g = ME − S − Q^A (the terms of Eq. 4.35).
-    fn operational_inertia(&mut self, model: &Model, dy: &Dynamics) {
+    fn operational_inertia(&mut self, model: &Model, dynamics: &Dynamics) {
         let (k, n) = (model.nq(), model.ny());
         for i in 0..k {
-            let me: f64 = (0..k).map(|j| dy.m[(i, j)] * self.e[j]).sum();
-            self.g[i] = me - dy.s[i] - dy.qa[i];
+            let me: f64 = (0..k).map(|j| dynamics.m[(i, j)] * self.e[j]).sum();
+            self.g[i] = me - dynamics.velocity_product[i] - dynamics.qa[i];
             for c in 0..n {
-                self.mh[(i, c)] = (0..k).map(|j| dy.m[(i, j)] * self.h[(j, c)]).sum();
+                self.mh[(i, c)] = (0..k).map(|j| dynamics.m[(i, j)] * self.h[(j, c)]).sum();
             }
         }
         for a in 0..n {
@@ -238,12 +238,12 @@ impl EoscWorkspace {
         tracked: bool,
         q: &[f64],
         qdot: &[f64],
-        dy: &Dynamics,
+        dynamics: &Dynamics,
     ) -> Result<()> {
         let (k, m, nv) = (model.nq(), model.nz(), model.nv());
         match terms.form {
             NullSpaceForm::Paper => {
-                null_space_force(terms, q, qdot, &dy.m, true, |_| 1.0, &mut self.p_o);
+                null_space_force(terms, q, qdot, &dynamics.m, true, |_| 1.0, &mut self.p_o);
                 for c in 0..nv {
                     self.p_star[m + c] = (0..k).map(|j| chart.v_mat[(j, c)] * self.p_o[j]).sum();
                 }
@@ -251,7 +251,15 @@ impl EoscWorkspace {
             NullSpaceForm::Consistent => {
                 self.mobility_of_limited(model, terms, q)?;
                 let mob = &self.mobility;
-                null_space_force(terms, q, qdot, &dy.m, !tracked, |i| mob[i], &mut self.p_o);
+                null_space_force(
+                    terms,
+                    q,
+                    qdot,
+                    &dynamics.m,
+                    !tracked,
+                    |i| mob[i],
+                    &mut self.p_o,
+                );
                 for a in 0..nv {
                     for b in 0..nv {
                         self.m_v[(a, b)] = self.hmh[(m + a, m + b)];
@@ -453,13 +461,13 @@ impl Controller for ExtendedOsc {
         q: &[f64],
         qdot: &[f64],
         d: &Data,
-        dy: &Dynamics,
+        dynamics: &Dynamics,
         out: &mut DVector<f64>,
     ) -> Result<()> {
         let (k, n, nv) = (model.nq(), model.ny(), model.nv());
         let ws = &mut self.ws;
         self.condition = ws.chart_maps(model, &self.chart, q, d)?;
-        ws.operational_inertia(model, dy);
+        ws.operational_inertia(model, dynamics);
         self.reference
             .eval(t, &mut self.st.z_d, &mut self.st.zdot_d, &mut ws.zdd_d);
         task_command(
@@ -473,7 +481,15 @@ impl Controller for ExtendedOsc {
             ws.p_star.as_mut_slice(),
         );
         let tracked = self.self_motion.is_some();
-        ws.self_motion_null_space(model, &self.chart, &self.null_space, tracked, q, qdot, dy)?;
+        ws.self_motion_null_space(
+            model,
+            &self.chart,
+            &self.null_space,
+            tracked,
+            q,
+            qdot,
+            dynamics,
+        )?;
         for c in 0..nv {
             self.st.v0[c] = (0..k).map(|j| self.v0_mat[(j, c)] * q[j]).sum();
         }

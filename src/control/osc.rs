@@ -124,14 +124,17 @@ impl OscWorkspace {
         model: &Model,
         q: &[f64],
         d: &Data,
-        dy: &Dynamics,
+        dynamics: &Dynamics,
     ) -> Result<()> {
         let (k, nc) = (model.nq(), model.nc());
-        let rho = (0..k).map(|i| dy.m[(i, i)]).fold(0.0, f64::max).max(1e-12);
+        let rho = (0..k)
+            .map(|i| dynamics.m[(i, i)])
+            .fold(0.0, f64::max)
+            .max(1e-12);
         for i in 0..k {
             for j in 0..k {
                 let v: f64 = (0..nc).map(|r| d.phi_q[(r, i)] * d.phi_q[(r, j)]).sum();
-                self.m_reg[(i, j)] = dy.m[(i, j)] + rho * v;
+                self.m_reg[(i, j)] = dynamics.m[(i, j)] + rho * v;
             }
         }
         sym_inverse(
@@ -212,10 +215,10 @@ impl OscWorkspace {
 
     /// Jᵀ Γ_c f into `force_k`, f = P* − JΘM̃⁻¹(S + Q^A) − (J̇q̇ − J G L Φ̇_q q̇), so
     /// that Γ_c f = Γ_c P* + μ_c + p_c (Eqs. 2.19–2.20).
-    fn task_force(&mut self, model: &Model, d: &Data, dy: &Dynamics, p_star: &[f64]) {
+    fn task_force(&mut self, model: &Model, d: &Data, dynamics: &Dynamics, p_star: &[f64]) {
         let (k, nc, m) = (model.nq(), model.nc(), model.nz());
         for i in 0..k {
-            self.s_qa[i] = dy.s[i] + dy.qa[i];
+            self.s_qa[i] = dynamics.velocity_product[i] + dynamics.qa[i];
         }
         for a in 0..nc {
             self.l_phi_dd[a] = (0..nc).map(|b| self.l[(a, b)] * d.phi_dd[b]).sum();
@@ -270,11 +273,19 @@ impl OscWorkspace {
         q: &[f64],
         qdot: &[f64],
         d: &Data,
-        dy: &Dynamics,
+        dynamics: &Dynamics,
     ) {
         let (k, m) = (model.nq(), model.nz());
         let tm = &self.theta_m_inv;
-        null_space_force(terms, q, qdot, &dy.m, true, |i| tm[(i, i)], &mut self.p_o);
+        null_space_force(
+            terms,
+            q,
+            qdot,
+            &dynamics.m,
+            true,
+            |i| tm[(i, i)],
+            &mut self.p_o,
+        );
         for a in 0..m {
             self.task_m[a] = (0..k)
                 .map(|j| self.theta_m_inv_j_t[(j, a)] * self.p_o[j])
@@ -384,7 +395,7 @@ impl Controller for TraditionalOsc {
         q: &[f64],
         qdot: &[f64],
         d: &Data,
-        dy: &Dynamics,
+        dynamics: &Dynamics,
         out: &mut DVector<f64>,
     ) -> Result<()> {
         let ws = &mut self.ws;
@@ -400,12 +411,12 @@ impl Controller for TraditionalOsc {
             &mut self.st.z,
             &mut self.st.p_star,
         );
-        ws.regularized_inverse_inertia(model, q, d, dy)?;
+        ws.regularized_inverse_inertia(model, q, d, dynamics)?;
         ws.constraint_projection(model, q, d)?;
         ws.task_inertia(model, q, d)?;
-        ws.task_force(model, d, dy, &self.st.p_star);
+        ws.task_force(model, d, dynamics, &self.st.p_star);
         ws.constraint_multiplier_terms(model);
-        ws.null_space_projection(model, &self.null_space, q, qdot, d, dy);
+        ws.null_space_projection(model, &self.null_space, q, qdot, d, dynamics);
         ws.passive_force(model, &self.passive, q, d, out)
     }
 }

@@ -40,8 +40,9 @@ use tree::SpatialTree;
 pub struct Dynamics {
     /// M(q) (k × k).
     pub m: DMatrix<f64>,
-    /// S(q, q̇).
-    pub s: DVector<f64>,
+    /// S(q, q̇), the velocity-product force (its sign: docs/equations.md §0; not the output
+    /// map s(q) of [`Data::s`]).
+    pub velocity_product: DVector<f64>,
     /// Q^A(q) (gravity).
     pub qa: DVector<f64>,
     /// q̇ the terms were computed with.
@@ -60,7 +61,7 @@ impl Dynamics {
         let k = model.nq();
         Dynamics {
             m: DMatrix::zeros(k, k),
-            s: DVector::zeros(k),
+            velocity_product: DVector::zeros(k),
             qa: DVector::zeros(k),
             qdot: DVector::zeros(k),
             tree: SpatialTree::new(model),
@@ -101,7 +102,7 @@ impl Dynamics {
             qdot,
             &mut self.acc,
             &mut self.force,
-            &mut self.s,
+            &mut self.velocity_product,
         );
     }
 
@@ -113,7 +114,7 @@ impl Dynamics {
         let k = model.nq();
         self.qdot.copy_from_slice(qdot);
         self.m.fill(0.0);
-        self.s.fill(0.0);
+        self.velocity_product.fill(0.0);
         self.qa.fill(0.0);
         let g = model.gravity;
         for (b, body) in model.bodies.iter().enumerate().skip(1) {
@@ -153,7 +154,7 @@ impl Dynamics {
                 let (jv0, jv1, jv2) = (d.jv[(rv, i)], d.jv[(rv + 1, i)], d.jv[(rv + 2, i)]);
                 let (jw0, jw1, jw2) = (d.jw[(rv, i)], d.jw[(rv + 1, i)], d.jw[(rv + 2, i)]);
                 self.qa[i] += mass * (jv0 * g[0] + jv1 * g[1] + jv2 * g[2]);
-                self.s[i] += -mass * (jv0 * av[0] + jv1 * av[1] + jv2 * av[2])
+                self.velocity_product[i] += -mass * (jv0 * av[0] + jv1 * av[1] + jv2 * av[2])
                     + jw0 * tw[0]
                     + jw1 * tw[1]
                     + jw2 * tw[2];

@@ -119,7 +119,7 @@ impl<'a> BaumgarteSystem<'a> {
             self.p += &self.control;
         }
         for i in 0..k {
-            self.rhs[i] = self.dynamics.s[i] + self.dynamics.qa[i] + self.p[i];
+            self.rhs[i] = self.dynamics.velocity_product[i] + self.dynamics.qa[i] + self.p[i];
         }
         for r in 0..nc {
             self.rhs_c[r] = -(self.data.phi_dd[r]
@@ -159,15 +159,15 @@ impl<'a> BaumgarteSystem<'a> {
 /// (velocity-product S, gravity Q^A, applied P) or a constraint's velocity term.
 fn non_finite_force(
     model: &Model,
-    dy: &Dynamics,
+    dynamics: &Dynamics,
     p: &DVector<f64>,
     rhs_c: &DVector<f64>,
 ) -> Option<String> {
     let bad = |v: f64| !v.is_finite() || v.abs() > 1e150;
     for (i, c) in model.coordinates.iter().enumerate() {
         for (what, v) in [
-            ("the velocity-product force S", dy.s[i]),
-            ("gravity Q^A", dy.qa[i]),
+            ("the velocity-product force S", dynamics.velocity_product[i]),
+            ("gravity Q^A", dynamics.qa[i]),
             ("the applied force P", p[i]),
         ] {
             if bad(v) {

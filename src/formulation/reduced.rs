@@ -33,7 +33,7 @@ impl ReducedEquations {
     /// positive definite.
     pub(crate) fn solve(
         &mut self,
-        dy: &Dynamics,
+        dynamics: &Dynamics,
         p: &DVector<f64>,
         t: &DMatrix<f64>,
         c: &DVector<f64>,
@@ -42,15 +42,15 @@ impl ReducedEquations {
         for i in 0..k {
             let mut mc = 0.0;
             for j in 0..k {
-                mc += dy.m[(i, j)] * c[j];
+                mc += dynamics.m[(i, j)] * c[j];
             }
-            self.g[i] = dy.s[i] + dy.qa[i] + p[i] - mc;
+            self.g[i] = dynamics.velocity_product[i] + dynamics.qa[i] + p[i] - mc;
         }
         for i in 0..k {
             for col in 0..n {
                 let mut v = 0.0;
                 for j in 0..k {
-                    v += dy.m[(i, j)] * t[(j, col)];
+                    v += dynamics.m[(i, j)] * t[(j, col)];
                 }
                 self.mt[(i, col)] = v;
             }

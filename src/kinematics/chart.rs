@@ -191,8 +191,10 @@ pub struct ChartEvaluator {
     lam_q: DMatrix<f64>,
     lam_q_v: DMatrix<f64>,
     p: DMatrix<f64>,
-    t1: DMatrix<f64>,
-    t2: DMatrix<f64>,
+    /// Scratch: P B − I of the Newton–Schulz step.
+    pb_minus_i: DMatrix<f64>,
+    /// Scratch: B (P B − I).
+    b_correction: DMatrix<f64>,
     ub: DMatrix<f64>,
     ubv: DMatrix<f64>,
     u_saved: DVector<f64>,
@@ -227,8 +229,8 @@ impl ChartEvaluator {
             lam_q: DMatrix::zeros(p, k),
             lam_q_v: DMatrix::zeros(p, nv),
             p: DMatrix::zeros(p, p),
-            t1: DMatrix::zeros(p, p),
-            t2: DMatrix::zeros(p, p),
+            pb_minus_i: DMatrix::zeros(p, p),
+            b_correction: DMatrix::zeros(p, p),
             ub: DMatrix::zeros(k, p),
             ubv: DMatrix::zeros(k, nv),
             u_saved: DVector::zeros(p),
@@ -281,12 +283,12 @@ impl ChartEvaluator {
         let p = self.p.nrows();
         let mut it = 0;
         loop {
-            // t1 = P B − I
-            mat_mul_into(&self.p, &self.b, &mut self.t1);
+            // P B − I
+            mat_mul_into(&self.p, &self.b, &mut self.pb_minus_i);
             for i in 0..p {
-                self.t1[(i, i)] -= 1.0;
+                self.pb_minus_i[(i, i)] -= 1.0;
             }
-            let r = self.t1.norm();
+            let r = self.pb_minus_i.norm();
             if r <= self.opts.btol {
                 break;
             }
@@ -302,8 +304,8 @@ impl ChartEvaluator {
                 break;
             }
             // B ← 2B − B (P B) = B − B (P B − I)
-            mat_mul_into(&self.b, &self.t1, &mut self.t2);
-            self.b -= &self.t2;
+            mat_mul_into(&self.b, &self.pb_minus_i, &mut self.b_correction);
+            self.b -= &self.b_correction;
             it += 1;
         }
         self.condition = condition_estimate(&self.p, &self.b);

@@ -142,9 +142,9 @@ struct Report {
 fn measure(m: &Model, q: &[f64], qd: &[f64], batches: usize) -> Result<Report> {
     let forces = Forces::default();
     let k = m.nq();
-    let mut dy = Dynamics::new(m);
+    let mut dynamics = Dynamics::new(m);
     let terms = time_per_call(batches, || {
-        dy.assemble_at(m, black_box(q), black_box(qd));
+        dynamics.assemble_at(m, black_box(q), black_box(qd));
         Ok(())
     });
     let mut bs = BaumgarteSystem::new(m, &forces);
