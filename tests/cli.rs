@@ -349,3 +349,25 @@ fn models_without_coordinates_are_reported_not_looped_on() {
     assert!(!ok && err.contains("k = 0"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An open tree has no constraint equations: `check` says so, instead of printing
+/// the smallest singular value of an empty Φ_q (+∞).
+#[test]
+fn check_on_an_open_tree_names_the_missing_constraints() {
+    let out = compound()
+        .args(["check", "tests/data/robots/panda.urdf"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("Phi_q(q0): no constraint equations (an open tree)"),
+        "{text}"
+    );
+    assert!(!text.contains("inf"), "{text}");
+    assert!(text.contains("min singular value of Omega_q(q0)"), "{text}");
+}

@@ -183,11 +183,15 @@ impl CheckReport {
         let z: Vec<String> = self.z0.iter().map(|v| format!("{v:.6}")).collect();
         let _ = writeln!(s, "z(q0) = [{}]", z.join(", "));
         let _ = writeln!(s, "|Phi(q0)| = {:.3e}", self.constraint_residual);
-        let _ = writeln!(
-            s,
-            "min singular value of Phi_q(q0)    = {:.6e}",
-            self.phi_q_min_singular_value
-        );
+        if self.constraints.is_empty() {
+            let _ = writeln!(s, "Phi_q(q0): no constraint equations (an open tree)");
+        } else {
+            let _ = writeln!(
+                s,
+                "min singular value of Phi_q(q0)    = {:.6e}",
+                self.phi_q_min_singular_value
+            );
+        }
         let _ = writeln!(
             s,
             "min singular value of Omega_q(q0)  = {:.6e}",

@@ -28,7 +28,7 @@ mod validation;
 use crate::description::expr::Expr;
 use crate::description::spec::*;
 use crate::error::{did_you_mean, Error, Pos, Result, Source};
-use crate::math::{axis_angle, rpy, Mat3, Pose, Vec3};
+use crate::math::{axis_angle, Mat3, Pose, Vec3};
 use crate::model::*;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -383,14 +383,11 @@ impl<'a> Ctx<'a> {
             Some(l) => self.vec3(l, element, "xyz")?,
             None => [0.0; 3],
         };
-        let rot = match &p.rpy {
-            Some(l) => {
-                let r = self.vec3(l, element, "rpy")?;
-                rpy(r[0], r[1], r[2])
-            }
-            None => Pose::<f64>::IDENTITY.rot,
+        let rpy = match &p.rpy {
+            Some(l) => self.vec3(l, element, "rpy")?,
+            None => [0.0; 3],
         };
-        Ok(Pose { rot, trans })
+        Ok(Pose::from_xyz_rpy(&trans, &rpy))
     }
 }
 

@@ -99,6 +99,37 @@ impl Pose<f64> {
     };
 }
 
+/// Set-up code (the compiler, the URDF reader) composes f64 frames with nalgebra's
+/// [`Isometry3`](nalgebra::Isometry3); the kinematic passes use [`Pose`], generic over
+/// the scalar. These are the only conversions between the two.
+impl From<&nalgebra::Isometry3<f64>> for Pose<f64> {
+    fn from(tf: &nalgebra::Isometry3<f64>) -> Self {
+        let m = tf.rotation.to_rotation_matrix();
+        let m = m.matrix();
+        let t = &tf.translation.vector;
+        Pose {
+            rot: [
+                [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+                [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+                [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+            ],
+            trans: [t.x, t.y, t.z],
+        }
+    }
+}
+
+impl Pose<f64> {
+    /// The pose of a translation `xyz` and URDF fixed-axis roll-pitch-yaw angles,
+    /// R = Rz(yaw) Ry(pitch) Rx(roll) (nalgebra's `UnitQuaternion::from_euler_angles`).
+    pub fn from_xyz_rpy(xyz: &Vec3<f64>, rpy: &Vec3<f64>) -> Self {
+        let tf = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(xyz[0], xyz[1], xyz[2]),
+            nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+        );
+        Pose::from(&tf)
+    }
+}
+
 impl<D: Real> Pose<D> {
     /// Identity.
     pub fn identity() -> Self {
@@ -224,14 +255,6 @@ pub fn euler_parameters<D: Real>(e: &[D; 4]) -> Mat3<D> {
             d + two * e3 * e3,
         ],
     ]
-}
-
-/// Fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll) (URDF convention).
-pub fn rpy(roll: f64, pitch: f64, yaw: f64) -> Mat3<f64> {
-    let rx = axis_angle(&[1.0, 0.0, 0.0], roll);
-    let ry = axis_angle(&[0.0, 1.0, 0.0], pitch);
-    let rz = axis_angle(&[0.0, 0.0, 1.0], yaw);
-    mat_mul(&rz, &mat_mul(&ry, &rx))
 }
 
 /// Transpose.

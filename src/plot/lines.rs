@@ -1,6 +1,7 @@
 //! Line figures: panels of curves on a grid, with legends and dashed limits.
 
-use super::axes::{finite_range, padded, segments, tick};
+use super::axes::{finite_range, padded, segments};
+use super::chart::{draw_curve, draw_legend, draw_mesh, Mesh};
 use super::figure::{DrawResult, LineFigure, Panel};
 use super::LIMIT_COLOR;
 use plotters::coord::Shift;
@@ -28,20 +29,17 @@ where
         .x_label_area_size(40)
         .y_label_area_size(70)
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    let (xs, ys) = (xr.1 - xr.0, yr.1 - yr.0);
-    let fx = move |v: &f64| tick(*v, xs);
-    let fy = move |v: &f64| tick(*v, ys);
-    chart
-        .configure_mesh()
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .x_desc(p.x_label.as_str())
-        .y_desc(p.y_label.as_str())
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .bold_line_style(RGBColor(210, 210, 210))
-        .draw()?;
+    draw_mesh(
+        &mut chart,
+        xr,
+        yr,
+        &Mesh {
+            x_label: &p.x_label,
+            y_label: &p.y_label,
+            light: RGBColor(235, 235, 235),
+            bold: RGBColor(210, 210, 210),
+        },
+    )?;
     for &h in &p.hlines {
         chart.draw_series(DashedLineSeries::new(
             [(xr.0, h), (xr.1, h)],
@@ -52,38 +50,15 @@ where
     }
     let mut labelled = false;
     for s in &p.series {
-        let style = s.color.stroke_width(2);
-        let mut first = true;
-        for seg in segments(&s.x, &s.y) {
-            let anno = if s.dashed {
-                chart.draw_series(DashedLineSeries::new(seg, 8, 5, style))?
-            } else {
-                chart.draw_series(LineSeries::new(seg, style))?
-            };
-            if first && !s.label.is_empty() {
-                let c = s.color;
-                let dashed = s.dashed;
-                anno.label(s.label.as_str()).legend(move |(x, y)| {
-                    let st = c.stroke_width(2);
-                    if dashed {
-                        PathElement::new(vec![(x, y), (x + 8, y)], st)
-                    } else {
-                        PathElement::new(vec![(x, y), (x + 20, y)], st)
-                    }
-                });
-                labelled = true;
-            }
-            first = false;
+        let dash = s.dashed.then_some((8, 5));
+        for (i, seg) in segments(&s.x, &s.y).into_iter().enumerate() {
+            let legend = (i == 0 && !s.label.is_empty()).then_some((s.label.as_str(), s.color));
+            labelled |= legend.is_some();
+            draw_curve(&mut chart, seg, s.color.stroke_width(2), dash, legend)?;
         }
     }
     if labelled && p.series.len() > 1 {
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
+        draw_legend(&mut chart, 13)?;
     }
     Ok(())
 }

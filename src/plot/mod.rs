@@ -32,6 +32,7 @@
 
 mod axes;
 mod bars;
+mod chart;
 mod compare;
 pub(crate) mod compare_table;
 mod figure;

@@ -2,11 +2,10 @@
 //! body its link belongs to. Meshes are skipped (and named, for the messages of
 //! proximity elements on mesh-only bodies).
 
-use super::frames::transform_point;
 use super::{Reader, Target};
 use crate::description::spec::*;
 use crate::error::{did_you_mean, Result};
-use crate::math::Vec3;
+use crate::math::{Pose, Vec3};
 use nalgebra::Isometry3;
 use roxmltree::Node;
 use std::ops::Range;
@@ -131,8 +130,8 @@ impl<'a, 'i> Reader<'a, 'i> {
                 .collect();
             self.spanned(nums, range)
         };
-        spec.from = Some(list(&transform_point(tf, &[0.0, 0.0, -0.5 * len])));
-        spec.to = Some(list(&transform_point(tf, &[0.0, 0.0, 0.5 * len])));
+        spec.from = Some(list(&Pose::from(tf).point(&[0.0, 0.0, -0.5 * len])));
+        spec.to = Some(list(&Pose::from(tf).point(&[0.0, 0.0, 0.5 * len])));
         Ok(())
     }
 }

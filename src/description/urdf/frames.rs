@@ -4,8 +4,7 @@
 use super::Reader;
 use crate::description::spec::*;
 use crate::error::Result;
-use crate::math::{Mat3, Vec3};
-use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use roxmltree::Node;
 use std::ops::Range;
 
@@ -15,31 +14,10 @@ pub(super) struct Origin {
     pub(super) spec: Option<PoseSpec>,
 }
 
-/// The rotation matrix of a transform.
-pub(super) fn rotation_matrix(tf: &Isometry3<f64>) -> Mat3<f64> {
-    let m = tf.rotation.to_rotation_matrix();
-    let m = m.matrix();
-    [
-        [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
-        [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
-        [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
-    ]
-}
-
-/// tf · p for a point p.
-pub(super) fn transform_point(tf: &Isometry3<f64>, p: &Vec3<f64>) -> Vec3<f64> {
-    let w = tf.transform_point(&Point3::new(p[0], p[1], p[2]));
-    [w.x, w.y, w.z]
-}
-
-/// Roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll).
-fn rpy_of(r: &Mat3<f64>) -> Vec3<f64> {
-    let sp = (-r[2][0]).clamp(-1.0, 1.0);
-    if sp.abs() > 1.0 - 1e-12 {
-        [0.0, sp.asin(), (-r[0][1]).atan2(r[1][1])]
-    } else {
-        [r[2][1].atan2(r[2][2]), sp.asin(), r[1][0].atan2(r[0][0])]
-    }
+/// Roll, pitch, yaw of a transform's rotation, R = Rz(yaw) Ry(pitch) Rx(roll).
+fn rpy_of(tf: &Isometry3<f64>) -> [f64; 3] {
+    let (roll, pitch, yaw) = tf.rotation.euler_angles();
+    [roll, pitch, yaw]
 }
 
 /// The rotation of a quaternion (x, y, z, w), normalised; `None` if it is zero.
@@ -96,7 +74,7 @@ impl<'a, 'i> Reader<'a, 'i> {
                 return Err(self.err(&a.range_value(), el, "the quaternion is zero", None));
             };
             tf.rotation = rot;
-            let e = rpy_of(&rotation_matrix(&tf));
+            let e = rpy_of(&tf);
             let nums = e
                 .iter()
                 .map(|v| self.spanned(NumSpec::Value(*v), &a.range_value()))
@@ -116,7 +94,7 @@ impl<'a, 'i> Reader<'a, 'i> {
     /// The spec pose of a transform computed here (a merged link's frame): plain
     /// numbers located at `range`.
     pub(super) fn fixed_pose(&self, tf: &Isometry3<f64>, range: &Range<usize>) -> PoseSpec {
-        let e = rpy_of(&rotation_matrix(tf));
+        let e = rpy_of(tf);
         let xyz = tf
             .translation
             .vector

@@ -1,12 +1,11 @@
 //! Links: their declaration, their inertia, and what they carry (points and
 //! collision geometry), gathered per body of the model.
 
-use super::frames::rotation_matrix;
 use super::{LinkContents, LinkInfo, Reader, STD_LINK};
 use crate::compile::Ctx;
 use crate::description::spec::*;
 use crate::error::Result;
-use crate::math::{sym_eigenvalues, Mat3};
+use crate::math::{sym_eigenvalues, Mat3, Pose};
 use roxmltree::Node;
 use std::collections::HashMap;
 use std::ops::Range;
@@ -146,7 +145,7 @@ impl<'a, 'i> Reader<'a, 'i> {
                 Some("add <inertia ixx=\"..\" ixy=\"..\" ixz=\"..\" iyy=\"..\" iyz=\"..\" izz=\"..\"/> (about the centre of mass, in the inertial frame)".into()),
             ));
         };
-        let inertia = self.inertia(&inode, &rotation_matrix(&origin.tf), el)?;
+        let inertia = self.inertia(&inode, &Pose::from(&origin.tf).rot, el)?;
         let com = origin.spec.as_ref().and_then(|s| s.xyz.clone());
         Ok(BodySpec {
             name: self.spanned(l.name.clone(), &l.name_range),

@@ -2,11 +2,11 @@
 //! references to them (`link` and `point` attributes) resolved to the body they
 //! belong to.
 
-use super::frames::transform_point;
 use super::{LinkInfo, Reader, Target};
 use crate::compile::Ctx;
 use crate::description::spec::*;
 use crate::error::{did_you_mean, Result};
+use crate::math::Pose;
 use roxmltree::{Attribute, Node};
 use std::collections::HashMap;
 use std::ops::Range;
@@ -72,7 +72,7 @@ impl<'a, 'i> Reader<'a, 'i> {
         }
         let xyz = if t.merged {
             let v = ctx.vec3(&xyz, &pel, "xyz")?;
-            let w = transform_point(&t.tf, &v);
+            let w = Pose::from(&t.tf).point(&v);
             let nums = w
                 .iter()
                 .map(|x| Spanned::new(NumSpec::Value(*x), xyz.referenced, xyz.defined))

@@ -3,14 +3,11 @@
 
 use super::Frame;
 use super::SnapshotFigure;
-use crate::plot::axes::{finite_range, tick};
+use crate::plot::axes::finite_range;
+use crate::plot::chart::{draw_curve, draw_legend, draw_mesh, Mesh, XyChart};
 use crate::plot::figure::DrawResult;
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-
-/// The chart of the snapshot composite.
-type Chart<'a, 'b, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 const SNAP_W: u32 = 1400;
 const SNAP_MARGIN: u32 = 15;
@@ -72,20 +69,17 @@ where
         .x_label_area_size(SNAP_XLABEL)
         .y_label_area_size(SNAP_YLABEL)
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
-    let (xs, ys) = (xr.1 - xr.0, yr.1 - yr.0);
-    let fx = move |v: &f64| tick(*v, xs);
-    let fy = move |v: &f64| tick(*v, ys);
-    chart
-        .configure_mesh()
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .x_desc("x [m]")
-        .y_desc("y [m]")
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 14))
-        .light_line_style(RGBColor(242, 242, 242))
-        .bold_line_style(RGBColor(222, 222, 222))
-        .draw()?;
+    draw_mesh(
+        &mut chart,
+        xr,
+        yr,
+        &Mesh {
+            x_label: "x [m]",
+            y_label: "y [m]",
+            light: RGBColor(242, 242, 242),
+            bold: RGBColor(222, 222, 222),
+        },
+    )?;
     for &(a, b) in &f.rails {
         chart.draw_series(LineSeries::new(
             [a, b],
@@ -104,18 +98,9 @@ where
     // Paths after the machine, each desired path after its actual one, so the
     // dashed reference stays visible above the recorded path.
     for (label, pts, color, dashed) in &f.paths {
-        let st = color.mix(0.9).stroke_width(if *dashed { 2 } else { 3 });
-        let c = *color;
-        let d = *dashed;
-        let anno = if *dashed {
-            chart.draw_series(DashedLineSeries::new(pts.clone(), 8, 6, st))?
-        } else {
-            chart.draw_series(LineSeries::new(pts.clone(), st))?
-        };
-        anno.label(label.as_str()).legend(move |(x, y)| {
-            let l = if d { 8 } else { 20 };
-            PathElement::new(vec![(x, y), (x + l, y)], c.stroke_width(2))
-        });
+        let style = color.mix(0.9).stroke_width(if *dashed { 2 } else { 3 });
+        let dash = dashed.then_some((8, 6));
+        draw_curve(&mut chart, pts.clone(), style, dash, Some((label, *color)))?;
     }
     for (name, c) in &f.bodies {
         let c = *c;
@@ -128,23 +113,13 @@ where
     }
     draw_time_labels(&mut chart, f, scale)?;
     if !f.paths.is_empty() || !f.bodies.is_empty() {
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
+        draw_legend(&mut chart, 14)?;
     }
     Ok(())
 }
 
 /// One machine frame with opacity `alpha`: body outlines, lines, pins.
-fn draw_frame<DB: DrawingBackend>(
-    chart: &mut Chart<'_, '_, DB>,
-    fr: &Frame,
-    alpha: f64,
-) -> DrawResult
+fn draw_frame<DB: DrawingBackend>(chart: &mut XyChart<'_, DB>, fr: &Frame, alpha: f64) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -204,7 +179,7 @@ pub(crate) fn place_labels(tags: &[(f64, f64)], scale: f64) -> Vec<Option<(f64, 
 /// The time of each frame beside its output point, without overlaps, later
 /// frames darker; a label moved up from its point gets a leader line.
 fn draw_time_labels<DB: DrawingBackend>(
-    chart: &mut Chart<'_, '_, DB>,
+    chart: &mut XyChart<'_, DB>,
     f: &SnapshotFigure,
     scale: f64,
 ) -> DrawResult

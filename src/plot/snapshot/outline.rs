@@ -11,11 +11,7 @@ pub(crate) fn world(pose: &Pose<f64>, p: &[f64; 3]) -> (f64, f64) {
 
 /// The x–y projection of `p` given in a shape frame `local` on a body at `body`.
 fn compose(body: &Pose<f64>, local: &Pose<f64>, p: &[f64; 3]) -> (f64, f64) {
-    let mut b = local.trans;
-    for i in 0..3 {
-        b[i] += local.rot[i][0] * p[0] + local.rot[i][1] * p[1] + local.rot[i][2] * p[2];
-    }
-    world(body, &b)
+    world(body, &local.point(p))
 }
 
 /// `n` points on the circle of centre `c` and radius `r`.
