@@ -21,10 +21,16 @@ pub(crate) fn compile_hydraulics(
                 pos(&h.coordinate),
                 &el,
                 format!("no coordinate '{}'", h.coordinate.value),
-                Some(format!(
-                    "name one of: {}",
-                    model.coordinate_names().join(", ")
-                )),
+                Some(
+                    crate::error::did_you_mean(
+                        &h.coordinate.value,
+                        model.coordinates.iter().map(|c| c.name.as_str()),
+                    )
+                    .map(|d| format!("did you mean '{d}'?"))
+                    .unwrap_or_else(|| {
+                        format!("name one of: {}", model.coordinate_names().join(", "))
+                    }),
+                ),
             ));
         };
         if out.iter().any(|o| o.coord == coord) {

@@ -66,6 +66,7 @@ impl<'a, 'i> Reader<'a, 'i> {
                 "output" => ext.outputs.push(self.output(&e, &el)?),
                 "initial" => self.initial(&e, &el, &mut ext)?,
                 "proximity" => ext.proximity.push(self.proximity(&e, &el)?),
+                "hydraulic" => ext.hydraulics.push(self.hydraulic(&e, &el)?),
                 _ => {} // rejected by check_child in check_root
             }
         }

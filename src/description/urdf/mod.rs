@@ -26,7 +26,7 @@
 //! tree they form (`joints`, `tree`: which body each link becomes), the
 //! extension elements at the top level (`extensions`: parameters, gravity,
 //! coordinates, inputs, initial values, proximity; `actuators`, `loops`,
-//! `outputs`; point references in `points`). Locations and attribute parsing
+//! `outputs`, `hydraulics`; point references in `points`). Locations and attribute parsing
 //! are in `positions` and `attributes`, transforms in `frames`.
 
 mod actuators;
@@ -34,6 +34,7 @@ mod attributes;
 mod collision;
 mod extensions;
 mod frames;
+mod hydraulics;
 mod joints;
 mod links;
 mod loops;
@@ -154,6 +155,7 @@ const EXT_ROBOT: &[&str] = &[
     "output",
     "initial",
     "proximity",
+    "hydraulic",
 ];
 
 /// What a link becomes in the model.
@@ -242,6 +244,8 @@ struct Extensions {
     outputs: Vec<OutputSpec>,
     initial: HashMap<Name, Num>,
     proximity: Vec<ProximitySpec>,
+    /// `<compound:hydraulic>` elements in file order.
+    hydraulics: Vec<HydraulicSpec>,
 }
 
 impl<'a, 'i> Reader<'a, 'i> {
@@ -311,7 +315,7 @@ impl<'a, 'i> Reader<'a, 'i> {
             outputs: ext.outputs,
             initial: ext.initial,
             proximity: ext.proximity,
-            hydraulics: Vec::new(),
+            hydraulics: ext.hydraulics,
         })
     }
 
