@@ -798,3 +798,38 @@ fn scenario_initial_values_on_passive_coordinates_are_pinned_or_refused() {
     );
     assert!(e.contains("pinned.yaml:"), "{e}");
 }
+
+#[test]
+fn default_form_tracks_the_machines_self_motion_and_the_paper_form_does_not() {
+    // The tip held at z(q0) and v_d = v(0) − a + a cos(2πt/4) (a = 0.15 on the
+    // 20 t excavator, 0.2 on the 1.4 t crane), first 4 s (one period). Measured
+    // (docs/results.md): default max |v − v_d| 0.026 / 0.0062 (the limit-avoidance
+    // barriers 5 cm inside the strokes cost that much: without them 1.9e-4 / 2e-8),
+    // paper form 0.30 / 0.39 (its −c Vᵀ M q̇ is a force added to an acceleration
+    // command: on the crane the self-motion hardly moves, max error ≈ 2a).
+    // On the excavator the paper form also loses the tip (0.13 m; default 6e-5).
+    for (name, travel, ev_max, ez_max, ez_paper_min) in [
+        ("excavator_selfmotion_eos.yaml", 0.3, 0.04, 5e-4, Some(0.05)),
+        ("crane_selfmotion_eos.yaml", 0.4, 0.01, 1e-6, None),
+    ] {
+        let base = scenario(name);
+        let (ev, ez) =
+            tracking_errors(&with_form(base.clone(), NullSpaceForm::Consistent)).unwrap();
+        let (ev_p, ez_p) = tracking_errors(&with_form(base, NullSpaceForm::Paper)).unwrap();
+        eprintln!(
+            "{name}: default max |v − v_d| = {ev:.3e}, |z − z_d| = {ez:.3e}; \
+             paper {ev_p:.3e}, {ez_p:.3e} (v_d travel {travel})"
+        );
+        assert!(ev < ev_max, "{name}: default form max |v − v_d| = {ev:e}");
+        assert!(ez < ez_max, "{name}: default form max |z − z_d| = {ez:e}");
+        // The paper form misses at least half of the commanded travel.
+        assert!(
+            ev_p > 0.5 * travel,
+            "{name}: paper form max |v − v_d| = {ev_p:e}"
+        );
+        assert!(ev_p > 5.0 * ev, "{name}: paper {ev_p:e} vs default {ev:e}");
+        if let Some(min) = ez_paper_min {
+            assert!(ez_p > min, "{name}: paper form max |z − z_d| = {ez_p:e}");
+        }
+    }
+}
