@@ -308,6 +308,20 @@ fn hydraulic_kind_and_place_errors() {
         at.0,
         line_col(&bad, "coordinate=\"boom_cyl\" displacement").0
     );
+    // A cylinder on an angle, a motor on a prismatic coordinate: at the coordinate.
+    let (msg, at, bad) = crane_err(BOOM, &BOOM.replace("boom_cyl", "boom_angle"));
+    assert!(
+        msg.contains("a cylinder (bore, rod) drives an actuator length or a prismatic coordinate"),
+        "{msg}"
+    );
+    assert_eq!(at, line_col(&bad, "boom_angle\" bore"), "{msg}");
+    let tele = "coordinate=\"extension\" bore=\"0.07\" rod=\"0.04\"";
+    let (msg, at, bad) = crane_err(tele, "coordinate=\"extension\" displacement=\"0.001\"");
+    assert!(
+        msg.contains("a motor (displacement) drives a revolute joint coordinate"),
+        "{msg}"
+    );
+    assert_eq!(at, line_col(&bad, "extension\" displacement"), "{msg}");
     // A misspelt element name, and the element inside a link.
     let (msg, at, bad) = crane_err(BOOM, &BOOM.replace("hydraulic ", "hydraulics "));
     assert!(
