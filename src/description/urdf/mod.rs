@@ -3,9 +3,9 @@
 //! A URDF file describes a kinematic tree: links with inertial data and collision
 //! geometry, and revolute, continuous, prismatic and fixed joints. What URDF cannot
 //! say — loop closures, linear actuators whose length is a coordinate, named
-//! points, the input and output lists, the initial configuration, gravity and
-//! proximity limits — is written in elements of the namespace [`NAMESPACE`]
-//! (prefix `compound:` by convention), which other URDF tools ignore.
+//! points, the input and output lists, the initial configuration, gravity,
+//! proximity limits and hydraulic data — is written in elements of the namespace
+//! [`NAMESPACE`] (prefix `compound:` by convention), which other URDF tools ignore.
 //!
 //! The importer reads the whole file with `roxmltree`, which keeps the position of
 //! every element and attribute, translates it into the same [`ModelSpec`] the YAML
@@ -26,8 +26,8 @@
 //! tree they form (`joints`, `tree`: which body each link becomes), the
 //! extension elements at the top level (`extensions`: parameters, gravity,
 //! coordinates, inputs, initial values, proximity; `actuators`, `loops`,
-//! `outputs`, `hydraulics`; point references in `points`). Locations and attribute parsing
-//! are in `positions` and `attributes`, transforms in `frames`.
+//! `outputs`, `hydraulics`; point references in `points`). Locations and
+//! attribute parsing are in `positions` and `attributes`, transforms in `frames`.
 
 mod actuators;
 mod attributes;
