@@ -7,6 +7,15 @@
 //! every shipped model, the benchmark chains (up to 64 links, 8 chunks) and a tree
 //! with a loop between two branches and a coordinate output, at random states.
 //! The dependency sets are checked too: the dense oracle is exactly zero outside them.
+//!
+//! The column-seeded passes (body jet poses built from the joint motion columns,
+//! `compound::model::columns`) are checked the same way, first and second order
+//! (Φ''[q̇, q̇], s''[q̇, q̇], Φ_q q̇, s_q q̇ and the per-body J̇_v q̇, J̇_ω q̇, v_com, ω of
+//! `Data::update_second_order` against the dense second-order dual pass
+//! `Data::update_second_order_dense`), at random states with random q̇, on the same
+//! models plus a prismatic chain (general axes, a fixed joint, a rotation output)
+//! and a chain with a spherical joint whose first chunk goes through the columns
+//! and whose second through the tree jets.
 
 mod common;
 use common::*;
@@ -47,6 +56,64 @@ outputs:
   - {name: qs_out, coordinate: qs}
 "#;
 
+/// Revolute and prismatic joints about general axes, a fixed joint, a distance
+/// closure and a rotation output: the column formulas for prismatic joints and
+/// rotated joint frames.
+const PRISMATIC: &str = r#"
+name: prismatic_chain
+gravity: [0, 0, -9.81]
+bodies:
+  - {name: b1, mass: 1.0, com: [0.1, 0, 0.2], inertia: {principal: [0.01, 0.02, 0.03]}}
+  - {name: b2, mass: 1.0, com: [0.2, 0.1, 0], inertia: {principal: [0.01, 0.02, 0.03]}}
+  - {name: b3, mass: 1.0, com: [0, 0.3, 0.1], inertia: {principal: [0.01, 0.02, 0.03]}, points: {p3: [0.3, 0.2, 0.1]}}
+  - {name: b4, mass: 1.0, com: [0.1, 0.1, 0.1], inertia: {principal: [0.01, 0.02, 0.03]}}
+  - {name: b5, mass: 1.0, com: [0.2, 0, 0.1], inertia: {principal: [0.01, 0.02, 0.03]}, points: {tip: [0.4, -0.1, 0.2]}}
+joints:
+  - {name: j1, type: revolute, parent: ground, child: b1, origin: {xyz: [0.1, 0.2, 0.3], rpy: [0.2, -0.3, 0.4]}, axis: [0.3, 0.5, 1.0], coordinate: q1, initial: 0.3}
+  - {name: j2, type: prismatic, parent: b1, child: b2, origin: {xyz: [0.2, 0.1, 0.4], rpy: [-0.4, 0.2, 0.1]}, axis: [1.0, -0.3, 0.4], coordinate: q2, initial: 0.5}
+  - {name: j3, type: revolute, parent: b2, child: b3, origin: {xyz: [0.5, 0, 0]}, axis: [0, 1, 0], coordinate: q3, initial: -0.4}
+  - {name: j4, type: fixed, parent: b3, child: b4, origin: {xyz: [0.0, 0.3, 0.1], rpy: [0.5, 0.0, -0.3]}}
+  - {name: j5, type: prismatic, parent: b4, child: b5, origin: {xyz: [0.1, 0, 0.2], rpy: [0.1, 0.7, -0.2]}, axis: [0, 0, 1], coordinate: q5, initial: 0.2}
+constraints:
+  - {name: bar, type: distance, a: {body: b5, point: tip}, b: {body: b3, point: p3}, length: 0.7}
+inputs: [q1, q2, q3]
+outputs:
+  - {name: tip_y, point: {body: b5, point: tip}, component: y}
+  - {rotation: {body: b5, axis: [0.2, 0.3, 1.0]}}
+"#;
+
+/// Nine revolute links (the first chunk of eight coordinates) and a spherical joint
+/// at the end (coordinates 9…12, the second chunk), a distance closure from the ball
+/// to the ground and an output on link 5.
+fn spherical_chain() -> String {
+    let mut s = String::from("name: spherical_chain\ngravity: [0, -9.81, 0]\nbodies:\n");
+    for i in 1..=9 {
+        s += &format!(
+            "  - {{name: l{i}, mass: 1.0, com: [0.5, 0, 0], inertia: {{principal: [0.01, 0.08, 0.08]}}, points: {{e{i}: [1, 0.1, 0.05]}}}}\n"
+        );
+    }
+    s += "  - {name: ball, mass: 2.0, com: [0.1, 0.2, 0.3], inertia: {principal: [0.04, 0.05, 0.02]}, points: {bp: [0.3, -0.2, 0.4]}}\n";
+    s += "joints:\n";
+    for i in 1..=9 {
+        let parent = if i == 1 {
+            "ground".to_string()
+        } else {
+            format!("l{}", i - 1)
+        };
+        let x = if i == 1 { 0.0 } else { 1.0 };
+        let axis = if i % 3 == 0 { "[0, 1, 0]" } else { "[0, 0, 1]" };
+        s += &format!(
+            "  - {{name: j{i}, type: revolute, parent: {parent}, child: l{i}, origin: {{xyz: [{x}, 0, 0]}}, axis: {axis}, coordinate: q{i}, initial: 0.2}}\n"
+        );
+    }
+    s += "  - {name: js, type: spherical, parent: l9, child: ball, origin: {xyz: [1, 0, 0], rpy: [0.1, 0.7, -0.2]}, coordinates: [e0, e1, e2, e3], initial: [0.9, 0.3, -0.2, 0.1]}\n";
+    s += "constraints:\n";
+    s += "  - {name: bar, type: distance, a: {body: ball, point: bp}, b: {body: ground, point: origin}, length: 5.0}\n";
+    s += "inputs: [q1, q2, q3, q4, q5, q6, q7, q8, q9, e1, e2]\n";
+    s += "outputs:\n  - {name: y5, point: {body: l5, point: e5}, component: y}\n";
+    s
+}
+
 fn models() -> Vec<(String, Model)> {
     let mut v = shipped_models_loaded();
     for n in [
@@ -61,7 +128,37 @@ fn models() -> Vec<(String, Model)> {
         "branches".into(),
         compound::compile_str(BRANCHES, "branches.yaml").unwrap(),
     ));
+    v.push((
+        "prismatic".into(),
+        compound::compile_str(PRISMATIC, "prismatic.yaml").unwrap(),
+    ));
+    v.push((
+        "spherical_chain".into(),
+        compound::compile_str(&spherical_chain(), "spherical_chain.yaml")
+            .unwrap_or_else(|e| panic!("{e}")),
+    ));
     v
+}
+
+/// q0 perturbed by ±0.4, Euler parameters normalised: on the sphere |e| = 1 the
+/// angular-velocity Jacobian of a body below a spherical joint is the same whether
+/// taken from the columns (ω_j) or as vee(∂R/∂q_j Rᵀ) of the jets (the oracle);
+/// off the sphere R(e) is not a rotation and only the latter is defined that way.
+fn random_q(model: &Model, rng: &mut Lcg) -> Vec<f64> {
+    let mut q: Vec<f64> = model
+        .q_guess
+        .iter()
+        .map(|v| v + rng.range(-0.4, 0.4))
+        .collect();
+    for j in &model.joints {
+        if j.kind == compound::model::JointKind::Spherical {
+            let n = j.coords.iter().map(|c| q[c.0] * q[c.0]).sum::<f64>().sqrt();
+            for c in &j.coords {
+                q[c.0] /= n;
+            }
+        }
+    }
+    q
 }
 
 fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
@@ -79,11 +176,7 @@ fn sparse_jacobian_passes_equal_the_dense_oracle() {
         let mut kin = Data::new(&model);
         let mut dense = Data::new(&model);
         for trial in 0..10 {
-            let q: Vec<f64> = model
-                .q_guess
-                .iter()
-                .map(|v| v + rng.range(-0.4, 0.4))
-                .collect();
+            let q = random_q(&model, &mut rng);
             sparse.update_jacobians(&model, &q);
             kin.update_kinematic_jacobians(&model, &q);
             dense.update_jacobians_dense(&model, &q);
@@ -170,4 +263,90 @@ fn dependency_sets_of_a_branched_loop() {
     let body = |n: &str| model.bodies.iter().position(|b| b.name == n).unwrap();
     assert!(!sp.named[body("spur")], "no row names the spur");
     assert!(sp.named[body("a3")] && sp.named[body("b1")]);
+}
+
+/// max |a − b| / max(1, max |b|) over two slices of 3-vectors.
+fn rel3(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    let scale = b.iter().flatten().fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .flatten()
+        .zip(b.iter().flatten())
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+/// Second order: `update_second_order` (velocities and accelerations from the
+/// columns, dual poses only for the bodies the rows read) against the dense
+/// second-order dual pass, at random states with random q̇, to 1e-12 relative to
+/// the largest entry of each quantity (at least 1).
+#[test]
+fn second_order_pass_equals_the_dense_oracle() {
+    let mut rng = Lcg(0x2D2D);
+    for (name, model) in models() {
+        let mut sparse = Data::new(&model);
+        let mut dense = Data::new(&model);
+        let mut moved = 0.0f64;
+        for trial in 0..6 {
+            let q = random_q(&model, &mut rng);
+            let qd = rng.vec(model.nq(), 1.5);
+            sparse.update_second_order(&model, &q, &qd);
+            dense.update_second_order_dense(&model, &q, &qd);
+            for (what, a, b) in [
+                ("phi_dd", &sparse.phi_dd, &dense.phi_dd),
+                ("phi_d", &sparse.phi_d, &dense.phi_d),
+                ("r_dd", &sparse.r_dd, &dense.r_dd),
+                ("s_dd", &sparse.s_dd, &dense.s_dd),
+                ("s_d", &sparse.s_d, &dense.s_d),
+            ] {
+                let e = if a.is_empty() {
+                    0.0
+                } else {
+                    (a - b).amax() / b.amax().max(1.0)
+                };
+                assert!(e <= 1e-12, "{name} #{trial}: {what} differs by {e:e}");
+            }
+            for (what, a, b) in [
+                ("jv_dot_a", &sparse.jv_dot_a, &dense.jv_dot_a),
+                ("jw_dot_a", &sparse.jw_dot_a, &dense.jw_dot_a),
+                ("v_com", &sparse.v_com, &dense.v_com),
+                ("omega", &sparse.omega, &dense.omega),
+            ] {
+                let e = rel3(a, b);
+                assert!(e <= 1e-12, "{name} #{trial}: {what} differs by {e:e}");
+            }
+            moved = moved.max(dense.phi_dd.amax()).max(dense.s_dd.amax());
+        }
+        // not vacuous: the second derivatives are not all zero
+        assert!(
+            model.nc() + model.nz() == 0 || moved > 1e-2,
+            "{name}: second derivatives {moved:e}"
+        );
+    }
+}
+
+/// Which path each model takes: without spherical joints every chunk is built
+/// from the columns (the 64-link chain too); the spherical chain mixes a column
+/// chunk and a tree-jet chunk, and its second order is the dense pass.
+#[test]
+fn column_path_is_taken_where_it_applies() {
+    for (name, model) in models() {
+        let d = Data::new(&model);
+        let sp = &d.sparsity;
+        let spherical = model
+            .joints
+            .iter()
+            .any(|j| j.kind == compound::model::JointKind::Spherical);
+        assert_eq!(sp.spherical, spherical, "{name}");
+        if !spherical {
+            assert!(sp.column_chunk.iter().all(|&c| c), "{name}");
+        }
+    }
+    let m = bench_model("chain64_closed.urdf");
+    let d = Data::new(&m);
+    assert_eq!(d.sparsity.column_chunk, vec![true; 8]);
+    // the pin names the tip link and a ground point: two bodies read, not 65
+    assert!(d.sparsity.direct.len() <= 2, "{:?}", d.sparsity.direct);
+    let m = compound::compile_str(&spherical_chain(), "spherical_chain.yaml").unwrap();
+    let d = Data::new(&m);
+    assert_eq!(d.sparsity.column_chunk, vec![true, false]);
 }

@@ -68,6 +68,14 @@ impl Motion {
         Motion { w: [0.0; 3], v }
     }
 
+    /// v + ω × p: the velocity of the body point at `p` (for an acceleration
+    /// (α, a_O) at q̈ = 0: a_O + α × p, the part of that point's acceleration
+    /// without the centripetal term ω × ṗ).
+    #[inline]
+    pub fn point_velocity(&self, p: &Vec3<f64>) -> Vec3<f64> {
+        add3(&self.v, &cross(&self.w, p))
+    }
+
     /// self + s · other.
     #[inline]
     pub fn add_scaled(&self, other: &Motion, s: f64) -> Motion {

@@ -2,8 +2,12 @@
 //! evaluation routines (values, Jacobians by chunked forward mode, second
 //! directional derivatives by second-order duals). None of them allocates.
 
-use crate::kinematics::maps::{body_poses_sparse, com_position, stacked, stacked_rows, CHUNK, D8};
+use crate::kinematics::maps::{
+    body_poses, body_poses_sparse, com_position, stacked, stacked_rows, CHUNK, D8,
+};
+use crate::math::spatial::Motion;
 use crate::math::*;
+use crate::model::columns::{dual2_pose, jet_pose, joint_columns, velocities_and_bias};
 use crate::model::sparsity::Sparsity;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -76,6 +80,9 @@ pub struct Data {
     out2: Vec<Dual2_64>,
     posesf: Vec<Pose<f64>>,
     outf: Vec<f64>,
+    cols: Vec<Motion>,
+    vel: Vec<Motion>,
+    acc: Vec<Motion>,
 }
 
 #[inline]
@@ -166,6 +173,9 @@ impl Data {
             out2: vec![Dual2_64::from(0.0); tot],
             posesf: vec![Pose::identity(); nb],
             outf: vec![0.0; tot],
+            cols: vec![Motion::ZERO; k],
+            vel: vec![Motion::ZERO; nb],
+            acc: vec![Motion::ZERO; nb],
         }
     }
 
@@ -196,76 +206,135 @@ impl Data {
         self.jacobian_passes(model, q, false);
     }
 
-    /// The chunked forward-mode passes. Values come from one f64 pass; a chunk of
-    /// [`CHUNK`] seeded coordinates propagates jets only through the bodies whose
-    /// pose depends on it (and, without body Jacobians, only through the bodies the
-    /// rows name), and writes only the entries in each row's dependency set; the
-    /// other entries are structurally zero and stay zero from [`Data::new`].
+    /// The chunked forward-mode passes. Values come from one f64 pass, then the
+    /// joint columns at q ([`crate::model::columns`]). Per chunk of [`CHUNK`]
+    /// coordinates that some row depends on, the jet pose of each body a row reads
+    /// is built directly from the columns (no jets through the tree), the chunk's
+    /// coordinates are seeded for the rows that read them directly, and the rows
+    /// are evaluated in jets; only the entries in each row's dependency set are
+    /// written, the others are structurally zero and stay zero from [`Data::new`].
+    /// The body Jacobians come from the columns too: J_ω = ω_j, J_v = v_Oj + ω_j × c.
+    /// A chunk with a spherical-joint coordinate propagates its jets through the
+    /// tree instead (only through the bodies that depend on it and that the rows
+    /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
         self.update_values(model, q);
+        joint_columns(model, &self.posesf, &mut self.cols);
         let k = model.nq();
-        let (nc, n) = (model.nc(), model.ny());
+        for (qi, &v) in self.q8.iter_mut().zip(q) {
+            *qi = D8::constant(v);
+        }
+        for chunk in 0..self.sparsity.active.len() {
+            let (start, end) = (chunk * CHUNK, ((chunk + 1) * CHUNK).min(k));
+            let used = self.sparsity.chunk_used[chunk];
+            if start >= end || (!bodies && !used) {
+                continue;
+            }
+            let column = self.sparsity.column_chunk[chunk];
+            for i in start..end {
+                self.q8[i] = D8::variable(q[i], i - start);
+            }
+            if column {
+                if used {
+                    self.chunk_rows_from_columns(model, start, end);
+                }
+                if bodies {
+                    self.chunk_bodies_from_columns(start, end);
+                }
+            } else {
+                self.chunk_through_tree(model, chunk, bodies);
+            }
+            for i in start..end {
+                self.q8[i] = D8::constant(q[i]);
+            }
+        }
+    }
+
+    /// Rows of one column chunk: jet poses of the bodies the rows read, then the rows.
+    fn chunk_rows_from_columns(&mut self, model: &Model, start: usize, end: usize) {
+        let sp = &self.sparsity;
+        for &b in &sp.direct {
+            self.poses8[b] = jet_pose(&self.posesf[b], &sp.body_coords[b], start, end, &self.cols);
+        }
+        stacked_rows(model, &self.q8, &self.poses8, &mut self.out8);
+        self.write_row_derivatives(model, start, end);
+    }
+
+    /// Body Jacobians of one column chunk: J_ω = ω_j, J_v = v_Oj + ω_j × c_b.
+    fn chunk_bodies_from_columns(&mut self, start: usize, end: usize) {
+        for (b, coords) in self.sparsity.body_coords.iter().enumerate() {
+            let lo = coords.partition_point(|&c| c < start);
+            for &col in coords[lo..].iter().take_while(|&&c| c < end) {
+                let s = &self.cols[col];
+                let v = s.point_velocity(&self.com[b]);
+                for a in 0..3 {
+                    self.jw[(3 * b + a, col)] = s.w[a];
+                    self.jv[(3 * b + a, col)] = v[a];
+                }
+            }
+        }
+    }
+
+    /// One chunk with jets propagated through the tree (chunks with a spherical
+    /// coordinate): the rows, and the body Jacobians if `bodies`.
+    fn chunk_through_tree(&mut self, model: &Model, chunk: usize, bodies: bool) {
+        let (start, end) = (chunk * CHUNK, ((chunk + 1) * CHUNK).min(model.nq()));
         let sp = &self.sparsity;
         let named = if bodies { &self.every_body } else { &sp.named };
-        for (chunk, active) in sp.active.iter().enumerate() {
-            let (start, end) = (chunk * CHUNK, ((chunk + 1) * CHUNK).min(k));
-            if start >= end || (!bodies && !sp.chunk_used[chunk]) {
+        let active = &sp.active[chunk];
+        body_poses_sparse(
+            model,
+            &self.q8,
+            &self.posesf,
+            named,
+            active,
+            &mut self.poses8,
+        );
+        stacked_rows(model, &self.q8, &self.poses8, &mut self.out8);
+        self.write_row_derivatives(model, start, end);
+        if !bodies {
+            return;
+        }
+        let sp = &self.sparsity;
+        for b in 0..model.bodies.len() {
+            if !sp.active[chunk][b] {
                 continue;
             }
-            for (i, qi) in self.q8.iter_mut().enumerate() {
-                *qi = if (start..end).contains(&i) {
-                    D8::variable(q[i], i - start)
-                } else {
-                    D8::constant(q[i])
-                };
-            }
-            body_poses_sparse(
-                model,
-                &self.q8,
-                &self.posesf,
-                named,
-                active,
-                &mut self.poses8,
-            );
-            stacked_rows(model, &self.q8, &self.poses8, &mut self.out8);
-            for (row, v) in self.out8.iter().enumerate() {
-                for &col in &sp.row_coords[row] {
-                    if col < start || col >= end {
-                        continue;
-                    }
-                    let d = eps(v, col - start);
-                    if row < nc {
-                        self.phi_q[(row, col)] = d;
-                    } else if row < nc + n {
-                        self.r_q[(row - nc, col)] = d;
-                    } else {
-                        self.s_q[(row - nc - n, col)] = d;
-                    }
-                }
-            }
-            if !bodies {
-                continue;
-            }
-            for b in 0..model.bodies.len() {
-                if !active[b] {
+            let pose = &self.poses8[b];
+            let c = com_position(model, &self.poses8, b);
+            let rre = self.rot[b];
+            for &col in &sp.body_coords[b] {
+                if col < start || col >= end {
                     continue;
                 }
-                let pose = &self.poses8[b];
-                let c = com_position(model, &self.poses8, b);
-                let rre = self.rot[b];
-                for &col in &self.body_coords[b] {
-                    if col < start || col >= end {
-                        continue;
-                    }
-                    let i = col - start;
-                    for a in 0..3 {
-                        self.jv[(3 * b + a, col)] = eps(&c[a], i);
-                    }
-                    let dr = map3(&pose.rot, |x| x.eps[i]);
-                    let w = vee_skew(&mul_tr(&dr, &rre));
-                    for a in 0..3 {
-                        self.jw[(3 * b + a, col)] = w[a];
-                    }
+                let i = col - start;
+                for a in 0..3 {
+                    self.jv[(3 * b + a, col)] = eps(&c[a], i);
+                }
+                let dr = map3(&pose.rot, |x| x.eps[i]);
+                let w = vee_skew(&mul_tr(&dr, &rre));
+                for a in 0..3 {
+                    self.jw[(3 * b + a, col)] = w[a];
+                }
+            }
+        }
+    }
+
+    /// Φ_q, r_q, s_q entries of coordinates `start..end` from the jets in `out8`,
+    /// inside each row's dependency set.
+    fn write_row_derivatives(&mut self, model: &Model, start: usize, end: usize) {
+        let (nc, n) = (model.nc(), model.ny());
+        for (row, v) in self.out8.iter().enumerate() {
+            let deps = &self.sparsity.row_coords[row];
+            let lo = deps.partition_point(|&c| c < start);
+            for &col in deps[lo..].iter().take_while(|&&c| c < end) {
+                let d = eps(v, col - start);
+                if row < nc {
+                    self.phi_q[(row, col)] = d;
+                } else if row < nc + n {
+                    self.r_q[(row - nc, col)] = d;
+                } else {
+                    self.s_q[(row - nc - n, col)] = d;
                 }
             }
         }
@@ -344,15 +413,48 @@ impl Data {
         }
     }
 
-    /// Second directional derivatives along `a` (one second-order dual pass):
-    /// Φ''[a, a], r''[a, a], s''[a, a] (docs/equations.md: (f_q a)_q a = f''[a, a]), and per
-    /// body J̇_v a = p_com''[a, a], J̇_ω a = vee(R''[a, a] Rᵀ), v_com, ω.
+    /// Second directional derivatives along `a`: Φ''[a, a], r''[a, a], s''[a, a]
+    /// (docs/equations.md: (f_q a)_q a = f''[a, a]), Φ_q a, s_q a, and per body
+    /// J̇_v a = p_com''[a, a], J̇_ω a = vee(R''[a, a] Rᵀ), v_com, ω.
+    ///
+    /// Without spherical joints: one f64 pass of the poses and the joint columns,
+    /// the body velocities and accelerations at q̈ = 0 along `a` (the RNEA forward
+    /// sweep, [`crate::model::columns`]), which give the per-body terms directly; the
+    /// second-order dual poses of the bodies the rows read are built from them and
+    /// only the rows are evaluated in duals. With a spherical joint, the dense pass
+    /// ([`Data::update_second_order_dense`]).
     pub fn update_second_order(&mut self, model: &Model, q: &[f64], a: &[f64]) {
-        let (nc, n) = (model.nc(), model.ny());
+        if self.sparsity.spherical {
+            self.update_second_order_dense(model, q, a);
+            return;
+        }
+        body_poses(model, q, &mut self.posesf);
+        joint_columns(model, &self.posesf, &mut self.cols);
+        velocities_and_bias(model, &self.cols, a, &mut self.vel, &mut self.acc);
+        for b in 0..model.bodies.len() {
+            let (v, ac) = (&self.vel[b], &self.acc[b]);
+            let c = com_position(model, &self.posesf, b);
+            let vc = v.point_velocity(&c);
+            let wvc = cross(&v.w, &vc);
+            let ac_c = ac.point_velocity(&c);
+            self.omega[b] = v.w;
+            self.v_com[b] = vc;
+            self.jw_dot_a[b] = ac.w;
+            self.jv_dot_a[b] = [ac_c[0] + wvc[0], ac_c[1] + wvc[1], ac_c[2] + wvc[2]];
+        }
+        for &b in &self.sparsity.direct {
+            self.poses2[b] = dual2_pose(&self.posesf[b], &self.vel[b], &self.acc[b]);
+        }
         for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
             *d = Dual2_64::new(qi, ai, 0.0);
         }
-        stacked(model, &self.q2, &mut self.poses2, &mut self.out2);
+        stacked_rows(model, &self.q2, &self.poses2, &mut self.out2);
+        self.copy_second_order_rows(model);
+    }
+
+    /// Φ''[a, a], Φ_q a, r''[a, a], s''[a, a] and s_q a from the duals in `out2`.
+    fn copy_second_order_rows(&mut self, model: &Model) {
+        let (nc, n) = (model.nc(), model.ny());
         for (i, v) in self.out2.iter().enumerate() {
             if i < nc {
                 self.phi_dd[i] = v.v2;
@@ -364,6 +466,18 @@ impl Data {
                 self.s_d[i - nc - n] = v.v1;
             }
         }
+    }
+
+    /// The dense second-order pass (one second-order dual pass through every body),
+    /// the test oracle of [`Data::update_second_order`] and its path for models with
+    /// a spherical joint.
+    #[doc(hidden)]
+    pub fn update_second_order_dense(&mut self, model: &Model, q: &[f64], a: &[f64]) {
+        for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
+            *d = Dual2_64::new(qi, ai, 0.0);
+        }
+        stacked(model, &self.q2, &mut self.poses2, &mut self.out2);
+        self.copy_second_order_rows(model);
         for b in 0..model.bodies.len() {
             let pose = &self.poses2[b];
             let c = com_position(model, &self.poses2, b);

@@ -3,6 +3,7 @@
 //! Produced by [`crate::compile()`]; nothing in it is looked up by string when
 //! evaluating. Mutable state and scratch space live in [`crate::Data`].
 
+pub mod columns;
 pub mod data;
 pub mod sparsity;
 

@@ -12,7 +12,7 @@
 //! body enters as a constant.
 
 use crate::kinematics::maps::CHUNK;
-use crate::model::{BodyId, Constraint, Model, OutputKind};
+use crate::model::{BodyId, Constraint, JointKind, Model, OutputKind};
 
 /// Dependency sets of one model (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +28,16 @@ pub struct Sparsity {
     pub active: Vec<Vec<bool>>,
     /// Per chunk, whether some row depends on a coordinate of the chunk.
     pub chunk_used: Vec<bool>,
+    /// The bodies some row reads the pose of (its points lie on them, or a rotation
+    /// output names them), without their ancestors, sorted.
+    pub direct: Vec<usize>,
+    /// Per chunk, whether its derivatives can be built from the joint columns
+    /// ([`crate::model::columns`]): no coordinate of the chunk belongs to a
+    /// spherical joint. The other chunks propagate jets through the tree.
+    pub column_chunk: Vec<bool>,
+    /// Whether the model has a spherical joint: the second-order pass then
+    /// differentiates the whole tree with second-order duals.
+    pub spherical: bool,
 }
 
 /// The coordinates each body's pose depends on: those of its ancestor joints.
@@ -87,6 +97,7 @@ impl Sparsity {
         let mut named = vec![false; nb];
         let mut bodies = Vec::new();
         let mut coords = Vec::new();
+        let mut direct = Vec::new();
         let mut record = |rows: std::ops::Range<usize>,
                           bodies: &mut Vec<BodyId>,
                           coords: &mut Vec<usize>,
@@ -94,6 +105,7 @@ impl Sparsity {
             let mut set = std::mem::take(coords);
             for b in bodies.drain(..) {
                 named[b.0] = true;
+                direct.push(b.0);
                 set.extend_from_slice(&body_coords[b.0]);
             }
             set.sort_unstable();
@@ -125,6 +137,8 @@ impl Sparsity {
             let r = nc + n + i;
             record(r..r + 1, &mut bodies, &mut coords, &mut row_coords);
         }
+        direct.sort_unstable();
+        direct.dedup();
         // A named body needs its ancestors' poses too.
         for j in model.joints.iter().rev() {
             if named[j.child.0] {
@@ -142,12 +156,26 @@ impl Sparsity {
         let chunk_used = (0..chunks)
             .map(|c| row_coords.iter().any(|s| in_chunk(s, c)))
             .collect();
+        let mut spherical_coord = vec![false; k];
+        for j in &model.joints {
+            if j.kind == JointKind::Spherical {
+                for c in &j.coords {
+                    spherical_coord[c.0] = true;
+                }
+            }
+        }
+        let column_chunk = (0..chunks)
+            .map(|c| !(c * CHUNK..((c + 1) * CHUNK).min(k)).any(|i| spherical_coord[i]))
+            .collect();
         Sparsity {
             body_coords,
             row_coords,
             named,
             active,
             chunk_used,
+            direct,
+            column_chunk,
+            spherical: spherical_coord.iter().any(|&s| s),
         }
     }
 }
