@@ -175,12 +175,18 @@ fn sparse_jacobian_passes_equal_the_dense_oracle() {
         let mut sparse = Data::new(&model);
         let mut kin = Data::new(&model);
         let mut dense = Data::new(&model);
+        let mut tree = Data::new(&model);
+        tree.set_derivative_path(compound::model::data::DerivativePath::TreeJets);
         for trial in 0..10 {
             let q = random_q(&model, &mut rng);
             sparse.update_jacobians(&model, &q);
             kin.update_kinematic_jacobians(&model, &q);
             dense.update_jacobians_dense(&model, &q);
+            tree.update_jacobians(&model, &q);
             let pairs = [
+                ("phi_q (tree jets)", &tree.phi_q, &dense.phi_q),
+                ("s_q (tree jets)", &tree.s_q, &dense.s_q),
+                ("jw (tree jets)", &tree.jw, &dense.jw),
                 ("phi_q", &sparse.phi_q, &dense.phi_q),
                 ("r_q", &sparse.r_q, &dense.r_q),
                 ("s_q", &sparse.s_q, &dense.s_q),
@@ -289,6 +295,10 @@ fn second_order_pass_equals_the_dense_oracle() {
         for trial in 0..6 {
             let q = random_q(&model, &mut rng);
             let qd = rng.vec(model.nq(), 1.5);
+            // odd trials reuse the poses and columns of a Jacobian pass at the same q
+            if trial % 2 == 1 {
+                sparse.update_kinematic_jacobians(&model, &q);
+            }
             sparse.update_second_order(&model, &q, &qd);
             dense.update_second_order_dense(&model, &q, &qd);
             for (what, a, b) in [

@@ -71,6 +71,10 @@ pub struct Data {
     /// Dependency sets of the rows of [Φ; r; s] and the bodies they name.
     pub sparsity: Sparsity,
     every_body: Vec<bool>,
+    path: DerivativePath,
+    /// Whether `posesf` and `cols` hold the poses and joint columns at `columns_q`.
+    columns_at_q: bool,
+    columns_q: Vec<f64>,
     // scratch
     q8: Vec<D8>,
     poses8: Vec<Pose<D8>>,
@@ -83,6 +87,20 @@ pub struct Data {
     cols: Vec<Motion>,
     vel: Vec<Motion>,
     acc: Vec<Motion>,
+}
+
+/// How [`Data`] differentiates the body poses for the rows of [Φ; r; s].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DerivativePath {
+    /// Jet poses built from the joint motion columns ([`crate::model::columns`]),
+    /// second order from the body velocities and accelerations; chunks with a
+    /// spherical-joint coordinate, and the second order of a model with a spherical
+    /// joint, still go through the tree. The default.
+    Columns,
+    /// Jets propagated through the tree for every chunk (only through the bodies
+    /// that depend on it and that the rows name), and the dense second-order pass:
+    /// the former passes, kept for comparison.
+    TreeJets,
 }
 
 #[inline]
@@ -165,6 +183,9 @@ impl Data {
             body_coords: body_coordinates(model),
             sparsity: Sparsity::new(model),
             every_body: vec![true; nb],
+            path: DerivativePath::Columns,
+            columns_at_q: false,
+            columns_q: vec![0.0; k],
             q8: vec![D8::constant(0.0); k],
             poses8: vec![Pose::identity(); nb],
             out8: vec![D8::constant(0.0); tot],
@@ -179,9 +200,21 @@ impl Data {
         }
     }
 
+    /// Choose how the derivative passes differentiate the body poses (the results
+    /// agree to round-off; only the cost differs).
+    pub fn set_derivative_path(&mut self, path: DerivativePath) {
+        self.path = path;
+    }
+
+    /// The current [`DerivativePath`].
+    pub fn derivative_path(&self) -> DerivativePath {
+        self.path
+    }
+
     /// Values only (f64 pass): Φ, r, s, body poses and centres of mass.
     pub fn update_values(&mut self, model: &Model, q: &[f64]) {
         self.q.copy_from_slice(q);
+        self.columns_at_q = false;
         stacked(model, q, &mut self.posesf, &mut self.outf);
         let (nc, n) = (model.nc(), model.ny());
         self.phi.copy_from_slice(&self.outf[..nc]);
@@ -220,6 +253,8 @@ impl Data {
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
         self.update_values(model, q);
         joint_columns(model, &self.posesf, &mut self.cols);
+        self.columns_at_q = true;
+        self.columns_q.copy_from_slice(q);
         let k = model.nq();
         for (qi, &v) in self.q8.iter_mut().zip(q) {
             *qi = D8::constant(v);
@@ -230,7 +265,7 @@ impl Data {
             if start >= end || (!bodies && !used) {
                 continue;
             }
-            let column = self.sparsity.column_chunk[chunk];
+            let column = self.sparsity.column_chunk[chunk] && self.path == DerivativePath::Columns;
             for i in start..end {
                 self.q8[i] = D8::variable(q[i], i - start);
             }
@@ -320,11 +355,12 @@ impl Data {
         }
     }
 
-    /// Φ_q, r_q, s_q entries of coordinates `start..end` from the jets in `out8`,
-    /// inside each row's dependency set.
+    /// Φ_q, r_q, s_q entries of coordinates `start..end` (chunk `start / CHUNK`)
+    /// from the jets in `out8`, inside each row's dependency set.
     fn write_row_derivatives(&mut self, model: &Model, start: usize, end: usize) {
         let (nc, n) = (model.nc(), model.ny());
-        for (row, v) in self.out8.iter().enumerate() {
+        for &row in &self.sparsity.chunk_rows[start / CHUNK] {
+            let v = &self.out8[row];
             let deps = &self.sparsity.row_coords[row];
             let lo = deps.partition_point(|&c| c < start);
             for &col in deps[lo..].iter().take_while(|&&c| c < end) {
@@ -424,12 +460,17 @@ impl Data {
     /// only the rows are evaluated in duals. With a spherical joint, the dense pass
     /// ([`Data::update_second_order_dense`]).
     pub fn update_second_order(&mut self, model: &Model, q: &[f64], a: &[f64]) {
-        if self.sparsity.spherical {
+        if self.sparsity.spherical || self.path == DerivativePath::TreeJets {
             self.update_second_order_dense(model, q, a);
             return;
         }
-        body_poses(model, q, &mut self.posesf);
-        joint_columns(model, &self.posesf, &mut self.cols);
+        // The poses and columns of the Jacobian pass at the same q are reused.
+        if !(self.columns_at_q && self.columns_q == q) {
+            body_poses(model, q, &mut self.posesf);
+            joint_columns(model, &self.posesf, &mut self.cols);
+            self.columns_at_q = true;
+            self.columns_q.copy_from_slice(q);
+        }
         velocities_and_bias(model, &self.cols, a, &mut self.vel, &mut self.acc);
         for b in 0..model.bodies.len() {
             let (v, ac) = (&self.vel[b], &self.acc[b]);

@@ -35,6 +35,8 @@ pub struct Sparsity {
     /// ([`crate::model::columns`]): no coordinate of the chunk belongs to a
     /// spherical joint. The other chunks propagate jets through the tree.
     pub column_chunk: Vec<bool>,
+    /// Per chunk, the rows of [Φ; r; s] whose dependency set meets the chunk.
+    pub chunk_rows: Vec<Vec<usize>>,
     /// Whether the model has a spherical joint: the second-order pass then
     /// differentiates the whole tree with second-order duals.
     pub spherical: bool,
@@ -153,9 +155,14 @@ impl Sparsity {
         let active = (0..chunks)
             .map(|c| body_coords.iter().map(|s| in_chunk(s, c)).collect())
             .collect();
-        let chunk_used = (0..chunks)
-            .map(|c| row_coords.iter().any(|s| in_chunk(s, c)))
+        let chunk_rows: Vec<Vec<usize>> = (0..chunks)
+            .map(|c| {
+                (0..row_coords.len())
+                    .filter(|&r| in_chunk(&row_coords[r], c))
+                    .collect()
+            })
             .collect();
+        let chunk_used = chunk_rows.iter().map(|r| !r.is_empty()).collect();
         let mut spherical_coord = vec![false; k];
         for j in &model.joints {
             if j.kind == JointKind::Spherical {
@@ -175,6 +182,7 @@ impl Sparsity {
             chunk_used,
             direct,
             column_chunk,
+            chunk_rows,
             spherical: spherical_coord.iter().any(|&s| s),
         }
     }
