@@ -1,6 +1,8 @@
 //! [`Data`]: preallocated results and scratch for evaluating a [`Model`], and the
 //! evaluation routines (values, Jacobians by chunked forward mode, second
-//! directional derivatives by second-order duals). None of them allocates.
+//! directional derivatives by second-order duals; the rows are evaluated in dual
+//! numbers, the body poses they read are seeded from the joint motion columns,
+//! [`crate::model::columns`]). None of them allocates.
 
 use crate::kinematics::maps::{
     body_poses, body_poses_sparse, com_position, stacked, stacked_rows, CHUNK, D8,
