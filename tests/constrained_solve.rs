@@ -5,8 +5,9 @@
 //! q̈ and λ equal to 1e-12 (relative to the largest entry, at least 1) on every
 //! shipped model — the loader, whose M is singular (massless cylinder length q3),
 //! and the Euler-parameter models, whose M has no radial inertia — and on the
-//! benchmark chains, at random states; the structured path, not the fallback, is
-//! the one that ran. And a force blow-up is reported as such, naming the
+//! benchmark chains and the Panda and UR5 (open trees: M itself factored, the
+//! Panda's two finger branches by the branch-sparse LᵀL), at random states; the
+//! structured path, not the fallback, is the one that ran. And a force blow-up is reported as such, naming the
 //! coordinate, not as a singular M.
 
 mod common;
@@ -26,6 +27,12 @@ fn models() -> Vec<(String, Model)> {
         "fourbar.urdf",
     ] {
         v.push((n.into(), bench_model(n)));
+    }
+    // Open trees without constraints: M itself is factored, the Panda (two finger
+    // branches) by the branch-sparse LᵀL, the UR5 (a chain) densely.
+    for n in ["panda.urdf", "ur5.urdf"] {
+        let path = format!("{}/tests/data/robots/{n}", env!("CARGO_MANIFEST_DIR"));
+        v.push((n.into(), compound::load_model(&path).unwrap()));
     }
     v
 }
@@ -52,6 +59,10 @@ fn structured_solve_equals_the_dense_lu_of_the_augmented_matrix() {
             let mut qdd = vec![0.0; k];
             sys.acceleration(0.0, &q, &qd, &mut qdd)
                 .unwrap_or_else(|e| panic!("{name} #{trial}: {e}"));
+            assert!(
+                !sys.used_dense_fallback(),
+                "{name} #{trial}: fell back to the LU"
+            );
             // the right-hand side the system solved, rebuilt
             let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
             let g = DVector::from_fn(nc, |r, _| {

@@ -166,3 +166,113 @@ fn baumgarte_projection_keeps_constraints_to_round_off() {
     let d = plain.max_q_difference(&projected);
     assert!(d < 1e-6, "projection changed the motion by {d:e}");
 }
+
+/// ẍ of the reduced equations Tᵀ M T ẍ = Tᵀ (S + Q^A + P − M c), formed and solved
+/// densely: the former evaluation of the input-space (T = f', c = K) and
+/// operational-space (T = H, c = E) right-hand sides, kept here as their oracle.
+fn reduced_oracle(
+    model: &Model,
+    forces: &Forces,
+    data: &compound::Data,
+    qdot: &[f64],
+    t_map: &nalgebra::DMatrix<f64>,
+    c: &nalgebra::DVector<f64>,
+) -> (nalgebra::DVector<f64>, nalgebra::DVector<f64>) {
+    let mut dy = compound::dynamics::Dynamics::new(model);
+    dy.assemble_at(model, data.q.as_slice(), qdot);
+    let mut p = nalgebra::DVector::zeros(model.nq());
+    forces
+        .generalized(model, 0.0, data.q.as_slice(), qdot, data, &dy, &mut p)
+        .unwrap();
+    let g = &dy.velocity_product + &dy.qa + &p - &dy.m * c;
+    let mbar = t_map.transpose() * &dy.m * t_map;
+    let xdd = mbar
+        .cholesky()
+        .expect("TᵀMT")
+        .solve(&(t_map.transpose() * g));
+    let qdd = t_map * &xdd + c;
+    (xdd, qdd)
+}
+
+/// The input-space and operational-space right-hand sides (solved through the
+/// constrained system) equal the former reduced equations Tᵀ M T ẍ = … to 1e-10,
+/// and their q̈ = T ẍ + c equals the Baumgarte q̈ (α = β = 0) to 1e-10, relative to
+/// the largest entry (at least 1), on every shipped model at random consistent
+/// states with limit springs and kinetic damping applied.
+#[test]
+fn reduced_formulations_equal_the_reduced_equations_and_the_baumgarte_dae() {
+    use compound::formulation::{
+        BaumgarteSystem, Formulation, InputSpaceSystem, OperationalSpaceSystem,
+    };
+    use compound::integrate::OdeSystem;
+    use compound::kinematics::forward_kinematics::ForwardKinematics;
+    use nalgebra::{DMatrix, DVector};
+    let mut rng = Lcg(0x9F3);
+    let (mut n_input, mut n_op) = (0, 0);
+    let rel = |a: &DVector<f64>, b: &DVector<f64>| (a - b).amax() / b.amax().max(1.0);
+    for (name, model) in shipped_models_loaded() {
+        let (k, n) = (model.nq(), model.ny());
+        let forces = Forces {
+            elements: vec![
+                Forces::limits_from_model(&model, 100.0, 0.01),
+                ForceElement::KineticDamping { c: 10.0 },
+            ],
+        };
+        let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+        let mut is = InputSpaceSystem::new(&model, &forces, &q0);
+        let mut bs = BaumgarteSystem::new(&model, &forces);
+        (bs.alpha, bs.beta) = (0.0, 0.0);
+        let (mut worst_i, mut worst_o, mut worst_b) = (0.0f64, 0.0f64, 0.0f64);
+        for trial in 0..4 {
+            let y0: Vec<f64> = model.inputs.iter().map(|c| q0[c.0]).collect();
+            let mut x: Vec<f64> = y0.iter().map(|v| v + rng.range(-0.03, 0.03)).collect();
+            x.extend(rng.vec(n, 0.5));
+            let mut dx = vec![0.0; 2 * n];
+            if let Err(e) = is.rhs(0.0, &x, &mut dx) {
+                panic!("{name} #{trial}: input space: {e}");
+            }
+            let (mut q, mut qd) = (vec![0.0; k], vec![0.0; k]);
+            is.configuration(&x, &mut q, &mut qd).unwrap();
+            // the former input-space evaluation
+            let mut fk = ForwardKinematics::new(&model, &q);
+            fk.solve(&model, &x[..n]).unwrap();
+            let mut fp = DMatrix::zeros(k, n);
+            fk.f_prime_into(&model, &mut fp).unwrap();
+            let (mut qdot, mut kt) = (DVector::zeros(k), DVector::zeros(k));
+            fk.k_term_into(&model, &x[n..], &mut qdot, &mut kt).unwrap();
+            let (ydd, qdd_i) = reduced_oracle(&model, &forces, &fk.data, qdot.as_slice(), &fp, &kt);
+            worst_i = worst_i.max(rel(&DVector::from_column_slice(&dx[n..]), &ydd));
+            // the Baumgarte DAE at the same state
+            let mut qdd_b = vec![0.0; k];
+            bs.acceleration(0.0, &q, qdot.as_slice(), &mut qdd_b)
+                .unwrap();
+            let qdd_b = DVector::from_vec(qdd_b);
+            worst_b = worst_b.max(rel(&qdd_i, &qdd_b));
+            assert!(ydd.amax() > 1e-3, "{name}: vacuous");
+            n_input += 1;
+            // the operational-space form, on a chart at this configuration
+            let Ok(mut os) = OperationalSpaceSystem::new(&model, &forces, &q) else {
+                continue;
+            };
+            let xo = os.initial_state(&q, qdot.as_slice());
+            let mut dxo = vec![0.0; 2 * n];
+            os.rhs(0.0, &xo, &mut dxo)
+                .unwrap_or_else(|e| panic!("{name} #{trial}: operational space: {e}"));
+            let ev = &os.tracker.eval;
+            let (wdd, qdd_o) =
+                reduced_oracle(&model, &forces, &ev.data, ev.qdot.as_slice(), &ev.h, &ev.e);
+            worst_o = worst_o.max(rel(&DVector::from_column_slice(&dxo[n..]), &wdd));
+            worst_b = worst_b.max(rel(&qdd_o, &qdd_b));
+            n_op += 1;
+        }
+        eprintln!("{name}: ÿ {worst_i:.1e}, ẅ {worst_o:.1e}, q̈ against Baumgarte {worst_b:.1e}");
+        assert!(
+            worst_i <= 1e-10 && worst_o <= 1e-10 && worst_b <= 1e-10,
+            "{name}: ÿ differs by {worst_i:e}, ẅ by {worst_o:e}, q̈ from Baumgarte by {worst_b:e}"
+        );
+    }
+    assert!(
+        n_input >= 28 && n_op >= 20,
+        "{n_input} input-space, {n_op} operational-space states"
+    );
+}

@@ -10,32 +10,259 @@
 //! indefinite linear systems", SIAM J. Sci. Comput. 24(6), 2003, §2). So:
 //!
 //! ```text
-//! M̃ = L Lᵀ (Cholesky, once)      Y = M̃⁻¹ Φ_qᵀ      C = Φ_q Y (nc × nc, SPD)
+//! M̃ = Lᵀ L (once)      Y = M̃⁻¹ Φ_qᵀ      C = Φ_q Y (nc × nc, SPD)
 //! q̈₀ = M̃⁻¹ f̃      λ = C⁻¹ (Φ_q q̈₀ − g)      q̈ = q̈₀ − Y λ
 //! ```
 //!
+//! then one step of iterative refinement with the same factors (the augmentation
+//! costs digits when M is large against Φ_q, and an ill-conditioned M some too;
+//! refinement gives them back for O(k²)).
 //! ρ = max_i M_ii / max_j (Φ_qᵀΦ_q)_jj makes the added term as large as the inertia,
-//! so the scaling holds for a 40 kg and a 40 t machine alike. Should either
-//! Cholesky factorisation fail (M̃ not numerically positive definite), the solve
-//! falls back to the LU factorisation of the full augmented matrix, so that
-//! every problem the dense solve accepted is still solved.
+//! so the scaling holds for a 40 kg and a 40 t machine alike.
+//!
+//! Without constraints (an open tree, nc = 0) nothing is augmented and M itself is
+//! factored, by the branch-sparse LᵀL factorisation of Featherstone, Rigid Body
+//! Dynamics Algorithms (2008), §6.5: with the coordinates of the joint tree, M_ij is
+//! zero unless one of i, j is an ancestor of the other, and the factor L keeps that
+//! pattern (no fill-in), so factor and solves cost O(Σ depth²) instead of O(k³) and
+//! O(k²). Each coordinate's ancestor list is computed once ([`ConstrainedSolve::for_model`]).
+//! A matrix with no tree structure (M̃ with constraints) is the same factorisation
+//! with every lower index an ancestor.
+//!
+//! Should a factorisation fail (M̃ not numerically positive definite, or a
+//! non-finite entry), the solve falls back to the LU factorisation of the full
+//! augmented matrix, so that every problem the dense solve accepted is still
+//! solved, and the LU's error is the one reported otherwise.
 
-use crate::math::linalg::{CholeskyWorkspace, LinalgError, LuWorkspace};
+use crate::math::linalg::{LinalgError, LuWorkspace, DEFAULT_PIVOT_TOLERANCE};
+use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
+
+/// The sparsity of a factored matrix.
+#[derive(Debug, Clone)]
+enum Pattern {
+    /// Dense: Cholesky L Lᵀ, column-major, L in the lower triangle.
+    Dense,
+    /// A joint tree: entry (i, j) is zero unless j is an ancestor of i or i of j.
+    /// Branch-sparse LᵀL factorisation (Featherstone 2008, §6.5, Table 6.3), in
+    /// place and row-major: row i holds L_ij for j = i and the ancestors of i.
+    Tree {
+        /// Coordinates in an order where every ancestor comes before its descendants.
+        order: Vec<usize>,
+        /// Ancestors of coordinate i, nearest first: `anc[start[i]..start[i + 1]]`.
+        anc: Vec<usize>,
+        start: Vec<usize>,
+    },
+}
+
+/// A preallocated factorisation of a symmetric positive definite n × n matrix,
+/// written into `l` (the full matrix, or at least its lower triangle: entries
+/// (i, j), j ≤ i, at `l[j n + i]`; M symmetric, so its column-major storage will
+/// do) and factored in place.
+#[derive(Debug, Clone)]
+struct Factor {
+    n: usize,
+    pattern: Pattern,
+    l: Vec<f64>,
+    /// 1 / L_ii: the tree solves multiply (a division's latency would chain them);
+    /// the dense ones divide, as the LU oracle does, which keeps the two equal to
+    /// 1e-12 on ill-conditioned chains (cond M ≈ 1e4 at 16 links).
+    inv: Vec<f64>,
+}
+
+impl Factor {
+    fn dense(n: usize) -> Self {
+        Factor {
+            n,
+            pattern: Pattern::Dense,
+            l: vec![0.0; n * n],
+            inv: vec![0.0; n],
+        }
+    }
+
+    /// `order` lists every index with ancestors first; `ancestors[i]` nearest first.
+    fn tree(order: Vec<usize>, ancestors: &[Vec<usize>]) -> Self {
+        let n = order.len();
+        let mut start = Vec::with_capacity(n + 1);
+        let mut anc = Vec::new();
+        for a in ancestors {
+            start.push(anc.len());
+            anc.extend_from_slice(a);
+        }
+        start.push(anc.len());
+        Factor {
+            n,
+            pattern: Pattern::Tree { order, anc, start },
+            l: vec![0.0; n * n],
+            inv: vec![0.0; n],
+        }
+    }
+
+    /// Factor in place. A reduced diagonal element ≤ `threshold`, ≤ 0 or not
+    /// finite is an error (so is any non-finite entry: it reaches a pivot).
+    fn factor(&mut self, threshold: f64) -> Result<(), LinalgError> {
+        let n = self.n;
+        let check = |index: usize, d: f64| {
+            if d <= threshold || d <= 0.0 || !d.is_finite() {
+                Err(LinalgError::NotPositiveDefinite {
+                    index,
+                    value: d,
+                    threshold,
+                })
+            } else {
+                Ok(d.sqrt())
+            }
+        };
+        let l = &mut self.l;
+        let Pattern::Tree { order, anc, start } = &self.pattern else {
+            // Left-looking column Cholesky on the lower triangle.
+            for j in 0..n {
+                let (left, right) = l.split_at_mut(j * n);
+                let col_j = &mut right[..n];
+                for k in 0..j {
+                    let col_k = &left[k * n..(k + 1) * n];
+                    let l_jk = col_k[j];
+                    if l_jk != 0.0 {
+                        for i in j..n {
+                            col_j[i] -= col_k[i] * l_jk;
+                        }
+                    }
+                }
+                let s = check(j, col_j[j])?;
+                col_j[j] = s;
+                let inv = 1.0 / s;
+                self.inv[j] = inv;
+                for v in &mut col_j[(j + 1)..n] {
+                    *v *= inv;
+                }
+            }
+            return Ok(());
+        };
+        // Leaves first: L_cc = √M_cc, L_ci = M_ci / L_cc for the ancestors i, and
+        // M_ij −= L_ci L_cj for the ancestors i of c and j = i or j an ancestor of i.
+        for &c in order.iter().rev() {
+            let anc = &anc[start[c]..start[c + 1]];
+            let s = check(c, l[c * n + c])?;
+            let (head, tail) = l.split_at_mut(c * n);
+            let row_c = &mut tail[..n];
+            row_c[c] = s;
+            let inv = 1.0 / s;
+            self.inv[c] = inv;
+            for &i in anc {
+                row_c[i] *= inv;
+            }
+            for (a, &i) in anc.iter().enumerate() {
+                let lci = row_c[i];
+                let row_i = &mut head[i * n..(i + 1) * n];
+                row_i[i] -= lci * lci;
+                // the ancestors of i are those of c after i
+                for &j in &anc[a + 1..] {
+                    row_i[j] -= lci * row_c[j];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// b ← A⁻¹ b after a successful [`Factor::factor`].
+    fn solve(&self, b: &mut [f64]) {
+        let n = self.n;
+        let (l, inv) = (&self.l, &self.inv);
+        let Pattern::Tree { order, anc, start } = &self.pattern else {
+            // L y = b (column oriented), then Lᵀ x = y (dot-product oriented).
+            let _ = inv;
+            for k in 0..n {
+                let col = &l[k * n..(k + 1) * n];
+                b[k] /= col[k];
+                let bk = b[k];
+                if bk != 0.0 {
+                    for i in (k + 1)..n {
+                        b[i] -= col[i] * bk;
+                    }
+                }
+            }
+            for k in (0..n).rev() {
+                let col = &l[k * n..(k + 1) * n];
+                let mut s = b[k];
+                for i in (k + 1)..n {
+                    s -= col[i] * b[i];
+                }
+                b[k] = s / col[k];
+            }
+            return;
+        };
+        // Lᵀ y = b, leaves first; then L x = y, root first.
+        for &c in order.iter().rev() {
+            let row = &l[c * n..(c + 1) * n];
+            let y = b[c] * inv[c];
+            b[c] = y;
+            for &i in &anc[start[c]..start[c + 1]] {
+                b[i] -= row[i] * y;
+            }
+        }
+        for &c in order {
+            let row = &l[c * n..(c + 1) * n];
+            let mut v = b[c];
+            for &i in &anc[start[c]..start[c + 1]] {
+                v -= row[i] * b[i];
+            }
+            b[c] = v * inv[c];
+        }
+    }
+}
+
+/// The ancestor lists (nearest first) and a parents-first order of the coordinates
+/// of the joint tree, or `None` when some coordinate is not the coordinate of exactly
+/// one joint (actuator lengths: M is singular then and constraints are present).
+fn joint_tree(model: &Model) -> Option<(Vec<usize>, Vec<Vec<usize>>)> {
+    let k = model.nq();
+    let mut seen = vec![false; k];
+    let mut order = Vec::with_capacity(k);
+    let mut ancestors = vec![Vec::new(); k];
+    for j in &model.joints {
+        // the ancestor coordinates of the joint: parent joints' coordinates upward
+        let mut up = Vec::new();
+        let mut body = j.parent.0;
+        while let Some(pj) = model.bodies[body].parent_joint {
+            let pj = &model.joints[pj.0];
+            up.extend(pj.coords.iter().rev().map(|c| c.0));
+            body = pj.parent.0;
+        }
+        for (d, c) in j.coords.iter().enumerate() {
+            if c.0 >= k || seen[c.0] {
+                return None;
+            }
+            seen[c.0] = true;
+            order.push(c.0);
+            let mut a: Vec<usize> = j.coords[..d].iter().rev().map(|c| c.0).collect();
+            a.extend_from_slice(&up);
+            ancestors[c.0] = a;
+        }
+    }
+    // A chain (every pair of coordinates on one path) has nothing to exploit.
+    let branched = ancestors.iter().enumerate().any(|(i, a)| {
+        let pos = order.iter().position(|&c| c == i).unwrap_or(0);
+        a.len() < pos
+    });
+    (order.len() == k && branched).then_some((order, ancestors))
+}
 
 /// Preallocated workspace of the constrained solve (see the module docs).
 #[derive(Debug, Clone)]
 pub struct ConstrainedSolve {
-    m_aug: DMatrix<f64>,
-    chol: CholeskyWorkspace,
-    y: DMatrix<f64>,
-    schur: DMatrix<f64>,
-    chol_c: CholeskyWorkspace,
-    rhs: DVector<f64>,
-    res: DVector<f64>,
-    res_c: DVector<f64>,
-    dx: DVector<f64>,
-    dl: DVector<f64>,
+    k: usize,
+    nc: usize,
+    /// The factor of M̃ (or of M when nc = 0).
+    fm: Factor,
+    /// The factor of the Schur complement C.
+    fc: Factor,
+    /// Y = M̃⁻¹Φ_qᵀ, column-major k × nc.
+    y: Vec<f64>,
+    rhs: Vec<f64>,
+    res: Vec<f64>,
+    res_c: Vec<f64>,
+    dx: Vec<f64>,
+    dl: Vec<f64>,
     rho: f64,
     kkt: DMatrix<f64>,
     lu: LuWorkspace,
@@ -45,19 +272,35 @@ pub struct ConstrainedSolve {
 }
 
 impl ConstrainedSolve {
-    /// For k coordinates and nc constraints.
+    /// For k coordinates and nc constraints, with no tree structure (M factored as
+    /// a dense matrix).
     pub fn new(k: usize, nc: usize) -> Self {
+        Self::with_factor(k, nc, Factor::dense(k))
+    }
+
+    /// For `model`: without constraints M is factored along the joint tree
+    /// (branch-sparse LᵀL); with constraints as [`ConstrainedSolve::new`].
+    pub fn for_model(model: &Model) -> Self {
+        let (k, nc) = (model.nq(), model.nc());
+        let fm = match joint_tree(model) {
+            Some((order, anc)) if nc == 0 => Factor::tree(order, &anc),
+            _ => Factor::dense(k),
+        };
+        Self::with_factor(k, nc, fm)
+    }
+
+    fn with_factor(k: usize, nc: usize, fm: Factor) -> Self {
         ConstrainedSolve {
-            m_aug: DMatrix::zeros(k, k),
-            chol: CholeskyWorkspace::new(k),
-            y: DMatrix::zeros(k, nc),
-            schur: DMatrix::zeros(nc, nc),
-            chol_c: CholeskyWorkspace::new(nc),
-            rhs: DVector::zeros(k),
-            res: DVector::zeros(k),
-            res_c: DVector::zeros(nc),
-            dx: DVector::zeros(k),
-            dl: DVector::zeros(nc),
+            k,
+            nc,
+            fm,
+            fc: Factor::dense(nc),
+            y: vec![0.0; k * nc],
+            rhs: vec![0.0; k],
+            res: vec![0.0; k],
+            res_c: vec![0.0; nc],
+            dx: vec![0.0; k],
+            dl: vec![0.0; nc],
             rho: 0.0,
             kkt: DMatrix::zeros(k + nc, k + nc),
             lu: LuWorkspace::new(k + nc),
@@ -77,109 +320,101 @@ impl ConstrainedSolve {
         x: &mut [f64],
         lambda: &mut DVector<f64>,
     ) -> Result<(), LinalgError> {
+        self.check_shapes(m, phi_q, f, g, x, lambda)?;
         self.used_fallback = false;
-        if self.solve_augmented(m, phi_q, f, g, x, lambda).is_ok() {
+        if self.factor(m, phi_q).is_ok() {
+            let (f, g) = (f.as_slice(), g.as_slice());
+            self.apply(phi_q, f, g, x, lambda.as_mut_slice());
+            self.refine(m, phi_q, f, g, x, lambda.as_mut_slice());
             return Ok(());
         }
         self.used_fallback = true;
         self.solve_dense(m, phi_q, f, g, x, lambda)
     }
 
-    /// The augmented-Lagrangian Cholesky / Schur-complement path: factor, solve,
-    /// then one step of iterative refinement with the same factors (the
-    /// augmentation costs digits when M is large against Φ_q; refinement gives them
-    /// back for O(k²) work).
-    fn solve_augmented(
-        &mut self,
+    fn check_shapes(
+        &self,
         m: &DMatrix<f64>,
         phi_q: &DMatrix<f64>,
         f: &DVector<f64>,
         g: &DVector<f64>,
-        x: &mut [f64],
-        lambda: &mut DVector<f64>,
+        x: &[f64],
+        lambda: &DVector<f64>,
     ) -> Result<(), LinalgError> {
-        self.factor_augmented(m, phi_q)?;
-        self.apply(phi_q, f.as_slice(), g.as_slice(), x, lambda.as_mut_slice());
-        let (nc, k) = phi_q.shape();
-        // residuals r1 = f − M x − Φᵀλ, r2 = g − Φ x
-        for i in 0..k {
-            let mut v = f[i];
-            for j in 0..k {
-                v -= m[(i, j)] * x[j];
+        let (k, nc) = (self.k, self.nc);
+        let dim = |operand, expected: (usize, usize), found: (usize, usize)| {
+            if expected == found {
+                Ok(())
+            } else {
+                Err(LinalgError::Dimension {
+                    op: "ConstrainedSolve::solve",
+                    operand,
+                    expected,
+                    found,
+                })
             }
-            for r in 0..nc {
-                v -= phi_q[(r, i)] * lambda[r];
-            }
-            self.res[i] = v;
-        }
-        for r in 0..nc {
-            self.res_c[r] = g[r] - (0..k).map(|j| phi_q[(r, j)] * x[j]).sum::<f64>();
-        }
-        let (res, res_c) = (
-            std::mem::take(&mut self.res),
-            std::mem::take(&mut self.res_c),
-        );
-        let (mut dx, mut dl) = (std::mem::take(&mut self.dx), std::mem::take(&mut self.dl));
-        self.apply(
-            phi_q,
-            res.as_slice(),
-            res_c.as_slice(),
-            dx.as_mut_slice(),
-            dl.as_mut_slice(),
-        );
-        for (xi, d) in x.iter_mut().zip(dx.iter()) {
-            *xi += d;
-        }
-        for (l, d) in lambda.iter_mut().zip(dl.iter()) {
-            *l += d;
-        }
-        (self.res, self.res_c, self.dx, self.dl) = (res, res_c, dx, dl);
-        Ok(())
+        };
+        dim("m", (k, k), m.shape())?;
+        dim("phi_q", (nc, k), phi_q.shape())?;
+        dim("f", (k, 1), f.shape())?;
+        dim("g", (nc, 1), g.shape())?;
+        dim("x", (k, 1), (x.len(), 1))?;
+        dim("lambda", (nc, 1), lambda.shape())
     }
 
     /// Factor M̃ = M + ρΦ_qᵀΦ_q, Y = M̃⁻¹Φ_qᵀ and C = Φ_q Y.
-    fn factor_augmented(
-        &mut self,
-        m: &DMatrix<f64>,
-        phi_q: &DMatrix<f64>,
-    ) -> Result<(), LinalgError> {
-        let (nc, k) = phi_q.shape();
-        let max_m = (0..k).fold(0.0_f64, |a, i| a.max(m[(i, i)]));
-        let max_p = (0..k).fold(0.0_f64, |a, j| {
-            a.max((0..nc).map(|r| phi_q[(r, j)] * phi_q[(r, j)]).sum::<f64>())
-        });
+    fn factor(&mut self, m: &DMatrix<f64>, phi_q: &DMatrix<f64>) -> Result<(), LinalgError> {
+        let (k, nc) = (self.k, self.nc);
+        let (ms, ps) = (m.as_slice(), phi_q.as_slice());
+        let max_m = (0..k).fold(0.0_f64, |a, i| a.max(ms[i * k + i]));
+        let threshold = DEFAULT_PIVOT_TOLERANCE * max_m;
+        if nc == 0 {
+            // M symmetric: its column-major storage is its row-major storage.
+            self.fm.l.copy_from_slice(ms);
+            return self.fm.factor(threshold);
+        }
+        let max_p = ps
+            .chunks_exact(nc)
+            .fold(0.0_f64, |a, col| a.max(col.iter().map(|v| v * v).sum()));
         self.rho = if max_p > 0.0 {
             max_m.max(1e-300) / max_p
         } else {
             0.0
         };
+        // the lower triangle of M̃, column-major
+        let l = &mut self.fm.l;
         for j in 0..k {
+            let pj = &ps[j * nc..(j + 1) * nc];
             for i in j..k {
-                let mut v = m[(i, j)];
-                for r in 0..nc {
-                    v += self.rho * phi_q[(r, i)] * phi_q[(r, j)];
+                let pi = &ps[i * nc..(i + 1) * nc];
+                let mut v = ms[j * k + i];
+                for (a, b) in pi.iter().zip(pj) {
+                    v += self.rho * a * b;
                 }
-                self.m_aug[(i, j)] = v;
-                self.m_aug[(j, i)] = v;
+                l[j * k + i] = v;
             }
         }
-        self.chol.factor(&self.m_aug)?;
-        if nc == 0 {
-            return Ok(());
+        let max_aug = (0..k).fold(0.0_f64, |a, i| a.max(self.fm.l[i * k + i]));
+        self.fm.factor(DEFAULT_PIVOT_TOLERANCE * max_aug)?;
+        for a in 0..nc {
+            let ya = &mut self.y[a * k..(a + 1) * k];
+            for (i, v) in ya.iter_mut().enumerate() {
+                *v = ps[i * nc + a];
+            }
+            self.fm.solve(ya);
         }
-        self.y.tr_copy_from(phi_q);
-        self.chol.solve_matrix_in_place(&mut self.y)?;
         for a in 0..nc {
             for b in 0..=a {
-                let v = (0..k).map(|i| phi_q[(a, i)] * self.y[(i, b)]).sum();
-                self.schur[(a, b)] = v;
-                self.schur[(b, a)] = v;
+                let yb = &self.y[b * k..(b + 1) * k];
+                let v: f64 = (0..k).map(|i| ps[i * nc + a] * yb[i]).sum();
+                self.fc.l[b * nc + a] = v;
             }
         }
-        self.chol_c.factor(&self.schur)
+        let max_c = (0..nc).fold(0.0_f64, |a, i| a.max(self.fc.l[i * nc + i]));
+        self.fc.factor(DEFAULT_PIVOT_TOLERANCE * max_c)
     }
 
-    /// With the factors of [`ConstrainedSolve::factor_augmented`]: x and λ for the
+    /// With the factors of [`ConstrainedSolve::factor`]: x and λ for the
     /// right-hand side (f, g).
     fn apply(
         &mut self,
@@ -189,24 +424,69 @@ impl ConstrainedSolve {
         x: &mut [f64],
         lambda: &mut [f64],
     ) {
-        let (nc, k) = phi_q.shape();
-        for j in 0..k {
+        let (k, nc) = (self.k, self.nc);
+        if nc == 0 {
+            x.copy_from_slice(f);
+            self.fm.solve(x);
+            return;
+        }
+        let ps = phi_q.as_slice();
+        for (j, r) in self.rhs.iter_mut().enumerate() {
             let mut v = f[j];
-            for r in 0..nc {
-                v += self.rho * phi_q[(r, j)] * g[r];
+            for (p, g) in ps[j * nc..(j + 1) * nc].iter().zip(g) {
+                v += self.rho * p * g;
             }
-            self.rhs[j] = v;
+            *r = v;
         }
-        self.chol.solve_factored(self.rhs.as_mut_slice());
-        for a in 0..nc {
-            lambda[a] = (0..k).map(|i| phi_q[(a, i)] * self.rhs[i]).sum::<f64>() - g[a];
+        self.fm.solve(&mut self.rhs);
+        for (a, l) in lambda.iter_mut().enumerate() {
+            *l = (0..k).map(|i| ps[i * nc + a] * self.rhs[i]).sum::<f64>() - g[a];
         }
-        if nc > 0 {
-            self.chol_c.solve_factored(lambda);
-        }
+        self.fc.solve(lambda);
         for (i, xi) in x.iter_mut().enumerate() {
-            *xi = self.rhs[i] - (0..nc).map(|a| self.y[(i, a)] * lambda[a]).sum::<f64>();
+            *xi = self.rhs[i] - (0..nc).map(|a| self.y[a * k + i] * lambda[a]).sum::<f64>();
         }
+    }
+
+    /// One step of iterative refinement: the residuals r1 = f − M x − Φᵀλ,
+    /// r2 = g − Φ x, solved with the same factors and added.
+    fn refine(
+        &mut self,
+        m: &DMatrix<f64>,
+        phi_q: &DMatrix<f64>,
+        f: &[f64],
+        g: &[f64],
+        x: &mut [f64],
+        lambda: &mut [f64],
+    ) {
+        let (k, nc) = (self.k, self.nc);
+        let (ms, ps) = (m.as_slice(), phi_q.as_slice());
+        for i in 0..k {
+            let mut v = f[i];
+            for j in 0..k {
+                v -= ms[j * k + i] * x[j];
+            }
+            for (p, l) in ps[i * nc..(i + 1) * nc].iter().zip(lambda.iter()) {
+                v -= p * l;
+            }
+            self.res[i] = v;
+        }
+        for r in 0..nc {
+            self.res_c[r] = g[r] - (0..k).map(|j| ps[j * nc + r] * x[j]).sum::<f64>();
+        }
+        let (res, res_c) = (
+            std::mem::take(&mut self.res),
+            std::mem::take(&mut self.res_c),
+        );
+        let (mut dx, mut dl) = (std::mem::take(&mut self.dx), std::mem::take(&mut self.dl));
+        self.apply(phi_q, &res, &res_c, &mut dx, &mut dl);
+        for (xi, d) in x.iter_mut().zip(&dx) {
+            *xi += d;
+        }
+        for (l, d) in lambda.iter_mut().zip(&dl) {
+            *l += d;
+        }
+        (self.res, self.res_c, self.dx, self.dl) = (res, res_c, dx, dl);
     }
 
     /// The dense LU of the augmented matrix (fallback, and the test oracle).

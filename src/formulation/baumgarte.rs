@@ -62,7 +62,7 @@ impl<'a> BaumgarteSystem<'a> {
             lambda: DVector::zeros(nc),
             controller: None,
             control: DVector::zeros(k),
-            solver: ConstrainedSolve::new(k, nc),
+            solver: ConstrainedSolve::for_model(model),
             rhs: DVector::zeros(k),
             rhs_c: DVector::zeros(nc),
             jjt: DMatrix::zeros(nc, nc),

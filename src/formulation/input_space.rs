@@ -1,16 +1,18 @@
-//! The input-space ODE (4.23) in y with q = f(y).
+//! The input-space ODE (4.23) in y with q = f(y), solved through the constrained
+//! system (`src/formulation/reduced.rs`).
 
 use super::reduced::ReducedEquations;
-use super::{force_err, Formulation, FormulationKind};
+use super::{Formulation, FormulationKind};
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
 use crate::integrate::{OdeSystem, SecondOrderSystem};
 use crate::kinematics::forward_kinematics::ForwardKinematics;
 use crate::model::Model;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
-/// The input-space ODE (4.23): f'ᵀMf' ÿ + f'ᵀ(MK − S − Q^A − P) = 0, q = f(y).
+/// The input-space ODE (4.23): f'ᵀMf' ÿ + f'ᵀ(MK − S − Q^A − P) = 0, q = f(y), with
+/// ÿ = r_q q̈ + r''[q̇, q̇] from q̈ of the constrained system (`src/formulation/reduced.rs`).
 #[derive(Debug, Clone)]
 pub struct InputSpaceSystem<'a> {
     model: &'a Model,
@@ -21,7 +23,6 @@ pub struct InputSpaceSystem<'a> {
     pub dynamics: Dynamics,
     /// Generalized applied force P of the last evaluation.
     pub p: DVector<f64>,
-    fp: DMatrix<f64>,
     qdot: DVector<f64>,
     kterm: DVector<f64>,
     reduced: ReducedEquations,
@@ -30,17 +31,16 @@ pub struct InputSpaceSystem<'a> {
 impl<'a> InputSpaceSystem<'a> {
     /// Warm-started at the assembled configuration `q0`.
     pub fn new(model: &'a Model, forces: &'a Forces, q0: &[f64]) -> Self {
-        let (k, n) = (model.nq(), model.ny());
+        let k = model.nq();
         InputSpaceSystem {
             model,
             forces,
             fk: ForwardKinematics::new(model, q0),
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
-            fp: DMatrix::zeros(k, n),
             qdot: DVector::zeros(k),
             kterm: DVector::zeros(k),
-            reduced: ReducedEquations::new(k, n),
+            reduced: ReducedEquations::new(model),
         }
     }
 
@@ -51,11 +51,11 @@ impl<'a> InputSpaceSystem<'a> {
         y.into_iter().chain(yd).collect()
     }
 
+    /// q = f(y), q̇ and the second-order pass along it (K is not needed).
     fn kinematics(&mut self, x: &[f64]) -> Result<()> {
         let n = self.model.ny();
         let (y, yd) = x.split_at(n);
         self.fk.solve(self.model, y)?;
-        self.fk.f_prime_into(self.model, &mut self.fp)?;
         self.fk
             .k_term_into(self.model, yd, &mut self.qdot, &mut self.kterm)
     }
@@ -68,32 +68,17 @@ impl OdeSystem for InputSpaceSystem<'_> {
     }
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<()> {
         let n = self.model.ny();
-        let model = self.model;
         self.kinematics(x)?;
-        self.dynamics
-            .assemble(model, &self.fk.data, self.qdot.as_slice());
-        self.forces
-            .generalized(
-                model,
-                t,
-                self.fk.q.as_slice(),
-                self.qdot.as_slice(),
-                &self.fk.data,
-                &self.dynamics,
-                &mut self.p,
-            )
-            .map_err(|e| force_err(e, model, self.fk.q.as_slice()))?;
-        if let Err(e) = self
-            .reduced
-            .solve(&self.dynamics, &self.p, &self.fp, &self.kterm)
-        {
-            return Err(Error::numerical(
-                "input-space ODE",
-                format!("f'ᵀ M f' is not positive definite at t = {t} ({e})"),
-                model.named_configuration(self.fk.q.as_slice()),
-                None,
-            ));
-        }
+        let data = &self.fk.data;
+        self.reduced.accelerations(
+            (self.model, self.forces, t),
+            data,
+            self.qdot.as_slice(),
+            &mut self.dynamics,
+            &mut self.p,
+            ("input-space ODE", "f'ᵀ M f'"),
+        )?;
+        self.reduced.map_rows(0, &data.r_q, &data.r_dd);
         dxdt[..n].copy_from_slice(&x[n..]);
         dxdt[n..].copy_from_slice(self.reduced.rhs.as_slice());
         Ok(())

@@ -1,7 +1,8 @@
-//! The operational-space ODE (4.35) in w = (z, v) on charts, with chart transitions.
+//! The operational-space ODE (4.35) in w = (z, v) on charts, with chart
+//! transitions, solved through the constrained system (`src/formulation/reduced.rs`).
 
 use super::reduced::ReducedEquations;
-use super::{force_err, Formulation, FormulationKind};
+use super::{Formulation, FormulationKind};
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -12,7 +13,9 @@ use crate::model::Model;
 use nalgebra::DVector;
 
 /// The operational-space ODE (4.35) in w = (z, v):
-/// HᵀMH ẅ + Hᵀ(ME − S − Q^A − P) = 0, on charts with transitions.
+/// HᵀMH ẅ + Hᵀ(ME − S − Q^A − P) = 0, on charts with transitions, with
+/// ẅ = (s_q q̈ + s''[q̇, q̇], Vᵀ q̈) from q̈ of the constrained system
+/// (`src/formulation/reduced.rs`).
 #[derive(Debug, Clone)]
 pub struct OperationalSpaceSystem<'a> {
     model: &'a Model,
@@ -29,14 +32,14 @@ pub struct OperationalSpaceSystem<'a> {
 impl<'a> OperationalSpaceSystem<'a> {
     /// With a chart at the assembled configuration `q0`.
     pub fn new(model: &'a Model, forces: &'a Forces, q0: &[f64]) -> Result<Self> {
-        let (k, n) = (model.nq(), model.ny());
+        let k = model.nq();
         Ok(OperationalSpaceSystem {
             model,
             forces,
             tracker: ChartTracker::new(model, q0)?,
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
-            reduced: ReducedEquations::new(k, n),
+            reduced: ReducedEquations::new(model),
         })
     }
 
@@ -72,31 +75,19 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
         2 * self.model.ny()
     }
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<()> {
-        let n = self.model.ny();
-        let model = self.model;
+        let (m, n) = (self.model.nz(), self.model.ny());
         self.kinematics(x)?;
         let ev = &self.tracker.eval;
-        self.dynamics.assemble(model, &ev.data, ev.qdot.as_slice());
-        self.forces
-            .generalized(
-                model,
-                t,
-                ev.q.as_slice(),
-                ev.qdot.as_slice(),
-                &ev.data,
-                &self.dynamics,
-                &mut self.p,
-            )
-            .map_err(|e| force_err(e, model, ev.q.as_slice()))?;
-        let ev = &self.tracker.eval;
-        if let Err(e) = self.reduced.solve(&self.dynamics, &self.p, &ev.h, &ev.e) {
-            return Err(Error::numerical(
-                "operational-space ODE",
-                format!("HᵀMH is not positive definite at t = {t} ({e})"),
-                model.named_configuration(ev.q.as_slice()),
-                None,
-            ));
-        }
+        self.reduced.accelerations(
+            (self.model, self.forces, t),
+            &ev.data,
+            ev.qdot.as_slice(),
+            &mut self.dynamics,
+            &mut self.p,
+            ("operational-space ODE", "HᵀMH"),
+        )?;
+        self.reduced.map_rows(0, &ev.data.s_q, &ev.data.s_dd);
+        self.reduced.map_columns(m, &self.tracker.chart.v_mat);
         dxdt[..n].copy_from_slice(&x[n..]);
         dxdt[n..].copy_from_slice(self.reduced.rhs.as_slice());
         Ok(())

@@ -1,75 +1,117 @@
-//! The reduced equations of motion Tᵀ M T ẍ = Tᵀ (S + Q^A + P − M c) shared by the
-//! input-space and operational-space ODEs.
+//! The right-hand side shared by the input-space (4.23) and operational-space
+//! (4.35) ODEs, through the factorisation of the constrained system.
+//!
+//! Both reduced equations have the form Tᵀ M T ẍ = Tᵀ (S + Q^A + P − M c), with T
+//! the k × n velocity map (f' or H, whose columns span ker Φ_q), c the
+//! velocity-product acceleration (K or E), q̇ = T ẋ and q̈ = T ẍ + c. Their q̈ is the
+//! solution of the constrained equations
+//!
+//! ```text
+//! [ M    Φ_qᵀ ] [ q̈ ]   [ S + Q^A + P   ]
+//! [ Φ_q  0    ] [ λ  ] = [ −Φ''[q̇, q̇]   ]
+//! ```
+//!
+//! (Φ_q q̈ = Φ_q c = −Φ''[q̇, q̇], and Tᵀ(M q̈ − S − Q^A − P) = 0 because ker Tᵀ = range
+//! Φ_qᵀ), so they are solved with the one factorisation of the Baumgarte DAE
+//! ([`ConstrainedSolve`]: Cholesky of M + ρΦ_qᵀΦ_q and the nc × nc Schur complement)
+//! instead of forming Tᵀ M T (k²n) and factoring it. ẍ follows from q̈ by the left
+//! inverse of T, through the second derivatives the kinematics already has: ÿ = r_q q̈ +
+//! r''[q̇, q̇] for the inputs, and for w = (z, v) on a chart, z̈ = s_q q̈ + s''[q̇, q̇] and
+//! v̈ = Vᵀ q̈ (v = v̄ + Vᵀ(q − q̄)). This is the same ẍ (to the chart's B tolerance),
+//! for O(k³/6 + k²nc) instead of O(k²n + kn² + n³/6), and needs neither f' nor the
+//! products with T.
 
+use super::force_err;
+use crate::dynamics::constrained::ConstrainedSolve;
+use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
-use crate::math::linalg::{CholeskyWorkspace, LinalgError};
+use crate::error::{Error, Result};
+use crate::model::data::Data;
+use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
 
-/// The reduced equations of motion shared by the input-space (4.23) and
-/// operational-space (4.35) ODEs: with T the k × n velocity map (f' or H) and c the
-/// velocity-product acceleration (K or E), q̇ = T ẋ, q̈ = T ẍ + c and
-/// Tᵀ M T ẍ = Tᵀ (S + Q^A + P − M c). Preallocated scratch; no allocation.
+/// Preallocated scratch of a reduced right-hand side: the constrained solve and
+/// the q̈ and ẍ of the last evaluation.
 #[derive(Debug, Clone)]
 pub(crate) struct ReducedEquations {
+    solver: ConstrainedSolve,
+    f: DVector<f64>,
     g: DVector<f64>,
-    mt: DMatrix<f64>,
-    mbar: DMatrix<f64>,
+    lambda: DVector<f64>,
+    /// q̈ of the last evaluation.
+    qdd: Vec<f64>,
+    /// ẍ of the last evaluation.
     pub(crate) rhs: DVector<f64>,
-    chol: CholeskyWorkspace,
 }
 
 impl ReducedEquations {
-    pub(crate) fn new(k: usize, n: usize) -> Self {
+    pub(crate) fn new(model: &Model) -> Self {
+        let (k, nc, n) = (model.nq(), model.nc(), model.ny());
         ReducedEquations {
-            g: DVector::zeros(k),
-            mt: DMatrix::zeros(k, n),
-            mbar: DMatrix::zeros(n, n),
+            solver: ConstrainedSolve::for_model(model),
+            f: DVector::zeros(k),
+            g: DVector::zeros(nc),
+            lambda: DVector::zeros(nc),
+            qdd: vec![0.0; k],
             rhs: DVector::zeros(n),
-            chol: CholeskyWorkspace::new(n),
         }
     }
 
-    /// Solve for ẍ (left in `self.rhs`); the factorisation's error if Tᵀ M T is not
-    /// positive definite.
-    pub(crate) fn solve(
+    /// M, S, Q^A (into `dynamics`) and P (into `p`) at (`data.q`, `qdot`), and q̈ of
+    /// the constrained equations with Φ_q and Φ''[q̇, q̇] from `data` (its Jacobians
+    /// and second-order pass along q̇ up to date). `formulation` and `reduced` name
+    /// the equations in the error.
+    pub(crate) fn accelerations(
         &mut self,
-        dynamics: &Dynamics,
-        p: &DVector<f64>,
-        t: &DMatrix<f64>,
-        c: &DVector<f64>,
-    ) -> Result<(), LinalgError> {
-        let (k, n) = t.shape();
-        for i in 0..k {
-            let mut mc = 0.0;
-            for j in 0..k {
-                mc += dynamics.m[(i, j)] * c[j];
-            }
-            self.g[i] = dynamics.velocity_product[i] + dynamics.qa[i] + p[i] - mc;
+        (model, forces, t): (&Model, &Forces, f64),
+        data: &Data,
+        qdot: &[f64],
+        dynamics: &mut Dynamics,
+        p: &mut DVector<f64>,
+        (formulation, reduced): (&str, &str),
+    ) -> Result<()> {
+        let q = data.q.as_slice();
+        dynamics.assemble(model, data, qdot);
+        forces
+            .generalized(model, t, q, qdot, data, dynamics, p)
+            .map_err(|e| force_err(e, model, q))?;
+        for i in 0..self.f.len() {
+            self.f[i] = dynamics.velocity_product[i] + dynamics.qa[i] + p[i];
         }
-        for i in 0..k {
-            for col in 0..n {
-                let mut v = 0.0;
-                for j in 0..k {
-                    v += dynamics.m[(i, j)] * t[(j, col)];
-                }
-                self.mt[(i, col)] = v;
-            }
+        for (g, &a) in self.g.iter_mut().zip(data.phi_dd.iter()) {
+            *g = -a;
         }
-        for a in 0..n {
-            let mut r = 0.0;
-            for i in 0..k {
-                r += t[(i, a)] * self.g[i];
-            }
-            self.rhs[a] = r;
-            for b in 0..n {
-                let mut v = 0.0;
-                for i in 0..k {
-                    v += t[(i, a)] * self.mt[(i, b)];
-                }
-                self.mbar[(a, b)] = v;
-            }
+        let solved = self.solver.solve(
+            &dynamics.m,
+            &data.phi_q,
+            &self.f,
+            &self.g,
+            &mut self.qdd,
+            &mut self.lambda,
+        );
+        solved.map_err(|e| {
+            Error::numerical(
+                formulation,
+                format!("{reduced} is not positive definite at t = {t}: the constrained system [M Φ_qᵀ; Φ_q 0] is singular ({e})"),
+                model.named_configuration(q),
+                Some("M must be positive definite on ker Φ_q: check masses and inertias, and that the configuration is not a constraint singularity".into()),
+            )
+        })
+    }
+
+    /// ẍ_{start + i} = Σ_j a_ij q̈_j + c_i for the rows of `a` (the rows of r_q or s_q
+    /// and r''[q̇, q̇] or s''[q̇, q̇]).
+    pub(crate) fn map_rows(&mut self, start: usize, a: &DMatrix<f64>, c: &DVector<f64>) {
+        for i in 0..a.nrows() {
+            let v: f64 = a.row(i).iter().zip(&self.qdd).map(|(a, q)| a * q).sum();
+            self.rhs[start + i] = v + c[i];
         }
-        self.chol.factor(&self.mbar)?;
-        self.chol.solve_in_place(self.rhs.as_mut_slice())
+    }
+
+    /// ẍ_{start + i} = Σ_j v_ji q̈_j for the columns of `v` (Vᵀ q̈).
+    pub(crate) fn map_columns(&mut self, start: usize, v: &DMatrix<f64>) {
+        for (i, col) in v.column_iter().enumerate() {
+            self.rhs[start + i] = col.iter().zip(&self.qdd).map(|(a, q)| a * q).sum();
+        }
     }
 }
