@@ -41,8 +41,14 @@ use nalgebra::{DMatrix, DVector};
 /// The sparsity of a factored matrix.
 #[derive(Debug, Clone)]
 enum Pattern {
-    /// Dense: Cholesky L Lᵀ, column-major, L in the lower triangle.
-    Dense,
+    /// Dense: Cholesky L Lᵀ, column-major, L in the lower triangle. `divide`: the
+    /// solves divide by L_ii as the LU oracle does (M of an unconstrained chain,
+    /// where the two then agree to 1e-12 even at cond M ≈ 1e4, 16 links), instead
+    /// of multiplying by 1 / L_ii (faster: a division's latency chains the solves).
+    Dense {
+        /// Divide instead of multiplying by the reciprocal.
+        divide: bool,
+    },
     /// A joint tree: entry (i, j) is zero unless j is an ancestor of i or i of j.
     /// Branch-sparse LᵀL factorisation (Featherstone 2008, §6.5, Table 6.3), in
     /// place and row-major: row i holds L_ij for j = i and the ancestors of i.
@@ -64,17 +70,15 @@ struct Factor {
     n: usize,
     pattern: Pattern,
     l: Vec<f64>,
-    /// 1 / L_ii: the tree solves multiply (a division's latency would chain them);
-    /// the dense ones divide, as the LU oracle does, which keeps the two equal to
-    /// 1e-12 on ill-conditioned chains (cond M ≈ 1e4 at 16 links).
+    /// 1 / L_ii.
     inv: Vec<f64>,
 }
 
 impl Factor {
-    fn dense(n: usize) -> Self {
+    fn dense(n: usize, divide: bool) -> Self {
         Factor {
             n,
-            pattern: Pattern::Dense,
+            pattern: Pattern::Dense { divide },
             l: vec![0.0; n * n],
             inv: vec![0.0; n],
         }
@@ -170,11 +174,11 @@ impl Factor {
         let (l, inv) = (&self.l, &self.inv);
         let Pattern::Tree { order, anc, start } = &self.pattern else {
             // L y = b (column oriented), then Lᵀ x = y (dot-product oriented).
-            let _ = inv;
+            let divide = matches!(self.pattern, Pattern::Dense { divide: true });
             for k in 0..n {
                 let col = &l[k * n..(k + 1) * n];
-                b[k] /= col[k];
-                let bk = b[k];
+                let bk = if divide { b[k] / col[k] } else { b[k] * inv[k] };
+                b[k] = bk;
                 if bk != 0.0 {
                     for i in (k + 1)..n {
                         b[i] -= col[i] * bk;
@@ -187,7 +191,7 @@ impl Factor {
                 for i in (k + 1)..n {
                     s -= col[i] * b[i];
                 }
-                b[k] = s / col[k];
+                b[k] = if divide { s / col[k] } else { s * inv[k] };
             }
             return;
         };
@@ -269,13 +273,17 @@ pub struct ConstrainedSolve {
     kkt_rhs: DVector<f64>,
     /// Whether the last solve fell back to the LU of the augmented matrix.
     pub used_fallback: bool,
+    /// One step of iterative refinement after the solve (default on: it gives
+    /// back the digits the augmentation costs; the reduced formulations, which
+    /// need 1e-10, not 1e-12, switch it off).
+    pub refinement: bool,
 }
 
 impl ConstrainedSolve {
     /// For k coordinates and nc constraints, with no tree structure (M factored as
     /// a dense matrix).
     pub fn new(k: usize, nc: usize) -> Self {
-        Self::with_factor(k, nc, Factor::dense(k))
+        Self::with_factor(k, nc, Factor::dense(k, nc == 0))
     }
 
     /// For `model`: without constraints M is factored along the joint tree
@@ -284,7 +292,7 @@ impl ConstrainedSolve {
         let (k, nc) = (model.nq(), model.nc());
         let fm = match joint_tree(model) {
             Some((order, anc)) if nc == 0 => Factor::tree(order, &anc),
-            _ => Factor::dense(k),
+            _ => Factor::dense(k, nc == 0),
         };
         Self::with_factor(k, nc, fm)
     }
@@ -294,7 +302,7 @@ impl ConstrainedSolve {
             k,
             nc,
             fm,
-            fc: Factor::dense(nc),
+            fc: Factor::dense(nc, false),
             y: vec![0.0; k * nc],
             rhs: vec![0.0; k],
             res: vec![0.0; k],
@@ -306,6 +314,7 @@ impl ConstrainedSolve {
             lu: LuWorkspace::new(k + nc),
             kkt_rhs: DVector::zeros(k + nc),
             used_fallback: false,
+            refinement: true,
         }
     }
 
@@ -325,7 +334,9 @@ impl ConstrainedSolve {
         if self.factor(m, phi_q).is_ok() {
             let (f, g) = (f.as_slice(), g.as_slice());
             self.apply(phi_q, f, g, x, lambda.as_mut_slice());
-            self.refine(m, phi_q, f, g, x, lambda.as_mut_slice());
+            if self.refinement {
+                self.refine(m, phi_q, f, g, x, lambda.as_mut_slice());
+            }
             return Ok(());
         }
         self.used_fallback = true;

@@ -47,8 +47,12 @@ pub(crate) struct ReducedEquations {
 impl ReducedEquations {
     pub(crate) fn new(model: &Model) -> Self {
         let (k, nc, n) = (model.nq(), model.nc(), model.ny());
+        let mut solver = ConstrainedSolve::for_model(model);
+        // without refinement ẍ equals the former reduced solve to 1e-12 here
+        // (tests/simulation.rs asks 1e-10)
+        solver.refinement = false;
         ReducedEquations {
-            solver: ConstrainedSolve::for_model(model),
+            solver,
             f: DVector::zeros(k),
             g: DVector::zeros(nc),
             lambda: DVector::zeros(nc),
