@@ -524,43 +524,35 @@ fn machine_load() -> String {
     )
 }
 
-fn report() {
-    eprintln!("== machine: {}", machine_load());
-    let loader = model("material_loader.yaml");
-    let forces = free_fall_forces(&loader);
-    let worst = verify_closed_form(&loader, &forces, 20);
-    eprintln!(
-        "== closed-form loader dynamics verified against the library at q0 and 20 random states"
-    );
-    eprintln!(
-        "   largest relative error: M {:.1e}, S {:.1e}, Q^A {:.1e}, Φ {:.1e}, Φ_q {:.1e}, Φ'' {:.1e}, q̈ {:.1e} (tolerance {TOL:e})",
-        worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6]
-    );
+/// Per-call times of the loader's right-hand sides, generic and hand-written (ns).
+struct LoaderTimes {
+    hand: f64,
+    baumgarte: f64,
+    input: f64,
+    operational: f64,
+}
 
-    let (q0, qd0) = loader_state(&loader);
-    let n = 100_000;
-
-    // Generic formulations.
-    let mut bs = BaumgarteSystem::new(&loader, &forces);
+/// The three generic formulations and the hand-written closed form at the same state.
+fn time_loader_formulations(loader: &Model, forces: &Forces, n: usize) -> LoaderTimes {
+    let (q0, qd0) = loader_state(loader);
+    let mut bs = BaumgarteSystem::new(loader, forces);
     let xb = bs.initial_state(&q0, &qd0);
     let mut db = vec![0.0; xb.len()];
-    let t_baum = time_per_call(|| bs.rhs(0.0, black_box(&xb), &mut db).expect("rhs"), n);
-    let mut is = InputSpaceSystem::new(&loader, &forces, &q0);
+    let baumgarte = time_per_call(|| bs.rhs(0.0, black_box(&xb), &mut db).expect("rhs"), n);
+    let mut is = InputSpaceSystem::new(loader, forces, &q0);
     let xi = is.initial_state(&q0, &qd0);
     let mut di = vec![0.0; xi.len()];
-    let t_input = time_per_call(|| is.rhs(0.0, black_box(&xi), &mut di).expect("rhs"), n);
-    let mut os = OperationalSpaceSystem::new(&loader, &forces, &q0).expect("chart");
+    let input = time_per_call(|| is.rhs(0.0, black_box(&xi), &mut di).expect("rhs"), n);
+    let mut os = OperationalSpaceSystem::new(loader, forces, &q0).expect("chart");
     let xo = os.initial_state(&q0, &qd0);
     let mut dox = vec![0.0; xo.len()];
-    let t_op = time_per_call(|| os.rhs(0.0, black_box(&xo), &mut dox).expect("rhs"), n);
-
-    // Hand-written.
+    let operational = time_per_call(|| os.rhs(0.0, black_box(&xo), &mut dox).expect("rhs"), n);
     let (mut qa, mut qda) = ([0.0; K], [0.0; K]);
     qa.copy_from_slice(&q0);
     qda.copy_from_slice(&qd0);
     let mut terms = LoaderTerms::default();
     let mut qdd = [0.0; K];
-    let t_hand = time_per_call(
+    let hand = time_per_call(
         || {
             black_box(hand_baumgarte_qdd(
                 black_box(&qa),
@@ -571,65 +563,78 @@ fn report() {
         },
         n,
     );
-    let t_hand_terms = time_per_call(
-        || loader_terms(black_box(&qa), black_box(&qda), &mut terms),
-        n,
-    );
-    let mut data = Data::new(&loader);
-    let mut dynamics = Dynamics::new(&loader);
-    let t_lib_terms = time_per_call(
-        || dynamics.update(&loader, &mut data, black_box(&q0), black_box(&qd0)),
-        n,
-    );
+    LoaderTimes {
+        hand,
+        baumgarte,
+        input,
+        operational,
+    }
+}
 
-    // Breakdown of Dynamics::update.
-    let t_jac = time_per_call(|| data.update_jacobians(&loader, black_box(&q0)), n);
+/// The stages of the generic Baumgarte right-hand side, as `BaumgarteSystem` runs
+/// them (kinematic Jacobians, second-order pass, CRBA + RNEA, forces, structured
+/// solve), against the hand-written terms and the hand-coded dense solve.
+fn report_loader_stages(loader: &Model, forces: &Forces, n: usize) {
+    let (q0, qd0) = loader_state(loader);
+    let (mut qa, mut qda) = ([0.0; K], [0.0; K]);
+    qa.copy_from_slice(&q0);
+    qda.copy_from_slice(&qd0);
+    let mut terms = LoaderTerms::default();
+    let t_hand_terms = time_per_call(
+        || {
+            loader_terms(black_box(&qa), black_box(&qda), &mut terms);
+            black_box(&terms);
+        },
+        n,
+    );
+    let mut data = Data::new(loader);
+    let mut dynamics = Dynamics::new(loader);
+    let t_jac = time_per_call(
+        || data.update_kinematic_jacobians(loader, black_box(&q0)),
+        n,
+    );
     let t_2nd = time_per_call(
-        || data.update_second_order(&loader, black_box(&q0), black_box(&qd0)),
+        || data.update_second_order(loader, black_box(&q0), black_box(&qd0)),
         n,
     );
     let t_asm = time_per_call(
-        || dynamics.assemble(&loader, black_box(&data), black_box(&qd0)),
+        || dynamics.assemble_at(loader, black_box(&q0), black_box(&qd0)),
         n,
     );
-
-    // Forces and the KKT solve at the same state (library LU and the hand-coded one).
-    dynamics.update(&loader, &mut data, &q0, &qd0);
     let mut p = nalgebra::DVector::zeros(K);
     let t_forces = time_per_call(
         || {
             forces
-                .generalized(&loader, 0.0, black_box(&q0), &qd0, &data, &dynamics, &mut p)
+                .generalized(loader, 0.0, black_box(&q0), &qd0, &data, &dynamics, &mut p)
                 .expect("forces")
         },
         n,
     );
-    let mut kkt = nalgebra::DMatrix::zeros(NK, NK);
+    let f = nalgebra::DVector::from_fn(K, |i, _| 1.0 + i as f64);
+    let g = nalgebra::DVector::from_fn(NC, |i, _| 1.0 - i as f64);
+    let (mut x, mut lambda) = (vec![0.0; K], nalgebra::DVector::zeros(NC));
+    let mut solver = compound::dynamics::constrained::ConstrainedSolve::for_model(loader);
+    let t_solve = time_per_call(
+        || {
+            solver
+                .solve(&dynamics.m, &data.phi_q, &f, &g, &mut x, &mut lambda)
+                .expect("solve")
+        },
+        n,
+    );
     let mut kkt_a = [[0.0; NK]; NK];
-    for i in 0..NK {
-        for j in 0..NK {
-            let v = match (i < K, j < K) {
+    for (i, row) in kkt_a.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = match (i < K, j < K) {
                 (true, true) => dynamics.m[(i, j)],
                 (false, true) => data.phi_q[(i - K, j)],
                 (true, false) => data.phi_q[(j - K, i)],
                 (false, false) => 0.0,
             };
-            kkt[(i, j)] = v;
-            kkt_a[i][j] = v;
         }
     }
     let kkt_b: [f64; NK] = std::array::from_fn(|i| 1.0 + i as f64);
-    let mut lu = compound::math::linalg::LuWorkspace::new(NK);
-    let mut rhs = kkt_b;
-    let t_lu = time_per_call(
-        || {
-            rhs = kkt_b;
-            lu.factor(black_box(&kkt)).expect("LU");
-            lu.solve_in_place(&mut rhs).expect("LU solve");
-        },
-        n,
-    );
-    let t_hand_lu = time_per_call(
+    let t_hand_solve = time_per_call(
         || {
             let mut a = black_box(kkt_a);
             let mut b = kkt_b;
@@ -638,60 +643,39 @@ fn report() {
         },
         n,
     );
+    eprintln!(
+        "   generic Baumgarte rhs = kinematic Jacobian pass (Φ_q, r_q, s_q) {t_jac:.1} ns + second-order pass {t_2nd:.1} ns + M, S, Q^A (CRBA, RNEA) {t_asm:.1} ns + forces {t_forces:.1} ns + structured solve {t_solve:.1} ns + fill"
+    );
+    eprintln!(
+        "   hand-written: M, S, Q^A, Φ, Φ_q, Φ'' {t_hand_terms:.1} ns; dense solve of the same 9×9 system {t_hand_solve:.1} ns"
+    );
+}
 
-    // Four-bar.
+/// The four-bar's Baumgarte right-hand side under gravity (ns).
+fn time_four_bar(n: usize) -> f64 {
     let fb = model("four_bar.yaml");
     let fb_forces = Forces::default();
     let (fq0, fqd0) = four_bar_state(&fb);
     let mut fs = BaumgarteSystem::new(&fb, &fb_forces);
     let xf = fs.initial_state(&fq0, &fqd0);
     let mut df = vec![0.0; xf.len()];
-    let t_fb = time_per_call(|| fs.rhs(0.0, black_box(&xf), &mut df).expect("rhs"), n);
+    time_per_call(|| fs.rhs(0.0, black_box(&xf), &mut df).expect("rhs"), n)
+}
 
-    // Free fall, whole runs (best of 3).
+/// Whole free-fall runs of the loader, RK4 and the paper's scheme (best of 3).
+fn report_free_fall(loader: &Model, forces: &Forces) {
     let run = |spec: IntegratorSpec| {
         let mut best = f64::INFINITY;
         let mut traj = Trajectory::default();
         for _ in 0..3 {
             let t = Instant::now();
-            traj = free_fall(&loader, &forces, spec);
+            traj = free_fall(loader, forces, spec);
             best = best.min(t.elapsed().as_secs_f64());
         }
         (best, traj)
     };
     let (t_rk4, tr_rk4) = run(IntegratorSpec::Rk4 { dt: 1e-3 });
     let (t_paper, tr_paper) = run(IntegratorSpec::Paper { dt: 1e-3 });
-
-    eprintln!("== loader dynamics, one right-hand-side evaluation (M, S, Q^A, forces, accelerations), measured in this run");
-    eprintln!("   state: q0, q̇0 = f'(y0)(0.3, 0.5, −0.4, 0.2, 0.1); forces: limits K = 100, δ = 0.01, −10 M q̇; best of 5 batches");
-    eprintln!("hand-written closed form, Baumgarte KKT      {t_hand:8.1} ns");
-    eprintln!(
-        "generic Baumgarte DAE                        {t_baum:8.1} ns   ratio to hand-written: {:.2}x",
-        t_baum / t_hand
-    );
-    eprintln!(
-        "generic input space (4.23)                   {t_input:8.1} ns   ratio to hand-written: {:.2}x",
-        t_input / t_hand
-    );
-    eprintln!(
-        "generic operational space (4.35)             {t_op:8.1} ns   ratio to hand-written: {:.2}x (target ≤ 3x: {})",
-        t_op / t_hand,
-        verdict(t_op / t_hand <= 3.0)
-    );
-    eprintln!(
-        "dynamics terms only: hand-written M, S, Q^A, Φ, Φ_q, Φ'' {t_hand_terms:8.1} ns; Dynamics::update {t_lib_terms:8.1} ns ({:.2}x)",
-        t_lib_terms / t_hand_terms
-    );
-    eprintln!(
-        "   Dynamics::update = Jacobian pass (Φ_q, r_q, s_q, J_v, J_ω) {t_jac:.1} ns + second-order pass {t_2nd:.1} ns + assembly {t_asm:.1} ns"
-    );
-    eprintln!(
-        "   generic Baumgarte rhs = Dynamics::update + forces {t_forces:.1} ns + KKT factor + solve (LuWorkspace) {t_lu:.1} ns + fill; the hand-coded dense solve of the same 9×9 system takes {t_hand_lu:.1} ns"
-    );
-    eprintln!(
-        "four-bar, generic Baumgarte DAE (gravity)    {t_fb:8.1} ns   (target ≤ 2000 ns: {}; Pinocchio/MuJoCo ≈ 2 µs)",
-        verdict(t_fb <= 2000.0)
-    );
     eprintln!("== loader free fall (§5.1), 3 s at dt = 1 ms, Baumgarte DAE, whole run (best of 3)");
     for (name, t, tr) in [
         ("RK4", t_rk4, &tr_rk4),
@@ -708,6 +692,48 @@ fn report() {
             tr.residual.last().copied().unwrap_or(f64::NAN)
         );
     }
+}
+
+/// The same-run report: the closed form verified, the loader's right-hand sides
+/// against it (issue target: each ≤ 2× the hand-written one) with the stages of
+/// the Baumgarte one, the four-bar, and whole free-fall runs.
+fn report() {
+    eprintln!("== machine: {}", machine_load());
+    let loader = model("material_loader.yaml");
+    let forces = free_fall_forces(&loader);
+    let worst = verify_closed_form(&loader, &forces, 20);
+    eprintln!(
+        "== closed-form loader dynamics verified against the library at q0 and 20 random states"
+    );
+    eprintln!(
+        "   largest relative error: M {:.1e}, S {:.1e}, Q^A {:.1e}, Φ {:.1e}, Φ_q {:.1e}, Φ'' {:.1e}, q̈ {:.1e} (tolerance {TOL:e})",
+        worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6]
+    );
+    let n = 100_000;
+    let t = time_loader_formulations(&loader, &forces, n);
+    eprintln!("== loader dynamics, one right-hand-side evaluation (M, S, Q^A, forces, accelerations), measured in this run");
+    eprintln!("   state: q0, q̇0 = f'(y0)(0.3, 0.5, −0.4, 0.2, 0.1); forces: limits K = 100, δ = 0.01, −10 M q̇; best of 5 batches");
+    eprintln!(
+        "hand-written closed form, Baumgarte KKT      {:8.1} ns",
+        t.hand
+    );
+    for (name, v) in [
+        ("generic Baumgarte DAE           ", t.baumgarte),
+        ("generic input space (4.23)      ", t.input),
+        ("generic operational space (4.35)", t.operational),
+    ] {
+        eprintln!(
+            "{name}             {v:8.1} ns   ratio to hand-written: {:.2}x (target ≤ 2x: {})",
+            v / t.hand,
+            verdict(v / t.hand <= 2.0)
+        );
+    }
+    report_loader_stages(&loader, &forces, n);
+    let t_fb = time_four_bar(n);
+    eprintln!(
+        "four-bar, generic Baumgarte DAE (gravity)    {t_fb:8.1} ns   (compare with the peers: benches/peer/compare.sh)"
+    );
+    report_free_fall(&loader, &forces);
     eprintln!("== machine after the report: {}", machine_load());
 }
 
