@@ -9,7 +9,6 @@ use common::*;
 use compound::description::urdf::compile_urdf_str;
 use compound::dynamics::Dynamics;
 use compound::kinematics::forward_kinematics::ForwardKinematics;
-use compound::model::Shape;
 use compound::{Data, Model};
 use nalgebra::{DMatrix, DVector};
 use std::process::Command;
@@ -64,37 +63,7 @@ fn assert_same_structure(file: &str, u: &Model, y: &Model) {
     // Hydraulics: coordinate, kind with its diameters or displacement, limits.
     assert_eq!(u.hydraulics.len(), 4, "{file}");
     assert_eq!(u.hydraulics, y.hydraulics, "{file}");
-    assert_eq!(u.bodies.len(), y.bodies.len(), "{file}");
-    for (bu, by) in u.bodies.iter().zip(&y.bodies) {
-        assert_eq!(bu.name, by.name, "{file}");
-        assert_eq!(bu.mass, by.mass, "{file} {}", bu.name);
-        assert_eq!(bu.com, by.com, "{file} {}", bu.name);
-        assert_eq!(bu.inertia, by.inertia, "{file} {}", bu.name);
-        assert_eq!(bu.shapes.len(), by.shapes.len(), "{file} {}", bu.name);
-        for (su, sy) in bu.shapes.iter().zip(&by.shapes) {
-            match (su, sy) {
-                // The URDF places a capsule by its centre and a turn of local z.
-                (
-                    Shape::Capsule { a, b, radius },
-                    Shape::Capsule {
-                        a: a2,
-                        b: b2,
-                        radius: r2,
-                    },
-                ) => {
-                    assert_eq!(radius, r2);
-                    for i in 0..3 {
-                        assert!(
-                            (a[i] - a2[i]).abs() < 1e-12 && (b[i] - b2[i]).abs() < 1e-12,
-                            "{file} {}: capsule {a:?}–{b:?} vs {a2:?}–{b2:?}",
-                            bu.name
-                        );
-                    }
-                }
-                _ => assert_eq!(su, sy, "{file} {}", bu.name),
-            }
-        }
-    }
+    assert_same_bodies(u, y, 1e-12, file);
     let (q0u, _) = compound::kinematics::assembly::assemble_initial(u).unwrap();
     let (q0y, _) = compound::kinematics::assembly::assemble_initial(y).unwrap();
     assert_eq!(q0u, q0y, "{file}: q0");

@@ -5,7 +5,7 @@ mod common;
 use common::*;
 use compound::description::urdf::compile_urdf_str;
 use compound::dynamics::Dynamics;
-use compound::model::{Constraint, Shape};
+use compound::model::Constraint;
 use compound::{Data, Model};
 use nalgebra::{DMatrix, Matrix3, Rotation3, Unit, Vector3};
 
@@ -50,32 +50,7 @@ fn loader_urdf_is_the_yaml_loader() {
     assert_eq!(blocks(&u), blocks(&y));
     // Bodies: same names, masses, centres of mass, inertias, and the same geometry
     // (to rounding: the capsules are placed by a quarter turn in the URDF).
-    assert_eq!(u.bodies.len(), y.bodies.len());
-    for (bu, by) in u.bodies.iter().zip(&y.bodies) {
-        assert_eq!(bu.name, by.name);
-        assert_eq!(bu.mass, by.mass, "{}", bu.name);
-        assert_eq!(bu.com, by.com, "{}", bu.name);
-        assert_eq!(bu.inertia, by.inertia, "{}", bu.name);
-        assert_eq!(bu.shapes.len(), by.shapes.len(), "{}", bu.name);
-        for (su, sy) in bu.shapes.iter().zip(&by.shapes) {
-            match (su, sy) {
-                (
-                    Shape::Capsule { a, b, radius },
-                    Shape::Capsule {
-                        a: a2,
-                        b: b2,
-                        radius: r2,
-                    },
-                ) => {
-                    assert_eq!(radius, r2);
-                    for i in 0..3 {
-                        assert!((a[i] - a2[i]).abs() < 1e-15 && (b[i] - b2[i]).abs() < 1e-15);
-                    }
-                }
-                _ => assert_eq!(su, sy, "{}", bu.name),
-            }
-        }
-    }
+    assert_same_bodies(&u, &y, 1e-15, "loader");
     // Phi, r, s, their Jacobians and M at 20 random configurations.
     let (mut du, mut dy) = (Data::new(&u), Data::new(&y));
     let (mut mu, mut my) = (Dynamics::new(&u), Dynamics::new(&y));

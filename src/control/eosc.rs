@@ -150,11 +150,16 @@ impl EoscWorkspace {
         let p = nc + m;
         d.lambda_q_into(&mut self.lam_q);
         mm(&self.lam_q, &chart.u_mat, &mut self.lam_q_u);
-        if self.lu_p.factor(&self.lam_q_u).is_err() || self.lu_p.inverse_into(&mut self.b).is_err()
-        {
+        let inverted = self
+            .lu_p
+            .factor(&self.lam_q_u)
+            .and_then(|()| self.lu_p.inverse_into(&mut self.b));
+        if let Err(e) = inverted {
             return Err(Error::numerical(
                 "controller",
-                "Λ_q U is singular: the controller's chart no longer covers the configuration",
+                format!(
+                    "Λ_q U is singular ({e}): the controller's chart no longer covers the configuration"
+                ),
                 model.named_configuration(q),
                 None,
             ));

@@ -294,10 +294,16 @@ impl ChartEvaluator {
             }
             if r >= 0.5 || it >= self.opts.max_b_iter {
                 // Not contracting fast enough: invert directly.
-                if self.lu.factor(&self.p).is_err() || self.lu.inverse_into(&mut self.b).is_err() {
+                let inverted = self
+                    .lu
+                    .factor(&self.p)
+                    .and_then(|()| self.lu.inverse_into(&mut self.b));
+                if let Err(e) = inverted {
                     return Err(self.singular(
                         model,
-                        "Λ_q U is singular: the configuration has left the chart's domain",
+                        &format!(
+                            "Λ_q U is singular ({e}): the configuration has left the chart's domain"
+                        ),
                     ));
                 }
                 it += 1;

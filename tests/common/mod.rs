@@ -68,3 +68,42 @@ pub fn bench_model(name: &str) -> Model {
         .join(name);
     compound::load_model(&p).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
+
+/// The bodies of two models of the same machine (a YAML and its URDF) are the same:
+/// names, masses, centres of mass and inertias exactly, shapes exactly except
+/// capsules, whose end points may differ by `capsule_tol` (the URDF places a capsule
+/// by its centre and a turn of local z).
+pub fn assert_same_bodies(u: &Model, y: &Model, capsule_tol: f64, label: &str) {
+    use compound::model::Shape;
+    assert_eq!(u.bodies.len(), y.bodies.len(), "{label}");
+    for (bu, by) in u.bodies.iter().zip(&y.bodies) {
+        assert_eq!(bu.name, by.name, "{label}");
+        assert_eq!(bu.mass, by.mass, "{label} {}", bu.name);
+        assert_eq!(bu.com, by.com, "{label} {}", bu.name);
+        assert_eq!(bu.inertia, by.inertia, "{label} {}", bu.name);
+        assert_eq!(bu.shapes.len(), by.shapes.len(), "{label} {}", bu.name);
+        for (su, sy) in bu.shapes.iter().zip(&by.shapes) {
+            match (su, sy) {
+                (
+                    Shape::Capsule { a, b, radius },
+                    Shape::Capsule {
+                        a: a2,
+                        b: b2,
+                        radius: r2,
+                    },
+                ) => {
+                    assert_eq!(radius, r2, "{label} {}", bu.name);
+                    for i in 0..3 {
+                        assert!(
+                            (a[i] - a2[i]).abs() < capsule_tol
+                                && (b[i] - b2[i]).abs() < capsule_tol,
+                            "{label} {}: capsule {a:?}–{b:?} vs {a2:?}–{b2:?}",
+                            bu.name
+                        );
+                    }
+                }
+                _ => assert_eq!(su, sy, "{label} {}", bu.name),
+            }
+        }
+    }
+}
