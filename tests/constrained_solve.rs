@@ -12,7 +12,7 @@
 
 mod common;
 use common::*;
-use compound::dynamics::constrained::ConstrainedSolve;
+use compound::dynamics::constrained::{ConstrainedSolve, SMALL_KKT};
 use compound::dynamics::forces::Forces;
 use compound::formulation::BaumgarteSystem;
 use compound::Model;
@@ -37,15 +37,26 @@ fn models() -> Vec<(String, Model)> {
     v
 }
 
+/// Both paths: the default (small machines eliminate the augmented matrix with
+/// partial pivoting, `SMALL_KKT`) and the structured solve forced on every model
+/// (`small_limit = 0`).
 #[test]
 fn structured_solve_equals_the_dense_lu_of_the_augmented_matrix() {
+    for small_limit in [SMALL_KKT, 0] {
+        solves_equal_the_dense_lu(small_limit);
+    }
+}
+
+fn solves_equal_the_dense_lu(small_limit: usize) {
     let mut rng = Lcg(0x5C4);
     for (name, model) in models() {
         let (k, nc) = (model.nq(), model.nc());
+        let name = format!("{name} (small_limit {small_limit})");
         let forces = Forces {
             elements: vec![Forces::limits_from_model(&model, 100.0, 0.01)],
         };
         let mut sys = BaumgarteSystem::new(&model, &forces);
+        sys.solver_mut().small_limit = small_limit;
         let mut oracle = ConstrainedSolve::new(k, nc);
         let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
         let mut worst = 0.0f64;
@@ -112,15 +123,26 @@ fn structured_solve_equals_the_dense_lu_of_the_augmented_matrix() {
 
 /// The structured path runs (no fallback to the LU) on the loader, where M is
 /// singular: M q̈ = … alone has no solution for q3, the constrained problem does.
+/// The small-system elimination (the loader's default path) gives the same q̈.
 #[test]
 fn singular_mass_matrix_goes_through_the_structured_path() {
     let model = load("material_loader.yaml");
     let forces = Forces { elements: vec![] };
     let mut sys = BaumgarteSystem::new(&model, &forces);
+    sys.solver_mut().small_limit = 0;
     let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
     let mut qdd = vec![0.0; model.nq()];
     sys.acceleration(0.0, &q0, &vec![0.1; model.nq()], &mut qdd)
         .unwrap();
+    let mut small = BaumgarteSystem::new(&model, &forces);
+    let mut qdd_small = vec![0.0; model.nq()];
+    small
+        .acceleration(0.0, &q0, &vec![0.1; model.nq()], &mut qdd_small)
+        .unwrap();
+    let scale = qdd.iter().fold(1.0_f64, |a, v| a.max(v.abs()));
+    for (a, b) in qdd.iter().zip(&qdd_small) {
+        assert!((a - b).abs() <= 1e-12 * scale, "{qdd:?} vs {qdd_small:?}");
+    }
     let q3 = model
         .coordinates
         .iter()

@@ -29,11 +29,18 @@
 //! A matrix with no tree structure (M̃ with constraints) is the same factorisation
 //! with every lower index an ancestor.
 //!
+//! Small constrained systems (k + nc ≤ [`SMALL_KKT`], the loader and the
+//! four-bar) skip all this: the augmented matrix itself is eliminated with partial
+//! pivoting on flat storage (`small_kkt.rs`), which costs less than forming M̃, Y
+//! and C at that size and needs no definiteness of M either. If its pivot test
+//! fails, the structured solve below is tried next.
+//!
 //! Should a factorisation fail (M̃ not numerically positive definite, or a
 //! non-finite entry), the solve falls back to the LU factorisation of the full
 //! augmented matrix, so that every problem the dense solve accepted is still
 //! solved, and the LU's error is the one reported otherwise.
 
+use super::small_kkt::SmallKkt;
 use crate::math::linalg::{LinalgError, LuWorkspace, DEFAULT_PIVOT_TOLERANCE};
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -277,7 +284,17 @@ pub struct ConstrainedSolve {
     /// back the digits the augmentation costs; the reduced formulations, which
     /// need 1e-10, not 1e-12, switch it off).
     pub refinement: bool,
+    /// Constrained systems with k + nc up to this size are solved by partial
+    /// pivoting on the augmented matrix ([`SMALL_KKT`] by default; 0 forces the
+    /// structured solve, as the tests do to check it on small machines).
+    pub small_limit: usize,
+    small: SmallKkt,
 }
+
+/// The default [`ConstrainedSolve::small_limit`]: up to this size (k + nc) the
+/// elimination on the augmented matrix is cheaper than the structured solve
+/// (measured with `compound bench`: the loader, k + nc = 9, and the four-bar, 5).
+pub const SMALL_KKT: usize = 12;
 
 impl ConstrainedSolve {
     /// For k coordinates and nc constraints, with no tree structure (M factored as
@@ -315,6 +332,8 @@ impl ConstrainedSolve {
             kkt_rhs: DVector::zeros(k + nc),
             used_fallback: false,
             refinement: true,
+            small_limit: SMALL_KKT,
+            small: SmallKkt::new(k, nc),
         }
     }
 
@@ -331,6 +350,15 @@ impl ConstrainedSolve {
     ) -> Result<(), LinalgError> {
         self.check_shapes(m, phi_q, f, g, x, lambda)?;
         self.used_fallback = false;
+        let small = self.nc > 0 && self.k + self.nc <= self.small_limit;
+        if small
+            && self
+                .small
+                .solve(m, phi_q, f, g, x, lambda.as_mut_slice())
+                .is_ok()
+        {
+            return Ok(());
+        }
         if self.factor(m, phi_q).is_ok() {
             let (f, g) = (f.as_slice(), g.as_slice());
             self.apply(phi_q, f, g, x, lambda.as_mut_slice());

@@ -24,6 +24,7 @@ pub mod crba;
 pub mod forces;
 pub mod proximity;
 pub mod rnea;
+mod small_kkt;
 pub mod tree;
 
 use crate::math::spatial::{Force, Inertia, Motion};

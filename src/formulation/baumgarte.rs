@@ -79,6 +79,11 @@ impl<'a> BaumgarteSystem<'a> {
         q0.iter().chain(qdot0).copied().collect()
     }
 
+    /// The constrained solve (to choose its path, e.g. `small_limit`).
+    pub fn solver_mut(&mut self) -> &mut ConstrainedSolve {
+        &mut self.solver
+    }
+
     /// Whether the last [`BaumgarteSystem::acceleration`] fell back to the dense LU
     /// of the augmented matrix (the structured solve's Cholesky failed).
     pub fn used_dense_fallback(&self) -> bool {
