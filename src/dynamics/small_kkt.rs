@@ -80,8 +80,7 @@ impl SmallKkt {
                 .max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))
                 .unwrap_or(c);
             let pivot = a[p * n + c];
-            // `!(|pivot| > threshold)` also catches a NaN pivot.
-            if !(pivot.abs() > threshold) {
+            if pivot.is_nan() || pivot.abs() <= threshold {
                 return Err(LinalgError::Singular {
                     pivot_index: c,
                     pivot,
