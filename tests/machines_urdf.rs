@@ -6,7 +6,6 @@
 
 mod common;
 use common::*;
-use compound::description::urdf::compile_urdf_str;
 use compound::dynamics::Dynamics;
 use compound::kinematics::forward_kinematics::ForwardKinematics;
 use compound::{Data, Model};
@@ -169,25 +168,8 @@ fn compound_check_says_the_same_for_yaml_and_urdf() {
 /// The crane's URDF with `from` replaced by `to`, compiled: the message, its
 /// position and the bad text.
 fn crane_err(from: &str, to: &str) -> (String, (u64, u64), String) {
-    let src = text("forestry_crane.urdf");
-    assert!(src.contains(from), "test setup: '{from}' not in the file");
-    let bad = src.replacen(from, to, 1);
-    let e = compile_urdf_str(&bad, "crane.urdf", None).expect_err("must be rejected");
-    let d = e
-        .diagnostic()
-        .cloned()
-        .unwrap_or_else(|| panic!("expected a located diagnostic, got {e}"));
-    (e.to_string(), (d.pos.line, d.pos.column), bad)
-}
-
-/// 1-based line and column of the first occurrence of `needle` in `text`.
-fn line_col(text: &str, needle: &str) -> (u64, u64) {
-    let off = text
-        .find(needle)
-        .unwrap_or_else(|| panic!("'{needle}' not found"));
-    let line = text[..off].matches('\n').count() as u64 + 1;
-    let ls = text[..off].rfind('\n').map(|i| i + 1).unwrap_or(0);
-    (line, text[ls..off].chars().count() as u64 + 1)
+    let (msg, d, bad) = urdf_rejected("forestry_crane.urdf", "crane.urdf", from, to);
+    (msg, (d.pos.line, d.pos.column), bad)
 }
 
 const BOOM: &str = "<compound:hydraulic coordinate=\"boom_cyl\" bore=\"0.125\" rod=\"0.07\"";

@@ -346,25 +346,7 @@ fn plain_urdf_defaults_and_mimic() {
 // Errors: file, line, column, and what to do.
 
 fn urdf_err(from: &str, to: &str) -> (String, compound::error::Diagnostic, String) {
-    let src = text("material_loader.urdf");
-    assert!(src.contains(from), "test setup: '{from}' not in the file");
-    let bad = src.replacen(from, to, 1);
-    let e = compile_urdf_str(&bad, "loader.urdf", None).expect_err("must be rejected");
-    let d = e
-        .diagnostic()
-        .cloned()
-        .unwrap_or_else(|| panic!("expected a located diagnostic, got {e}"));
-    (e.to_string(), d, bad)
-}
-
-/// 1-based line and column of the first occurrence of `needle` in `text`.
-fn line_col(text: &str, needle: &str) -> (u64, u64) {
-    let off = text
-        .find(needle)
-        .unwrap_or_else(|| panic!("'{needle}' not found"));
-    let line = text[..off].matches('\n').count() as u64 + 1;
-    let ls = text[..off].rfind('\n').map(|i| i + 1).unwrap_or(0);
-    (line, text[ls..off].chars().count() as u64 + 1)
+    urdf_rejected("material_loader.urdf", "loader.urdf", from, to)
 }
 
 #[test]

@@ -16,6 +16,7 @@
 use crate::kinematics::maps::body_poses;
 use crate::math::spatial::{Inertia, Motion};
 use crate::math::{mat_mul, mat_vec, transpose, Mat3, Pose, Vec3};
+use crate::model::columns::single_column;
 use crate::model::{JointKind, Model};
 
 /// Preallocated spatial quantities of the tree at (q, q̇).
@@ -59,14 +60,11 @@ impl SpatialTree {
             let centre = self.poses[b].trans;
             let mut vel = self.velocity[p];
             match j.kind {
-                JointKind::Revolute { axis } => {
+                JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
                     let c = j.coords[0].0;
-                    self.columns[c] = Motion::rotation_about(mat_vec(&a, &axis), &centre);
-                    vel = vel.add_scaled(&self.columns[c], qdot[c]);
-                }
-                JointKind::Prismatic { axis } => {
-                    let c = j.coords[0].0;
-                    self.columns[c] = Motion::translation(mat_vec(&a, &axis));
+                    if let Some(s) = single_column(&j.kind, &a, &centre) {
+                        self.columns[c] = s;
+                    }
                     vel = vel.add_scaled(&self.columns[c], qdot[c]);
                 }
                 JointKind::Fixed => {}

@@ -26,7 +26,7 @@
 
 use crate::kinematics::maps::D8;
 use crate::math::spatial::Motion;
-use crate::math::{cross, mat_mul, mat_vec, Pose};
+use crate::math::{cross, mat_mul, mat_vec, Mat3, Pose, Vec3};
 use crate::model::{JointKind, Model};
 use num_dual::Dual2_64;
 
@@ -35,18 +35,21 @@ use num_dual::Dual2_64;
 /// that are not joint coordinates are left untouched). `cols.len()` is `model.nq()`.
 pub fn joint_columns(model: &Model, poses: &[Pose<f64>], cols: &mut [Motion]) {
     for j in &model.joints {
-        match j.kind {
-            JointKind::Revolute { axis } => {
-                let a = mat_mul(&poses[j.parent.0].rot, &j.origin.rot);
-                let centre = poses[j.child.0].trans;
-                cols[j.coords[0].0] = Motion::rotation_about(mat_vec(&a, &axis), &centre);
-            }
-            JointKind::Prismatic { axis } => {
-                let a = mat_mul(&poses[j.parent.0].rot, &j.origin.rot);
-                cols[j.coords[0].0] = Motion::translation(mat_vec(&a, &axis));
-            }
-            JointKind::Fixed | JointKind::Spherical => {}
+        let a = mat_mul(&poses[j.parent.0].rot, &j.origin.rot);
+        if let Some(s) = single_column(&j.kind, &a, &poses[j.child.0].trans) {
+            cols[j.coords[0].0] = s;
         }
+    }
+}
+
+/// The column of a one-coordinate joint with joint frame rotation `a` (ground
+/// coordinates, A = R_parent O.R) and centre `centre`: revolute about axis a:
+/// (A a, p × A a); prismatic along a: (0, A a). `None` for fixed and spherical joints.
+pub fn single_column(kind: &JointKind, a: &Mat3<f64>, centre: &Vec3<f64>) -> Option<Motion> {
+    match kind {
+        JointKind::Revolute { axis } => Some(Motion::rotation_about(mat_vec(a, axis), centre)),
+        JointKind::Prismatic { axis } => Some(Motion::translation(mat_vec(a, axis))),
+        JointKind::Fixed | JointKind::Spherical => None,
     }
 }
 

@@ -144,6 +144,39 @@ fn mul_tr(a: &Mat3<f64>, b: &Mat3<f64>) -> Mat3<f64> {
     w
 }
 
+/// A body's rotation and centre of mass in one chunk's jets, with the rotation's
+/// value.
+struct BodyJet<'a> {
+    rot: &'a Mat3<D8>,
+    com: &'a Vec3<D8>,
+    rot_value: &'a Mat3<f64>,
+}
+
+impl BodyJet<'_> {
+    /// Write body `b`'s J_v (centre of mass) and J_ω = vee(∂R/∂q_j Rᵀ) entries for
+    /// its coordinates `cols` that lie in the chunk `chunk`.
+    fn scatter(
+        &self,
+        b: usize,
+        cols: &[usize],
+        chunk: std::ops::Range<usize>,
+        jv: &mut DMatrix<f64>,
+        jw: &mut DMatrix<f64>,
+    ) {
+        for &col in cols.iter().filter(|c| chunk.contains(c)) {
+            let i = col - chunk.start;
+            for a in 0..3 {
+                jv[(3 * b + a, col)] = eps(&self.com[a], i);
+            }
+            let dr = map3(self.rot, |x| x.eps[i]);
+            let w = vee_skew(&mul_tr(&dr, self.rot_value));
+            for a in 0..3 {
+                jw[(3 * b + a, col)] = w[a];
+            }
+        }
+    }
+}
+
 /// The coordinates each body's pose depends on (structural sparsity).
 pub fn body_coordinates(model: &Model) -> Vec<Vec<usize>> {
     crate::model::sparsity::ancestor_coordinates(model)
@@ -337,23 +370,19 @@ impl Data {
             if !sp.active[chunk][b] {
                 continue;
             }
-            let pose = &self.poses8[b];
             let c = com_position(model, &self.poses8, b);
-            let rre = self.rot[b];
-            for &col in &sp.body_coords[b] {
-                if col < start || col >= end {
-                    continue;
-                }
-                let i = col - start;
-                for a in 0..3 {
-                    self.jv[(3 * b + a, col)] = eps(&c[a], i);
-                }
-                let dr = map3(&pose.rot, |x| x.eps[i]);
-                let w = vee_skew(&mul_tr(&dr, &rre));
-                for a in 0..3 {
-                    self.jw[(3 * b + a, col)] = w[a];
-                }
-            }
+            let jet = BodyJet {
+                rot: &self.poses8[b].rot,
+                com: &c,
+                rot_value: &self.rot[b],
+            };
+            jet.scatter(
+                b,
+                &sp.body_coords[b],
+                start..end,
+                &mut self.jv,
+                &mut self.jw,
+            );
         }
     }
 
@@ -415,20 +444,18 @@ impl Data {
                 let pose = &self.poses8[b];
                 let c = com_position(model, &self.poses8, b);
                 let rre = map3(&pose.rot, |x| x.re);
-                for &col in &self.body_coords[b] {
-                    if col < start || col >= end {
-                        continue;
-                    }
-                    let i = col - start;
-                    for a in 0..3 {
-                        self.jv[(3 * b + a, col)] = eps(&c[a], i);
-                    }
-                    let dr = map3(&pose.rot, |x| x.eps[i]);
-                    let w = vee_skew(&mul_tr(&dr, &rre));
-                    for a in 0..3 {
-                        self.jw[(3 * b + a, col)] = w[a];
-                    }
-                }
+                let jet = BodyJet {
+                    rot: &pose.rot,
+                    com: &c,
+                    rot_value: &rre,
+                };
+                jet.scatter(
+                    b,
+                    &self.body_coords[b],
+                    start..end,
+                    &mut self.jv,
+                    &mut self.jw,
+                );
                 if start == 0 {
                     self.rot[b] = rre;
                     self.origin[b] = pose.trans.map(|x| x.re);

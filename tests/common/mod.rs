@@ -107,3 +107,34 @@ pub fn assert_same_bodies(u: &Model, y: &Model, capsule_tol: f64, label: &str) {
         }
     }
 }
+
+/// The 1-based line and column (in characters) of the first `needle` in `text`.
+pub fn line_col(text: &str, needle: &str) -> (u64, u64) {
+    let off = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("'{needle}' not found"));
+    let line = text[..off].matches('\n').count() as u64 + 1;
+    let ls = text[..off].rfind('\n').map(|i| i + 1).unwrap_or(0);
+    (line, text[ls..off].chars().count() as u64 + 1)
+}
+
+/// The shipped URDF `file` with `from` replaced by `to`, compiled as `shown_as`: it
+/// must be rejected with a located diagnostic. Returns the message, the diagnostic
+/// and the bad text.
+pub fn urdf_rejected(
+    file: &str,
+    shown_as: &str,
+    from: &str,
+    to: &str,
+) -> (String, compound::error::Diagnostic, String) {
+    let src = text(file);
+    assert!(src.contains(from), "test setup: '{from}' not in {file}");
+    let bad = src.replacen(from, to, 1);
+    let e = compound::description::urdf::compile_urdf_str(&bad, shown_as, None)
+        .expect_err("must be rejected");
+    let d = e
+        .diagnostic()
+        .cloned()
+        .unwrap_or_else(|| panic!("expected a located diagnostic, got {e}"));
+    (e.to_string(), d, bad)
+}
