@@ -13,7 +13,8 @@
 //!
 //! (Φ_q q̈ = Φ_q c = −Φ''[q̇, q̇], and Tᵀ(M q̈ − S − Q^A − P) = 0 because ker Tᵀ = range
 //! Φ_qᵀ), so they are solved with the one factorisation of the Baumgarte DAE
-//! ([`ConstrainedSolve`]: Cholesky of M + ρΦ_qᵀΦ_q and the nc × nc Schur complement)
+//! ([`ConstrainedSolve`]: elimination of the augmented matrix for small machines,
+//! else Cholesky of M + ρΦ_qᵀΦ_q and the nc × nc Schur complement)
 //! instead of forming Tᵀ M T (k²n) and factoring it. ẍ follows from q̈ by the left
 //! inverse of T, through the second derivatives the kinematics already has: ÿ = r_q q̈ +
 //! r''[q̇, q̇] for the inputs, and for w = (z, v) on a chart, z̈ = s_q q̈ + s''[q̇, q̇] and
