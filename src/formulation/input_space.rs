@@ -32,10 +32,12 @@ impl<'a> InputSpaceSystem<'a> {
     /// Warm-started at the assembled configuration `q0`.
     pub fn new(model: &'a Model, forces: &'a Forces, q0: &[f64]) -> Self {
         let k = model.nq();
+        let mut fk = ForwardKinematics::new(model, q0);
+        fk.opts.body_jacobians = super::needs_body_jacobians(forces);
         InputSpaceSystem {
             model,
             forces,
-            fk: ForwardKinematics::new(model, q0),
+            fk,
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
             qdot: DVector::zeros(k),

@@ -33,10 +33,12 @@ impl<'a> OperationalSpaceSystem<'a> {
     /// With a chart at the assembled configuration `q0`.
     pub fn new(model: &'a Model, forces: &'a Forces, q0: &[f64]) -> Result<Self> {
         let k = model.nq();
+        let mut tracker = ChartTracker::new(model, q0)?;
+        tracker.eval.opts.body_jacobians = super::needs_body_jacobians(forces);
         Ok(OperationalSpaceSystem {
             model,
             forces,
-            tracker: ChartTracker::new(model, q0)?,
+            tracker,
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
             reduced: ReducedEquations::new(model),

@@ -143,6 +143,10 @@ pub struct ChartOptions {
     pub max_b_iter: usize,
     /// Use the tangent predictor u ← u + B(Λ_q V Δv − [0; Δz]) (from Eq. 4.27) before iterating.
     pub predictor: bool,
+    /// Fill the body Jacobians J_v, J_ω of [`ChartEvaluator::data`] at the solution
+    /// (default true). Only proximity forces read them; the operational-space
+    /// ODE switches them off when its forces do not.
+    pub body_jacobians: bool,
 }
 
 impl Default for ChartOptions {
@@ -153,6 +157,7 @@ impl Default for ChartOptions {
             max_u_iter: 30,
             max_b_iter: 8,
             predictor: true,
+            body_jacobians: true,
         }
     }
 }
@@ -401,7 +406,7 @@ impl ChartEvaluator {
             }
             if res > 0.5 * prev && !refreshed {
                 // Chord iteration contracting poorly: refresh B at the current q.
-                self.data.update_jacobians(model, self.q.as_slice());
+                self.update_jacobians(model);
                 self.data.lambda_q_into(&mut self.lam_q);
                 self.update_b(model, chart)?;
                 refreshed = true;
@@ -416,7 +421,7 @@ impl ChartEvaluator {
             iters += 1;
         }
         // Jacobians at the solution; B by Newton–Schulz (Eq. 4.38).
-        self.data.update_jacobians(model, self.q.as_slice());
+        self.update_jacobians(model);
         self.data.lambda_q_into(&mut self.lam_q);
         self.last_b_iterations = self.update_b(model, chart)?;
         mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
@@ -425,6 +430,16 @@ impl ChartEvaluator {
         self.last_u_iterations = iters;
         self.valid = true;
         Ok(iters)
+    }
+
+    /// Φ_q, s_q (and the body Jacobians if [`ChartOptions::body_jacobians`]) at q.
+    fn update_jacobians(&mut self, model: &Model) {
+        if self.opts.body_jacobians {
+            self.data.update_jacobians(model, self.q.as_slice());
+        } else {
+            self.data
+                .update_kinematic_jacobians(model, self.q.as_slice());
+        }
     }
 
     /// H(w) = [U B [0; I_m], (I − U B Λ_q) V] (k × n), Eq. (4.28), at the last solve.

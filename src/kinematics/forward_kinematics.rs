@@ -18,6 +18,10 @@ pub struct ForwardOptions {
     /// Smallest acceptable |pivot| / max |Ω_q| in the LU of Ω_q: below it the
     /// configuration is reported as singular (|Ω_q| = 0, Eq. 4.10).
     pub singular_tol: f64,
+    /// Fill the body Jacobians J_v, J_ω of [`ForwardKinematics::data`] (default
+    /// true). Only proximity forces read them; the input-space ODE switches them
+    /// off when its forces do not.
+    pub body_jacobians: bool,
 }
 
 impl Default for ForwardOptions {
@@ -26,6 +30,7 @@ impl Default for ForwardOptions {
             tol: 1e-12,
             max_iter: 25,
             singular_tol: 1e-9,
+            body_jacobians: true,
         }
     }
 }
@@ -73,7 +78,8 @@ impl ForwardKinematics {
     }
 
     /// Solve Ω(q, y) = 0 from the current warm start. On success `self.q` is f(y)
-    /// and `self.data` holds Jacobians at it; returns the Newton iterations used.
+    /// and `self.data` holds Jacobians at it (Φ_q, r_q, s_q, and the body
+    /// Jacobians if [`ForwardOptions::body_jacobians`]); returns the Newton iterations used.
     pub fn solve(&mut self, model: &Model, y: &[f64]) -> Result<usize> {
         if self.lu.tolerance() != self.opts.singular_tol {
             self.lu.set_tolerance(self.opts.singular_tol).map_err(|e| {
@@ -88,7 +94,12 @@ impl ForwardKinematics {
         let nc = model.nc();
         let n = model.ny();
         for it in 0..=self.opts.max_iter {
-            self.data.update_jacobians(model, self.q.as_slice());
+            if self.opts.body_jacobians {
+                self.data.update_jacobians(model, self.q.as_slice());
+            } else {
+                self.data
+                    .update_kinematic_jacobians(model, self.q.as_slice());
+            }
             for i in 0..nc {
                 self.rhs[i] = -self.data.phi[i];
             }

@@ -194,6 +194,34 @@ fn check_finite(
     Ok(())
 }
 
+/// max |a_ij| of a column-major `rows`-row slice, or its first non-finite entry as
+/// the error of [`check_finite`]. Four independent accumulators, so the loop has no
+/// chain of dependent `max`es (this is a quarter of a small LU otherwise).
+fn max_abs_finite(
+    op: &'static str,
+    operand: &'static str,
+    data: &[f64],
+    rows: usize,
+) -> Result<f64, LinalgError> {
+    let (mut m, mut z) = ([0.0_f64; 4], [0.0_f64; 4]);
+    let chunks = data.chunks_exact(4);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for i in 0..4 {
+            m[i] = m[i].max(c[i].abs());
+            z[i] += c[i] * 0.0; // NaN if c[i] is NaN or ±∞
+        }
+    }
+    for (i, v) in tail.iter().enumerate() {
+        m[i] = m[i].max(v.abs());
+        z[i] += v * 0.0;
+    }
+    if (z[0] + z[1] + z[2] + z[3]).is_nan() {
+        check_finite(op, operand, data, rows)?;
+    }
+    Ok(m[0].max(m[1]).max(m[2].max(m[3])))
+}
+
 fn check_tolerance(name: &'static str, value: f64) -> Result<f64, LinalgError> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
@@ -229,6 +257,162 @@ pub struct LuWorkspace {
     perm_sign: f64,
     rel_tol: f64,
     factored: bool,
+}
+
+/// Calls `$f` with the dimension `$n` as a constant for n ≤ 12 (so that the
+/// `#[inline(always)]` kernels below are compiled once per small size, with their
+/// loops unrolled and bounds checks folded away: the 5 × 5 to 12 × 12 systems of the
+/// small machines factor several times faster), and with the variable `$n` above.
+macro_rules! small_size {
+    ($n:expr, |$c:ident| $f:expr) => {
+        match $n {
+            1 => {
+                let $c = 1;
+                $f
+            }
+            2 => {
+                let $c = 2;
+                $f
+            }
+            3 => {
+                let $c = 3;
+                $f
+            }
+            4 => {
+                let $c = 4;
+                $f
+            }
+            5 => {
+                let $c = 5;
+                $f
+            }
+            6 => {
+                let $c = 6;
+                $f
+            }
+            7 => {
+                let $c = 7;
+                $f
+            }
+            8 => {
+                let $c = 8;
+                $f
+            }
+            9 => {
+                let $c = 9;
+                $f
+            }
+            10 => {
+                let $c = 10;
+                $f
+            }
+            11 => {
+                let $c = 11;
+                $f
+            }
+            12 => {
+                let $c = 12;
+                $f
+            }
+            _ => {
+                let $c = $n;
+                $f
+            }
+        }
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use small_size;
+
+/// `P A = L U` in place on the column-major `n × n` matrix `lu` (partial pivoting,
+/// Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1, column oriented);
+/// the pivot rows into `piv`. Returns the sign of the permutation, or the first
+/// pivot with |pivot| ≤ `threshold` (or zero) as an error.
+#[inline(always)]
+fn lu_factor_kernel(
+    lu: &mut [f64],
+    piv: &mut [usize],
+    n: usize,
+    threshold: f64,
+) -> Result<f64, LinalgError> {
+    let lu = &mut lu[..n * n];
+    let piv = &mut piv[..n];
+    let mut sign = 1.0;
+    for k in 0..n {
+        // Pivot search in column k, rows k..n.
+        let col_k = &lu[k * n..(k + 1) * n];
+        let mut p = k;
+        let mut pmax = col_k[k].abs();
+        for (i, v) in col_k.iter().enumerate().skip(k + 1) {
+            if v.abs() > pmax {
+                pmax = v.abs();
+                p = i;
+            }
+        }
+        if pmax <= threshold || pmax == 0.0 {
+            return Err(LinalgError::Singular {
+                pivot_index: k,
+                pivot: col_k[p],
+                threshold,
+            });
+        }
+        piv[k] = p;
+        if p != k {
+            sign = -sign;
+            for col in lu.chunks_exact_mut(n) {
+                col.swap(k, p);
+            }
+        }
+        let (left, right) = lu.split_at_mut((k + 1) * n);
+        let col_k = &mut left[k * n..];
+        let inv_pivot = 1.0 / col_k[k];
+        for v in &mut col_k[k + 1..] {
+            *v *= inv_pivot;
+        }
+        // Rank-1 update of the trailing block, column by column.
+        for col_j in right.chunks_exact_mut(n) {
+            let u_kj = col_j[k];
+            if u_kj != 0.0 {
+                for (x, l) in col_j[k + 1..].iter_mut().zip(&col_k[k + 1..]) {
+                    *x -= l * u_kj;
+                }
+            }
+        }
+    }
+    Ok(sign)
+}
+
+/// `b ← A⁻¹ b` with the factors of [`lu_factor_kernel`].
+#[inline(always)]
+fn lu_solve_kernel(lu: &[f64], piv: &[usize], b: &mut [f64], n: usize) {
+    let lu = &lu[..n * n];
+    let b = &mut b[..n];
+    for (k, &p) in piv[..n].iter().enumerate() {
+        if p != k {
+            b.swap(k, p);
+        }
+    }
+    // Forward substitution with unit lower triangular L (column oriented).
+    for k in 0..n {
+        let bk = b[k];
+        if bk != 0.0 {
+            let col = &lu[k * n..(k + 1) * n];
+            for (x, l) in b[k + 1..].iter_mut().zip(&col[k + 1..]) {
+                *x -= l * bk;
+            }
+        }
+    }
+    // Back substitution with U (column oriented).
+    for k in (0..n).rev() {
+        let col = &lu[k * n..(k + 1) * n];
+        b[k] /= col[k];
+        let bk = b[k];
+        if bk != 0.0 {
+            for (x, u) in b[..k].iter_mut().zip(&col[..k]) {
+                *x -= u * bk;
+            }
+        }
+    }
 }
 
 impl LuWorkspace {
@@ -282,53 +466,15 @@ impl LuWorkspace {
         self.factored = false;
         let n = self.n;
         check_shape(OP, "a", a, (n, n))?;
-        check_finite(OP, "a", a.as_slice(), n)?;
+        let max_abs = max_abs_finite(OP, "a", a.as_slice(), n)?;
         self.lu.copy_from_slice(a.as_slice());
-        let max_abs = self.lu.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let threshold = self.rel_tol * max_abs;
-        let lu = &mut self.lu;
-        let mut sign = 1.0;
-        for k in 0..n {
-            // Pivot search in column k, rows k..n.
-            let col_k = k * n;
-            let mut p = k;
-            let mut pmax = lu[col_k + k].abs();
-            for i in (k + 1)..n {
-                let v = lu[col_k + i].abs();
-                if v > pmax {
-                    pmax = v;
-                    p = i;
-                }
-            }
-            if pmax <= threshold || pmax == 0.0 {
-                return Err(LinalgError::Singular {
-                    pivot_index: k,
-                    pivot: lu[col_k + p],
-                    threshold,
-                });
-            }
-            self.piv[k] = p;
-            if p != k {
-                sign = -sign;
-                for j in 0..n {
-                    lu.swap(j * n + k, j * n + p);
-                }
-            }
-            let inv_pivot = 1.0 / lu[col_k + k];
-            for i in (k + 1)..n {
-                lu[col_k + i] *= inv_pivot;
-            }
-            // Rank-1 update of the trailing block, column by column.
-            for j in (k + 1)..n {
-                let col_j = j * n;
-                let u_kj = lu[col_j + k];
-                if u_kj != 0.0 {
-                    for i in (k + 1)..n {
-                        lu[col_j + i] -= lu[col_k + i] * u_kj;
-                    }
-                }
-            }
-        }
+        let sign = small_size!(n, |c| lu_factor_kernel(
+            &mut self.lu,
+            &mut self.piv,
+            c,
+            threshold
+        ))?;
         self.perm_sign = sign;
         self.factored = true;
         Ok(())
@@ -345,34 +491,7 @@ impl LuWorkspace {
     /// Solves `A x = b` for one right-hand side, overwriting `b` with `x`.
     fn solve_slice(&self, b: &mut [f64]) {
         let n = self.n;
-        let lu = &self.lu;
-        for k in 0..n {
-            let p = self.piv[k];
-            if p != k {
-                b.swap(k, p);
-            }
-        }
-        // Forward substitution with unit lower triangular L (column oriented).
-        for k in 0..n {
-            let bk = b[k];
-            if bk != 0.0 {
-                let col = &lu[k * n..(k + 1) * n];
-                for i in (k + 1)..n {
-                    b[i] -= col[i] * bk;
-                }
-            }
-        }
-        // Back substitution with U (column oriented).
-        for k in (0..n).rev() {
-            let col = &lu[k * n..(k + 1) * n];
-            b[k] /= col[k];
-            let bk = b[k];
-            if bk != 0.0 {
-                for i in 0..k {
-                    b[i] -= col[i] * bk;
-                }
-            }
-        }
+        small_size!(n, |c| lu_solve_kernel(&self.lu, &self.piv, b, c));
     }
 
     /// Solves `A x = b`, overwriting `b` (length `n`) with `x`.
@@ -841,7 +960,8 @@ mod tests {
     fn lu_matches_nalgebra() {
         let mut rng = Lcg(1);
         let mut lu = LuWorkspace::new(0);
-        for n in [1usize, 2, 3, 5, 8, 13, 30] {
+        // every fixed size of `small_size!` (1 … 12) and the general path above
+        for n in (1usize..=13).chain([30]) {
             if lu.dim() != n {
                 lu = LuWorkspace::new(n);
             }
@@ -923,6 +1043,18 @@ mod tests {
         match lu.factor(&a) {
             Err(LinalgError::NonFinite { row, col, .. }) => assert_eq!((row, col), (1, 0)),
             other => panic!("{other:?}"),
+        }
+        // an infinity in the tail of the four-wide scan of a fixed size (7 × 7: 49
+        // entries), and in the general path (13 × 13), is located too
+        for (n, (row, col)) in [(7, (6, 6)), (7, (3, 2)), (13, (12, 11))] {
+            let mut a = DMatrix::identity(n, n);
+            a[(row, col)] = f64::NEG_INFINITY;
+            match LuWorkspace::new(n).factor(&a) {
+                Err(LinalgError::NonFinite { row: r, col: c, .. }) => {
+                    assert_eq!((r, c), (row, col))
+                }
+                other => panic!("{n}: {other:?}"),
+            }
         }
         lu.factor(&DMatrix::identity(2, 2)).unwrap();
         assert!(lu.solve_in_place(&mut [1.0; 3]).is_err());
