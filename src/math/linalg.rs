@@ -773,13 +773,24 @@ pub fn mat_mul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) 
     debug_assert_eq!(out.shape(), (m, n), "mat_mul_into: out shape");
     let (ad, bd) = (a.as_slice(), b.as_slice());
     let od = out.as_mut_slice();
-    for j in 0..n {
-        let out_col = &mut od[j * m..(j + 1) * m];
+    small_size!(m, |rows| mat_mul_kernel(ad, bd, od, rows, k, n));
+}
+
+/// The column-oriented product of [`mat_mul_into`] on slices (`m` rows; inlined per
+/// small `m` by [`small_size!`], which unrolls the inner axpy).
+#[inline(always)]
+fn mat_mul_kernel(ad: &[f64], bd: &[f64], od: &mut [f64], m: usize, k: usize, n: usize) {
+    if k == 0 {
+        od.fill(0.0);
+        return;
+    }
+    if m == 0 {
+        return;
+    }
+    for (out_col, b_col) in od[..m * n].chunks_exact_mut(m).zip(bd.chunks_exact(k)) {
         out_col.fill(0.0);
-        for p in 0..k {
-            let b_pj = bd[j * k + p];
+        for (a_col, &b_pj) in ad[..m * k].chunks_exact(m).zip(&b_col[..k]) {
             if b_pj != 0.0 {
-                let a_col = &ad[p * m..(p + 1) * m];
                 for (o, &av) in out_col.iter_mut().zip(a_col) {
                     *o += av * b_pj;
                 }
@@ -1131,11 +1142,21 @@ mod tests {
     #[test]
     fn product_matches_nalgebra() {
         let mut rng = Lcg(3);
-        let a = rng.matrix(7, 4);
-        let b = rng.matrix(4, 9);
-        let mut out = DMatrix::from_element(7, 9, f64::NAN); // output is overwritten
-        mat_mul_into(&a, &b, &mut out);
-        assert!(max_abs_diff(out.as_slice(), (&a * &b).as_slice()) < 1e-14);
+        // every fixed row count of `small_size!`, the general path, and empty inner
+        // or outer dimensions (a k = 0 product is zero)
+        for (m, k, n) in (1..=13)
+            .map(|m| (m, 4, 9))
+            .chain([(7, 0, 3), (0, 3, 2), (20, 5, 1)])
+        {
+            let a = rng.matrix(m, k);
+            let b = rng.matrix(k, n);
+            let mut out = DMatrix::from_element(m, n, f64::NAN); // output is overwritten
+            mat_mul_into(&a, &b, &mut out);
+            assert!(
+                max_abs_diff(out.as_slice(), (&a * &b).as_slice()) < 1e-14,
+                "{m} × {k} × {n}"
+            );
+        }
     }
 
     #[test]
