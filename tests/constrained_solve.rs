@@ -74,6 +74,8 @@ fn solves_equal_the_dense_lu(small_limit: usize) {
                 !sys.used_dense_fallback(),
                 "{name} #{trial}: fell back to the LU"
             );
+            // the articulated-body path leaves M unassembled: ask for it
+            sys.dynamics.ensure_mass_matrix(&model);
             // the right-hand side the system solved, rebuilt
             let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
             let g = DVector::from_fn(nc, |r, _| {
@@ -92,9 +94,17 @@ fn solves_equal_the_dense_lu(small_limit: usize) {
             let xs = DVector::from_vec(qdd.clone());
             let (r_s, r_d) = (res(&xs, &sys.lambda), res(&x, &lam));
             // Both solves are backward stable: the structured residual is as small as
-            // the LU's (relative to |f|).
+            // the LU's (relative to |f|), or, for the articulated-body solve (which
+            // does not use this M, rounded by the CRBA, but the tree's), a normwise
+            // backward error ‖r‖ / (‖M‖ ‖x‖) of a few ε (the Panda's fingers at 1e4
+            // rad/s², ‖M‖ ‖x‖ = 3e4 against |f| = 2e2).
+            let scale = if sys.used_articulated() {
+                sys.dynamics.m.abs().column_sum().amax() * xs.amax()
+            } else {
+                0.0
+            };
             assert!(
-                r_s <= 20.0 * r_d + 1e-14 * f.amax().max(1.0),
+                r_s <= 20.0 * r_d + 1e-14 * f.amax().max(1.0).max(scale),
                 "{name} #{trial}: residual {r_s:e} against the LU's {r_d:e}"
             );
             let e_x = (DVector::from_vec(qdd) - &x).amax() / x.amax().max(1.0);

@@ -40,7 +40,9 @@
 //! augmented matrix, so that every problem the dense solve accepted is still
 //! solved, and the LU's error is the one reported otherwise.
 
+use super::aba::Articulated;
 use super::small_kkt::SmallKkt;
+use super::Dynamics;
 use crate::math::linalg::{LinalgError, LuWorkspace, DEFAULT_PIVOT_TOLERANCE};
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -289,6 +291,12 @@ pub struct ConstrainedSolve {
     /// structured solve, as the tests do to check it on small machines).
     pub small_limit: usize,
     small: SmallKkt,
+    /// The articulated-body factorisation of M⁻¹ ([`super::aba`]), for models whose
+    /// every coordinate is that of one revolute or prismatic joint.
+    articulated: Option<Articulated>,
+    /// Whether the last [`ConstrainedSolve::solve_tree`] went through the
+    /// articulated-body factorisation (not the matrix paths).
+    pub used_articulated: bool,
 }
 
 /// The default [`ConstrainedSolve::small_limit`]: up to this size (k + nc) the
@@ -311,7 +319,9 @@ impl ConstrainedSolve {
             Some((order, anc)) if nc == 0 => Factor::tree(order, &anc),
             _ => Factor::dense(k, nc == 0),
         };
-        Self::with_factor(k, nc, fm)
+        let mut s = Self::with_factor(k, nc, fm);
+        s.articulated = Articulated::for_model(model);
+        s
     }
 
     fn with_factor(k: usize, nc: usize, fm: Factor) -> Self {
@@ -334,6 +344,156 @@ impl ConstrainedSolve {
             refinement: true,
             small_limit: SMALL_KKT,
             small: SmallKkt::new(k, nc),
+            articulated: None,
+            used_articulated: false,
+        }
+    }
+
+    /// Whether [`ConstrainedSolve::solve_tree`] reads M (the model does not
+    /// qualify for the articulated-body solve, or the small-system elimination
+    /// applies): then assemble it beforehand; otherwise only S, Q^A and the tree are
+    /// needed (and M is assembled on demand should the articulated path fail).
+    pub fn reads_mass_matrix(&self) -> bool {
+        self.articulated.is_none() || self.small_path()
+    }
+
+    fn small_path(&self) -> bool {
+        self.nc > 0 && self.k + self.nc <= self.small_limit
+    }
+
+    /// As [`ConstrainedSolve::solve`], with M given by the spatial tree of
+    /// `dynamics` (up to date at q, with S and Q^A): the articulated-body
+    /// factorisation (Featherstone 2008, §7.3) when the model qualifies and the
+    /// system is not small, with
+    ///
+    /// ```text
+    /// Y = M⁻¹ Φ_qᵀ (nc solves)   C = Φ_q Y   λ = C⁻¹ (Φ_q M⁻¹ f − g)   x = M⁻¹ f − Y λ
+    /// ```
+    ///
+    /// and the refinement step with M x by the tree, all O(k · nc + nc³); M positive
+    /// definite needs no augmentation. Otherwise, or when a D of the factorisation
+    /// or C fails its check, M is assembled in `dynamics`
+    /// ([`Dynamics::ensure_mass_matrix`]) and [`ConstrainedSolve::solve`] runs.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_tree(
+        &mut self,
+        model: &Model,
+        dynamics: &mut Dynamics,
+        phi_q: &DMatrix<f64>,
+        f: &DVector<f64>,
+        g: &DVector<f64>,
+        x: &mut [f64],
+        lambda: &mut DVector<f64>,
+    ) -> Result<(), LinalgError> {
+        self.used_articulated = false;
+        if !self.reads_mass_matrix() && self.articulated_solve(dynamics, phi_q, f, g, x, lambda)? {
+            self.used_fallback = false;
+            self.used_articulated = true;
+            return Ok(());
+        }
+        dynamics.ensure_mass_matrix(model);
+        self.solve(&dynamics.m, phi_q, f, g, x, lambda)
+    }
+
+    /// The articulated-body path: `Ok(false)` when its factorisation fails (the
+    /// caller falls back), an error only for wrong shapes.
+    fn articulated_solve(
+        &mut self,
+        dynamics: &Dynamics,
+        phi_q: &DMatrix<f64>,
+        f: &DVector<f64>,
+        g: &DVector<f64>,
+        x: &mut [f64],
+        lambda: &mut DVector<f64>,
+    ) -> Result<bool, LinalgError> {
+        self.check_shapes(&dynamics.m, phi_q, f, g, x, lambda)?;
+        let tree = &dynamics.tree;
+        let Some(art) = self.articulated.as_mut() else {
+            return Ok(false);
+        };
+        if art.factor(tree).is_err() {
+            return Ok(false);
+        }
+        let (k, nc) = (self.k, self.nc);
+        if nc > 0 {
+            let ps = phi_q.as_slice();
+            for a in 0..nc {
+                let ya = &mut self.y[a * k..(a + 1) * k];
+                for (i, v) in ya.iter_mut().enumerate() {
+                    *v = ps[i * nc + a];
+                }
+                art.solve(tree, ya);
+            }
+            for a in 0..nc {
+                for b in 0..=a {
+                    let yb = &self.y[b * k..(b + 1) * k];
+                    let v: f64 = (0..k).map(|i| ps[i * nc + a] * yb[i]).sum();
+                    self.fc.l[b * nc + a] = v;
+                }
+            }
+            let max_c = (0..nc).fold(0.0_f64, |a, i| a.max(self.fc.l[i * nc + i]));
+            if self.fc.factor(DEFAULT_PIVOT_TOLERANCE * max_c).is_err() {
+                return Ok(false);
+            }
+        }
+        let (f, g) = (f.as_slice(), g.as_slice());
+        let lambda = lambda.as_mut_slice();
+        self.apply_articulated(tree, phi_q, f, g, x, lambda);
+        if self.refinement {
+            let art = self.articulated.as_mut().expect("checked above");
+            art.mass_times(tree, x, &mut self.res);
+            let ps = phi_q.as_slice();
+            for i in 0..k {
+                let mut v = f[i] - self.res[i];
+                for (p, l) in ps[i * nc..(i + 1) * nc].iter().zip(lambda.iter()) {
+                    v -= p * l;
+                }
+                self.res[i] = v;
+            }
+            for r in 0..nc {
+                self.res_c[r] = g[r] - (0..k).map(|j| ps[j * nc + r] * x[j]).sum::<f64>();
+            }
+            let (res, res_c) = (
+                std::mem::take(&mut self.res),
+                std::mem::take(&mut self.res_c),
+            );
+            let (mut dx, mut dl) = (std::mem::take(&mut self.dx), std::mem::take(&mut self.dl));
+            self.apply_articulated(tree, phi_q, &res, &res_c, &mut dx, &mut dl);
+            for (xi, d) in x.iter_mut().zip(&dx) {
+                *xi += d;
+            }
+            for (l, d) in lambda.iter_mut().zip(&dl) {
+                *l += d;
+            }
+            (self.res, self.res_c, self.dx, self.dl) = (res, res_c, dx, dl);
+        }
+        Ok(true)
+    }
+
+    /// With the articulated factors and those of C: x and λ for (f, g).
+    fn apply_articulated(
+        &mut self,
+        tree: &super::tree::SpatialTree,
+        phi_q: &DMatrix<f64>,
+        f: &[f64],
+        g: &[f64],
+        x: &mut [f64],
+        lambda: &mut [f64],
+    ) {
+        let (k, nc) = (self.k, self.nc);
+        let art = self.articulated.as_mut().expect("factored");
+        x.copy_from_slice(f);
+        art.solve(tree, x);
+        if nc == 0 {
+            return;
+        }
+        let ps = phi_q.as_slice();
+        for (a, l) in lambda.iter_mut().enumerate() {
+            *l = (0..k).map(|i| ps[i * nc + a] * x[i]).sum::<f64>() - g[a];
+        }
+        self.fc.solve(lambda);
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi -= (0..nc).map(|a| self.y[a * k + i] * lambda[a]).sum::<f64>();
         }
     }
 

@@ -53,3 +53,32 @@ pub fn composite_rigid_body(
         }
     }
 }
+
+/// Q^A(q) alone, from the composite inertias in O(N) (no M fill): Q^A_i =
+/// S_iᵀ Iᶜ_b (0, g) for the columns i of b's joint, as [`composite_rigid_body`]
+/// computes it. `composite` is scratch of one entry per body; writes every entry
+/// of `qa`.
+pub fn gravity_force(
+    model: &Model,
+    tree: &SpatialTree,
+    composite: &mut [Inertia],
+    qa: &mut DVector<f64>,
+) {
+    qa.fill(0.0);
+    composite.copy_from_slice(&tree.inertia);
+    let gravity = Motion::translation(model.gravity);
+    for j in model.joints.iter().rev() {
+        let b = j.child.0;
+        let ic = composite[b];
+        if !j.coords.is_empty() {
+            let w = ic.apply(&gravity);
+            for &c in &j.coords {
+                qa[c.0] = tree.columns[c.0].dot_force(&w);
+            }
+        }
+        let p = j.parent.0;
+        if p != 0 {
+            composite[p].accumulate(&ic);
+        }
+    }
+}

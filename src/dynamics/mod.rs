@@ -19,6 +19,7 @@
 //! with J̇ q̇ from a second-order dual pass, is kept as
 //! [`Dynamics::assemble_from_body_jacobians`], the test oracle of the recursive one.
 
+pub mod aba;
 pub mod constrained;
 pub mod crba;
 pub mod forces;
@@ -39,7 +40,10 @@ use tree::SpatialTree;
 /// kinematic solver already filled).
 #[derive(Debug, Clone)]
 pub struct Dynamics {
-    /// M(q) (k × k).
+    /// M(q) (k × k). An evaluation that does not need it
+    /// ([`Dynamics::assemble_terms_at`], the articulated-body path of the
+    /// formulations) leaves it filled with NaN, never stale:
+    /// [`Dynamics::ensure_mass_matrix`] assembles it at the current q on demand.
     pub m: DMatrix<f64>,
     /// S(q, q̇), the velocity-product force (its sign: docs/equations.md §0; not the output
     /// map s(q) of [`Data::s`]).
@@ -54,6 +58,8 @@ pub struct Dynamics {
     composite: Vec<Inertia>,
     acc: Vec<Motion>,
     force: Vec<Force>,
+    /// Whether `m` holds M at the q of `tree` (else it is all NaN).
+    m_current: bool,
 }
 
 impl Dynamics {
@@ -69,6 +75,7 @@ impl Dynamics {
             composite: vec![Inertia::ZERO; model.bodies.len()],
             acc: vec![Motion::ZERO; model.bodies.len()],
             force: vec![Force::ZERO; model.bodies.len()],
+            m_current: true,
         }
     }
 
@@ -97,6 +104,7 @@ impl Dynamics {
             &mut self.m,
             &mut self.qa,
         );
+        self.m_current = true;
         rnea::velocity_product_force(
             model,
             &self.tree,
@@ -107,6 +115,50 @@ impl Dynamics {
         );
     }
 
+    /// S (RNEA) and Q^A (composite inertias) at (q, q̇), without M: O(N) for the
+    /// articulated-body solve ([`aba`]), which needs only the tree. M is left all
+    /// NaN (filled once, when it last held a value) until [`Dynamics::ensure_mass_matrix`]
+    /// or a full assembly.
+    pub fn assemble_terms_at(&mut self, model: &Model, q: &[f64], qdot: &[f64]) {
+        self.qdot.copy_from_slice(qdot);
+        self.tree.update(model, q, qdot);
+        crba::gravity_force(model, &self.tree, &mut self.composite, &mut self.qa);
+        if self.m_current {
+            self.m.fill(f64::NAN);
+            self.m_current = false;
+        }
+        rnea::velocity_product_force(
+            model,
+            &self.tree,
+            qdot,
+            &mut self.acc,
+            &mut self.force,
+            &mut self.velocity_product,
+        );
+    }
+
+    /// Whether [`Dynamics::m`] holds M at the last evaluated q (false after
+    /// [`Dynamics::assemble_terms_at`] until [`Dynamics::ensure_mass_matrix`]).
+    pub fn has_mass_matrix(&self) -> bool {
+        self.m_current
+    }
+
+    /// Assemble M (CRBA) at the q of the last evaluation if it is not there yet,
+    /// from the spatial tree of that evaluation (Q^A is recomputed with it, the
+    /// same values).
+    pub fn ensure_mass_matrix(&mut self, model: &Model) {
+        if !self.m_current {
+            crba::composite_rigid_body(
+                model,
+                &self.tree,
+                &mut self.composite,
+                &mut self.m,
+                &mut self.qa,
+            );
+            self.m_current = true;
+        }
+    }
+
     /// The former assembly from per-body Jacobians, kept as the test oracle of
     /// [`Dynamics::assemble`]: `d` must have its Jacobians and second-order pass
     /// (along `qdot`) up to date.
@@ -114,6 +166,7 @@ impl Dynamics {
     pub fn assemble_from_body_jacobians(&mut self, model: &Model, d: &Data, qdot: &[f64]) {
         let k = model.nq();
         self.qdot.copy_from_slice(qdot);
+        self.m_current = true;
         self.m.fill(0.0);
         self.velocity_product.fill(0.0);
         self.qa.fill(0.0);
@@ -182,7 +235,8 @@ impl Dynamics {
         }
     }
 
-    /// Kinetic energy T = ½ q̇ᵀ M q̇ (Eq. in §5.3).
+    /// Kinetic energy T = ½ q̇ᵀ M q̇ (Eq. in §5.3); NaN when M was not assembled
+    /// ([`Dynamics::has_mass_matrix`]).
     pub fn kinetic_energy(&self) -> f64 {
         let k = self.qdot.len();
         let mut t = 0.0;

@@ -1,8 +1,8 @@
 //! The Baumgarte-stabilised DAE plant in q (§5.1), solved through the augmented
 //! (KKT) matrix [M Φ_qᵀ; Φ_q 0].
 
-use super::needs_body_jacobians;
 use super::{force_err, Formulation, FormulationKind};
+use super::{forces_read_mass_matrix, needs_body_jacobians};
 use crate::dynamics::constrained::ConstrainedSolve;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
@@ -25,7 +25,8 @@ pub struct BaumgarteSystem<'a> {
     pub project: bool,
     /// Kinematic data of the last evaluation.
     pub data: Data,
-    /// Dynamics terms of the last evaluation.
+    /// Dynamics terms of the last evaluation. On the articulated-body path its M is
+    /// not assembled (all NaN; [`Dynamics::ensure_mass_matrix`] gives it).
     pub dynamics: Dynamics,
     /// Generalized applied force P of the last evaluation.
     pub p: DVector<f64>,
@@ -44,6 +45,8 @@ pub struct BaumgarteSystem<'a> {
     corr: DVector<f64>,
     qbuf: DVector<f64>,
     body_jacobians: bool,
+    /// A controller or force element reads M (so it is assembled before them).
+    needs_mass_matrix: bool,
 }
 
 impl<'a> BaumgarteSystem<'a> {
@@ -71,6 +74,7 @@ impl<'a> BaumgarteSystem<'a> {
             corr: DVector::zeros(k),
             qbuf: DVector::zeros(k),
             body_jacobians: needs_body_jacobians(forces),
+            needs_mass_matrix: forces_read_mass_matrix(forces),
         }
     }
 
@@ -82,6 +86,12 @@ impl<'a> BaumgarteSystem<'a> {
     /// The constrained solve (to choose its path, e.g. `small_limit`).
     pub fn solver_mut(&mut self) -> &mut ConstrainedSolve {
         &mut self.solver
+    }
+
+    /// Whether the last [`BaumgarteSystem::acceleration`] solved through the
+    /// articulated-body factorisation of M⁻¹ ([`crate::dynamics::aba`]).
+    pub fn used_articulated(&self) -> bool {
+        self.solver.used_articulated
     }
 
     /// Whether the last [`BaumgarteSystem::acceleration`] fell back to the dense LU
@@ -97,8 +107,8 @@ impl<'a> BaumgarteSystem<'a> {
         // The recursive dynamics needs no body Jacobians; only proximity forces do.
         // Without constraints, controller or force elements (an open tree under
         // gravity) nothing reads Φ, r, s or their derivatives: M, S and Q^A suffice.
-        let constrained_or_driven =
-            nc > 0 || self.controller.is_some() || !self.forces.elements.is_empty();
+        let controlled = self.controller.is_some();
+        let constrained_or_driven = nc > 0 || controlled || !self.forces.elements.is_empty();
         if self.body_jacobians {
             self.data.update_jacobians(model, q);
         } else if constrained_or_driven {
@@ -107,7 +117,13 @@ impl<'a> BaumgarteSystem<'a> {
         if constrained_or_driven {
             self.data.update_second_order(model, q, qd);
         }
-        self.dynamics.assemble_at(model, q, qd);
+        // M is read by controllers, kinetic damping and the matrix solves; the
+        // articulated-body solve needs only the tree (M stays NaN, never stale).
+        if controlled || self.needs_mass_matrix || self.solver.reads_mass_matrix() {
+            self.dynamics.assemble_at(model, q, qd);
+        } else {
+            self.dynamics.assemble_terms_at(model, q, qd);
+        }
         self.forces
             .generalized(model, t, q, qd, &self.data, &self.dynamics, &mut self.p)
             .map_err(|e| force_err(e, model, q))?;
@@ -139,8 +155,9 @@ impl<'a> BaumgarteSystem<'a> {
                 Some("a force element or the controller produced it (a limit spring far beyond its limit, a force expression that blows up), or the state itself diverged: reduce the step or check the forces".into()),
             ));
         }
-        let solved = self.solver.solve(
-            &self.dynamics.m,
+        let solved = self.solver.solve_tree(
+            model,
+            &mut self.dynamics,
             &self.data.phi_q,
             &self.rhs,
             &self.rhs_c,

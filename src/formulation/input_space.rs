@@ -40,7 +40,7 @@ impl<'a> InputSpaceSystem<'a> {
             p: DVector::zeros(k),
             qdot: DVector::zeros(k),
             kterm: DVector::zeros(k),
-            reduced: ReducedEquations::new(model),
+            reduced: ReducedEquations::new(model, forces),
         }
     }
 

@@ -122,6 +122,16 @@ fn needs_body_jacobians(forces: &Forces) -> bool {
         .any(|e| matches!(e, crate::dynamics::forces::ForceElement::Proximity))
 }
 
+/// Whether a force element reads M from [`Dynamics`] (kinetic damping −c M q̇).
+fn forces_read_mass_matrix(forces: &Forces) -> bool {
+    forces.elements.iter().any(|e| {
+        matches!(
+            e,
+            crate::dynamics::forces::ForceElement::KineticDamping { .. }
+        )
+    })
+}
+
 fn force_err(e: crate::dynamics::forces::ForceError, model: &Model, q: &[f64]) -> Error {
     Error::numerical(
         "force evaluation",

@@ -39,7 +39,7 @@ impl<'a> OperationalSpaceSystem<'a> {
             tracker: ChartTracker::new(model, q0)?,
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
-            reduced: ReducedEquations::new(model),
+            reduced: ReducedEquations::new(model, forces),
         })
     }
 

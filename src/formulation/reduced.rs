@@ -43,10 +43,12 @@ pub(crate) struct ReducedEquations {
     qdd: Vec<f64>,
     /// ẍ of the last evaluation.
     pub(crate) rhs: DVector<f64>,
+    /// A force element reads M.
+    needs_mass_matrix: bool,
 }
 
 impl ReducedEquations {
-    pub(crate) fn new(model: &Model) -> Self {
+    pub(crate) fn new(model: &Model, forces: &Forces) -> Self {
         let (k, nc, n) = (model.nq(), model.nc(), model.ny());
         let mut solver = ConstrainedSolve::for_model(model);
         // without refinement ẍ equals the former reduced solve to 1e-12 here
@@ -59,6 +61,7 @@ impl ReducedEquations {
             lambda: DVector::zeros(nc),
             qdd: vec![0.0; k],
             rhs: DVector::zeros(n),
+            needs_mass_matrix: super::forces_read_mass_matrix(forces),
         }
     }
 
@@ -76,7 +79,13 @@ impl ReducedEquations {
         (formulation, reduced): (&str, &str),
     ) -> Result<()> {
         let q = data.q.as_slice();
-        dynamics.assemble(model, data, qdot);
+        // the articulated-body solve needs only the tree: M is assembled only for
+        // the matrix solves and kinetic damping (else it stays NaN, never stale)
+        if self.needs_mass_matrix || self.solver.reads_mass_matrix() {
+            dynamics.assemble(model, data, qdot);
+        } else {
+            dynamics.assemble_terms_at(model, q, qdot);
+        }
         forces
             .generalized(model, t, q, qdot, data, dynamics, p)
             .map_err(|e| force_err(e, model, q))?;
@@ -86,8 +95,9 @@ impl ReducedEquations {
         for (g, &a) in self.g.iter_mut().zip(data.phi_dd.iter()) {
             *g = -a;
         }
-        let solved = self.solver.solve(
-            &dynamics.m,
+        let solved = self.solver.solve_tree(
+            model,
+            dynamics,
             &data.phi_q,
             &self.f,
             &self.g,
