@@ -107,7 +107,8 @@ fn factorisation_inverts_the_crba_mass_matrix() {
 }
 
 /// The Baumgarte solve on the articulated path (default `small_limit`, and 0 so
-/// the 8-link closed chain, k + nc = 10, takes it too) against the dense LU.
+/// the 8-link chains, the Panda and the UR5, k + nc ≤ 12, take it too) against
+/// the dense LU.
 #[test]
 fn articulated_solve_equals_the_dense_lu_of_the_augmented_matrix() {
     let mut rng = Lcg(0x5EED);
@@ -119,7 +120,7 @@ fn articulated_solve_equals_the_dense_lu_of_the_augmented_matrix() {
             };
             let mut sys = BaumgarteSystem::new(&model, &forces);
             sys.solver_mut().small_limit = small_limit;
-            let small = nc > 0 && k + nc <= small_limit;
+            let small = k + nc <= small_limit;
             let mut oracle = ConstrainedSolve::new(k, nc);
             for trial in 0..6 {
                 let (q, qd) = random_state(&model, &mut rng, trial);

@@ -96,3 +96,39 @@ fn one_rhs_of_each_formulation_allocates_nothing() {
         }
     }
 }
+
+/// The articulated-body path (chains above the small-system size, closed and open):
+/// the Baumgarte, input-space and operational-space RHS allocate nothing either.
+#[test]
+fn articulated_path_allocates_nothing() {
+    for name in ["chain16_closed.urdf", "chain16_open.urdf"] {
+        let model = bench_model(name);
+        let forces = Forces { elements: vec![] };
+        let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+        let qd = vec![0.0; model.nq()];
+        let mut bs = BaumgarteSystem::new(&model, &forces);
+        let x = bs.initial_state(&q0, &qd);
+        let mut dx = vec![0.0; x.len()];
+        bs.rhs(0.0, &x, &mut dx).unwrap();
+        assert!(bs.used_articulated(), "{name}: the articulated path ran");
+        let n = allocations(|| bs.rhs(0.0, &x, &mut dx).unwrap());
+        assert_eq!(n, 0, "{name}: Baumgarte");
+        if model.nc() == 0 {
+            continue;
+        }
+        let mut is = InputSpaceSystem::new(&model, &forces, &q0);
+        let x = is.initial_state(&q0, &qd);
+        let mut dx = vec![0.0; x.len()];
+        is.rhs(0.0, &x, &mut dx).unwrap();
+        let n = allocations(|| is.rhs(0.0, &x, &mut dx).unwrap());
+        assert_eq!(n, 0, "{name}: input space");
+        if model.nz() > 0 {
+            let mut os = OperationalSpaceSystem::new(&model, &forces, &q0).unwrap();
+            let x = os.initial_state(&q0, &qd);
+            let mut dx = vec![0.0; x.len()];
+            os.rhs(0.0, &x, &mut dx).unwrap();
+            let n = allocations(|| os.rhs(0.0, &x, &mut dx).unwrap());
+            assert_eq!(n, 0, "{name}: operational space");
+        }
+    }
+}

@@ -35,6 +35,13 @@
 //! and C at that size and needs no definiteness of M either. If its pivot test
 //! fails, the structured solve below is tried next.
 //!
+//! Models whose every coordinate is that of one revolute or prismatic joint
+//! (no actuator lengths, no Euler parameters) have M positive definite, and above
+//! `small_limit` [`ConstrainedSolve::solve_tree`] applies M⁻¹ by the
+//! articulated-body factorisation ([`super::aba`]) instead of factoring a matrix:
+//! Y = M⁻¹Φ_qᵀ, C = Φ_q Y, λ = C⁻¹(Φ_q M⁻¹ f − g), x = M⁻¹ f − Y λ, refined with an
+//! O(k) residual from the tree; O(k · nc + nc³) in all, and M itself is not needed.
+//!
 //! Should a factorisation fail (M̃ not numerically positive definite, or a
 //! non-finite entry), the solve falls back to the LU factorisation of the full
 //! augmented matrix, so that every problem the dense solve accepted is still
@@ -288,7 +295,10 @@ pub struct ConstrainedSolve {
     pub refinement: bool,
     /// Constrained systems with k + nc up to this size are solved by partial
     /// pivoting on the augmented matrix ([`SMALL_KKT`] by default; 0 forces the
-    /// structured solve, as the tests do to check it on small machines).
+    /// structured solve, as the tests do to check it on small machines). Up to
+    /// this size [`ConstrainedSolve::solve_tree`] also keeps to the matrix paths
+    /// (with nc = 0 too: the Cholesky of M), above it the articulated-body solve
+    /// runs where the model qualifies.
     pub small_limit: usize,
     small: SmallKkt,
     /// The articulated-body factorisation of M⁻¹ ([`super::aba`]), for models whose
@@ -357,8 +367,12 @@ impl ConstrainedSolve {
         self.articulated.is_none() || self.small_path()
     }
 
+    /// Up to `small_limit` (k + nc) the matrix paths are cheaper than the
+    /// articulated-body solve also without constraints (measured with `compound
+    /// bench`: 8-link chain, Panda k = 9, UR5 k = 6, 10–14 % slower on the
+    /// articulated path; 16 links 10 % faster).
     fn small_path(&self) -> bool {
-        self.nc > 0 && self.k + self.nc <= self.small_limit
+        self.k + self.nc <= self.small_limit
     }
 
     /// As [`ConstrainedSolve::solve`], with M given by the spatial tree of
