@@ -84,7 +84,7 @@ fn factorisation_inverts_the_crba_mass_matrix() {
             let tau = DVector::from_vec(rng.vec(k, 1.0));
             let want = dy.m.clone().lu().solve(&tau).unwrap();
             let mut got = tau.as_slice().to_vec();
-            art.solve(&dy.tree, &mut got);
+            art.solve(&mut got);
             let gv = DVector::from_vec(got);
             let e = (&gv - &want).amax() / want.amax().max(1.0);
             let tol = tolerance(&dy.m);

@@ -56,6 +56,11 @@ pub struct Articulated {
     u: Vec<Vec6>,
     /// D = Sᵀ Iᴬ S per coordinate.
     d: Vec<f64>,
+    /// 1 / D per coordinate (the passes multiply: a division's latency would
+    /// chain along a serial chain).
+    dinv: Vec<f64>,
+    /// The joint column S per coordinate, as of the last factorisation.
+    s: Vec<Vec6>,
     /// Per body: articulated bias force (solve) or force (M x).
     bias: Vec<Vec6>,
     /// Per body: spatial acceleration.
@@ -133,6 +138,8 @@ impl Articulated {
             ia: vec![[[0.0; 6]; 6]; nb],
             u: vec![[0.0; 6]; k],
             d: vec![0.0; k],
+            dinv: vec![0.0; k],
+            s: vec![[0.0; 6]; k],
             bias: vec![[0.0; 6]; nb],
             acc: vec![[0.0; 6]; nb],
             uu: vec![0.0; k],
@@ -160,10 +167,12 @@ impl Articulated {
                         });
                     }
                     max_d = max_d.max(d);
+                    let inv = 1.0 / d;
                     self.u[c] = u;
                     self.d[c] = d;
+                    self.dinv[c] = inv;
+                    self.s[c] = s;
                     if p != 0 {
-                        let inv = 1.0 / d;
                         let child = self.ia[b];
                         let parent = &mut self.ia[p];
                         for r in 0..6 {
@@ -197,17 +206,17 @@ impl Articulated {
         }
     }
 
-    /// x ← M⁻¹ x after a successful [`Articulated::factor`] with the same `tree`.
-    pub fn solve(&mut self, tree: &SpatialTree, x: &mut [f64]) {
+    /// x ← M⁻¹ x after a successful [`Articulated::factor`] (at the q of the tree
+    /// it was given).
+    pub fn solve(&mut self, x: &mut [f64]) {
         self.bias.fill([0.0; 6]);
         for &step in self.steps.iter().rev() {
             match step {
                 Step::Single { c, b, p } => {
-                    let s = motion6(&tree.columns[c]);
                     let pb = self.bias[b];
-                    let u = x[c] - dot6(&s, &pb);
+                    let u = x[c] - dot6(&self.s[c], &pb);
                     self.uu[c] = u;
-                    let w = u / self.d[c];
+                    let w = u * self.dinv[c];
                     let uc = &self.u[c];
                     let pp = &mut self.bias[p];
                     for r in 0..6 {
@@ -227,9 +236,9 @@ impl Articulated {
             match step {
                 Step::Single { c, b, p } => {
                     let ap = self.acc[p];
-                    let qdd = (self.uu[c] - dot6(&self.u[c], &ap)) / self.d[c];
+                    let qdd = (self.uu[c] - dot6(&self.u[c], &ap)) * self.dinv[c];
                     x[c] = qdd;
-                    let s = motion6(&tree.columns[c]);
+                    let s = &self.s[c];
                     self.acc[b] = std::array::from_fn(|r| ap[r] + s[r] * qdd);
                 }
                 Step::Fixed { b, p } => self.acc[b] = self.acc[p],

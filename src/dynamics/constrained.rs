@@ -400,33 +400,38 @@ impl ConstrainedSolve {
         lambda: &mut DVector<f64>,
     ) -> Result<(), LinalgError> {
         self.used_articulated = false;
-        if !self.reads_mass_matrix() && self.articulated_solve(dynamics, phi_q, f, g, x, lambda)? {
-            self.used_fallback = false;
-            self.used_articulated = true;
-            return Ok(());
+        if !self.reads_mass_matrix() {
+            self.check_shapes(&dynamics.m, phi_q, f, g, x, lambda)?;
+            if let Some(mut art) = self.articulated.take() {
+                let done = self.articulated_solve(&mut art, dynamics, phi_q, f, g, x, lambda);
+                self.articulated = Some(art);
+                if done {
+                    self.used_fallback = false;
+                    self.used_articulated = true;
+                    return Ok(());
+                }
+            }
         }
         dynamics.ensure_mass_matrix(model);
         self.solve(&dynamics.m, phi_q, f, g, x, lambda)
     }
 
-    /// The articulated-body path: `Ok(false)` when its factorisation fails (the
-    /// caller falls back), an error only for wrong shapes.
+    /// The articulated-body path with `art` (taken out of `self`): false when its
+    /// factorisation or that of C fails (the caller falls back).
+    #[allow(clippy::too_many_arguments)]
     fn articulated_solve(
         &mut self,
+        art: &mut Articulated,
         dynamics: &Dynamics,
         phi_q: &DMatrix<f64>,
         f: &DVector<f64>,
         g: &DVector<f64>,
         x: &mut [f64],
         lambda: &mut DVector<f64>,
-    ) -> Result<bool, LinalgError> {
-        self.check_shapes(&dynamics.m, phi_q, f, g, x, lambda)?;
+    ) -> bool {
         let tree = &dynamics.tree;
-        let Some(art) = self.articulated.as_mut() else {
-            return Ok(false);
-        };
         if art.factor(tree).is_err() {
-            return Ok(false);
+            return false;
         }
         let (k, nc) = (self.k, self.nc);
         if nc > 0 {
@@ -436,7 +441,7 @@ impl ConstrainedSolve {
                 for (i, v) in ya.iter_mut().enumerate() {
                     *v = ps[i * nc + a];
                 }
-                art.solve(tree, ya);
+                art.solve(ya);
             }
             for a in 0..nc {
                 for b in 0..=a {
@@ -447,14 +452,13 @@ impl ConstrainedSolve {
             }
             let max_c = (0..nc).fold(0.0_f64, |a, i| a.max(self.fc.l[i * nc + i]));
             if self.fc.factor(DEFAULT_PIVOT_TOLERANCE * max_c).is_err() {
-                return Ok(false);
+                return false;
             }
         }
         let (f, g) = (f.as_slice(), g.as_slice());
         let lambda = lambda.as_mut_slice();
-        self.apply_articulated(tree, phi_q, f, g, x, lambda);
+        self.apply_articulated(art, phi_q, f, g, x, lambda);
         if self.refinement {
-            let art = self.articulated.as_mut().expect("checked above");
             art.mass_times(tree, x, &mut self.res);
             let ps = phi_q.as_slice();
             for i in 0..k {
@@ -472,7 +476,7 @@ impl ConstrainedSolve {
                 std::mem::take(&mut self.res_c),
             );
             let (mut dx, mut dl) = (std::mem::take(&mut self.dx), std::mem::take(&mut self.dl));
-            self.apply_articulated(tree, phi_q, &res, &res_c, &mut dx, &mut dl);
+            self.apply_articulated(art, phi_q, &res, &res_c, &mut dx, &mut dl);
             for (xi, d) in x.iter_mut().zip(&dx) {
                 *xi += d;
             }
@@ -481,13 +485,13 @@ impl ConstrainedSolve {
             }
             (self.res, self.res_c, self.dx, self.dl) = (res, res_c, dx, dl);
         }
-        Ok(true)
+        true
     }
 
     /// With the articulated factors and those of C: x and λ for (f, g).
     fn apply_articulated(
         &mut self,
-        tree: &super::tree::SpatialTree,
+        art: &mut Articulated,
         phi_q: &DMatrix<f64>,
         f: &[f64],
         g: &[f64],
@@ -495,9 +499,8 @@ impl ConstrainedSolve {
         lambda: &mut [f64],
     ) {
         let (k, nc) = (self.k, self.nc);
-        let art = self.articulated.as_mut().expect("factored");
         x.copy_from_slice(f);
-        art.solve(tree, x);
+        art.solve(x);
         if nc == 0 {
             return;
         }
