@@ -41,7 +41,7 @@ impl<'a> OperationalSpaceSystem<'a> {
             tracker,
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
-            reduced: ReducedEquations::new(model),
+            reduced: ReducedEquations::new(model, forces),
         })
     }
 
