@@ -197,3 +197,58 @@ fn mass_matrix_zero_across_branches_and_for_actuator_lengths() {
     }
     assert_eq!((dy.velocity_product[q3], dy.qa[q3]), (0.0, 0.0));
 }
+
+/// `Dynamics::assemble` reuses the body poses, joint columns, velocities and
+/// accelerations of `Data`'s derivative passes when they were computed at the same
+/// (q, q̇), and recomputes them otherwise: on every model, at random states, M, S
+/// and Q^A equal those of `assemble_at` (which computes everything itself) to 1e-12
+/// relative, with Data up to date, with its second-order pass along another q̇, with
+/// its passes at another q (while `data.q` is still q), and on the tree-jet path.
+#[test]
+fn assemble_from_data_equals_assemble_at_fresh_or_stale() {
+    let mut rng = Lcg(0x5EED);
+    for (name, model) in models() {
+        let mut data = Data::new(&model);
+        let mut reuse = Dynamics::new(&model);
+        let mut fresh = Dynamics::new(&model);
+        for trial in 0..10 {
+            let (q, qd) = random_state(&model, &mut rng);
+            let (q2, qd2) = random_state(&model, &mut rng);
+            fresh.assemble_at(&model, &q, &qd);
+            let cases: [(&str, &dyn Fn(&mut Data)); 4] = [
+                ("up to date", &|d: &mut Data| {
+                    d.update_kinematic_jacobians(&model, &q);
+                    d.update_second_order(&model, &q, &qd);
+                }),
+                ("second order along another q̇", &|d: &mut Data| {
+                    d.update_kinematic_jacobians(&model, &q);
+                    d.update_second_order(&model, &q, &qd2);
+                }),
+                ("passes at another q", &|d: &mut Data| {
+                    d.update_kinematic_jacobians(&model, &q);
+                    d.update_second_order(&model, &q2, &qd);
+                }),
+                ("tree jets", &|d: &mut Data| {
+                    d.set_derivative_path(compound::model::data::DerivativePath::TreeJets);
+                    d.update_jacobians(&model, &q);
+                    d.update_second_order(&model, &q, &qd);
+                    d.set_derivative_path(compound::model::data::DerivativePath::Columns);
+                }),
+            ];
+            for (case, prepare) in cases {
+                prepare(&mut data);
+                assert_eq!(data.q.as_slice(), &q[..]);
+                reuse.assemble(&model, &data, &qd);
+                let em = (&reuse.m - &fresh.m).amax() / max_abs(&fresh.m);
+                let es = (&reuse.velocity_product - &fresh.velocity_product).amax()
+                    / max_abs_v(&fresh.velocity_product);
+                let eq = (&reuse.qa - &fresh.qa).amax() / max_abs_v(&fresh.qa);
+                assert!(
+                    em <= 1e-12 && es <= 1e-12 && eq <= 1e-12,
+                    "{name} #{trial} ({case}): M {em:e}, S {es:e}, Q^A {eq:e}"
+                );
+                assert!(fresh.m.amax() > 1e-6, "{name}");
+            }
+        }
+    }
+}

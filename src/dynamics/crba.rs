@@ -16,6 +16,10 @@ use nalgebra::{DMatrix, DVector};
 /// M(q) by the CRBA and Q^A(q) from the composite inertias. `composite` is scratch
 /// of one entry per body; `tree` is up to date at q. Writes every entry of `m` and
 /// `qa`.
+///
+/// Column j of M is written top to bottom over the precomputed coordinate list of
+/// j's joint and its ancestors ([`SpatialTree::ancestors`]), contiguous in the
+/// column-major storage; the mirror entries M_ji are copied in a second pass.
 pub fn composite_rigid_body(
     model: &Model,
     tree: &SpatialTree,
@@ -23,33 +27,32 @@ pub fn composite_rigid_body(
     m: &mut DMatrix<f64>,
     qa: &mut DVector<f64>,
 ) {
+    let k = m.nrows();
     m.fill(0.0);
     qa.fill(0.0);
     composite.copy_from_slice(&tree.inertia);
     let gravity = Motion::translation(model.gravity);
+    let cols = &tree.columns[..k];
+    let ms = m.as_mut_slice();
     for j in model.joints.iter().rev() {
         let b = j.child.0;
         let ic = composite[b];
+        let weight = ic.apply(&gravity);
         for &cj in &j.coords {
-            let f = ic.apply(&tree.columns[cj.0]);
-            qa[cj.0] = tree.columns[cj.0].dot_force(&ic.apply(&gravity));
-            for &ci in &j.coords {
-                m[(ci.0, cj.0)] = tree.columns[ci.0].dot_force(&f);
-            }
-            let mut body = j.parent.0;
-            while let Some(pj) = model.bodies[body].parent_joint {
-                let pj = &model.joints[pj.0];
-                for &ci in &pj.coords {
-                    let v = tree.columns[ci.0].dot_force(&f);
-                    m[(ci.0, cj.0)] = v;
-                    m[(cj.0, ci.0)] = v;
-                }
-                body = pj.parent.0;
+            let cj = cj.0;
+            let f = ic.apply(&cols[cj]);
+            qa[cj] = cols[cj].dot_force(&weight);
+            let column = &mut ms[cj * k..(cj + 1) * k];
+            for &ci in tree.ancestors_of(cj) {
+                column[ci] = cols[ci].dot_force(&f);
             }
         }
         let p = j.parent.0;
         if p != 0 {
             composite[p].accumulate(&ic);
         }
+    }
+    for &(ci, cj) in &tree.mirror {
+        ms[ci * k + cj] = ms[cj * k + ci];
     }
 }

@@ -81,22 +81,46 @@ impl Dynamics {
     }
 
     /// M, Q^A (CRBA) and S (RNEA) at (`d.q`, `qdot`): `d` needs only its
-    /// configuration `q` (set by every evaluation pass of [`Data`]).
+    /// configuration `q` (set by every evaluation pass of [`Data`]). The body poses
+    /// and joint columns of `d`'s last derivative pass, and the body velocities and
+    /// accelerations of its second-order pass, are reused when they were computed
+    /// at the same (q, q̇); otherwise they are computed here.
     pub fn assemble(&mut self, model: &Model, d: &Data, qdot: &[f64]) {
-        self.assemble_at(model, d.q.as_slice(), qdot);
+        let q = d.q.as_slice();
+        let Some((poses, cols)) = d.poses_and_columns_at(q) else {
+            self.assemble_at(model, q, qdot);
+            return;
+        };
+        self.qdot.copy_from_slice(qdot);
+        self.tree.poses.copy_from_slice(poses);
+        let bias = d.bias_at(q, qdot);
+        self.tree
+            .update_from(model, q, qdot, Some(cols), bias.map(|(vel, _)| vel));
+        self.mass_and_gravity(model);
+        match bias {
+            Some((_, acc)) => rnea::velocity_product_force_from_bias(
+                model,
+                &self.tree,
+                acc,
+                &mut self.force,
+                &mut self.velocity_product,
+            ),
+            None => rnea::velocity_product_force(
+                model,
+                &self.tree,
+                qdot,
+                &mut self.acc,
+                &mut self.force,
+                &mut self.velocity_product,
+            ),
+        }
     }
 
     /// M, Q^A (CRBA) and S (RNEA) at (q, q̇), without any kinematic data.
     pub fn assemble_at(&mut self, model: &Model, q: &[f64], qdot: &[f64]) {
         self.qdot.copy_from_slice(qdot);
         self.tree.update(model, q, qdot);
-        crba::composite_rigid_body(
-            model,
-            &self.tree,
-            &mut self.composite,
-            &mut self.m,
-            &mut self.qa,
-        );
+        self.mass_and_gravity(model);
         rnea::velocity_product_force(
             model,
             &self.tree,
@@ -104,6 +128,17 @@ impl Dynamics {
             &mut self.acc,
             &mut self.force,
             &mut self.velocity_product,
+        );
+    }
+
+    /// M and Q^A by the CRBA from the up-to-date tree.
+    fn mass_and_gravity(&mut self, model: &Model) {
+        crba::composite_rigid_body(
+            model,
+            &self.tree,
+            &mut self.composite,
+            &mut self.m,
+            &mut self.qa,
         );
     }
 

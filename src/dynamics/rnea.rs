@@ -23,7 +23,6 @@ pub fn velocity_product_force(
     force: &mut [Force],
     s: &mut DVector<f64>,
 ) {
-    s.fill(0.0);
     acc[0] = Motion::ZERO;
     for j in &model.joints {
         let (p, b) = (j.parent.0, j.child.0);
@@ -31,11 +30,28 @@ pub fn velocity_product_force(
         for &c in &j.coords {
             rel = rel.add_scaled(&tree.columns[c.0], qdot[c.0]);
         }
-        let a = acc[p] + tree.velocity[p].cross_motion(&rel);
-        acc[b] = a;
+        acc[b] = acc[p] + tree.velocity[p].cross_motion(&rel);
+    }
+    velocity_product_force_from_bias(model, tree, acc, force, s);
+}
+
+/// The RNEA with the outward acceleration sweep already done: `acc` holds every
+/// body's spatial acceleration at q̈ = 0 along q̇ (as
+/// [`crate::model::columns::velocities_and_bias`] computes it), `tree` is up to
+/// date at (q, q̇); S into `s`, `force` is scratch of one entry per body.
+pub fn velocity_product_force_from_bias(
+    model: &Model,
+    tree: &SpatialTree,
+    acc: &[Motion],
+    force: &mut [Force],
+    s: &mut DVector<f64>,
+) {
+    s.fill(0.0);
+    for j in &model.joints {
+        let b = j.child.0;
         let v = &tree.velocity[b];
         let i = &tree.inertia[b];
-        force[b] = i.apply(&a) + v.cross_force(&i.apply(v));
+        force[b] = i.apply(&acc[b]) + v.cross_force(&i.apply(v));
     }
     for j in model.joints.iter().rev() {
         let (p, b) = (j.parent.0, j.child.0);

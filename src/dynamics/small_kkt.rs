@@ -1,6 +1,6 @@
 //! The augmented (KKT) system [M Φ_qᵀ; Φ_q 0] [x; λ] = [f; g] of a small machine,
-//! solved by Gaussian elimination with partial pivoting on flat row-major storage
-//! (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1).
+//! solved by Gaussian elimination with partial pivoting (Golub & Van Loan, *Matrix
+//! Computations*, 4th ed., Alg. 3.4.1) on a stack array of the exact size.
 //!
 //! For k + nc up to about a dozen this is cheaper than the structured solve of
 //! [`super::constrained`] (no augmentation ρΦ_qᵀΦ_q, Schur complement or
@@ -8,54 +8,193 @@
 //! loader's massless cylinder) with a regular constrained problem is solved as is.
 //! Partial pivoting is backward stable here; the result equals the dense LU oracle
 //! [`super::constrained::ConstrainedSolve::solve_dense`] to rounding.
+//!
+//! The size n = k + nc is dispatched once per call to a const-generic kernel
+//! ([`eliminate`]), so every loop has a compile-time trip count and no index is
+//! bounds-checked; sizes above [`MAX_FIXED`] use the same elimination on a flat
+//! heap buffer allocated at construction.
 
 use crate::math::linalg::{LinalgError, DEFAULT_PIVOT_TOLERANCE};
 use nalgebra::{DMatrix, DVector};
 
-/// Preallocated storage for one size (k coordinates, nc constraints).
+/// The largest n = k + nc with a fixed-size kernel.
+const MAX_FIXED: usize = 12;
+
+/// One system's size (k coordinates, nc constraints), with flat storage for the
+/// sizes without a fixed-size kernel.
 #[derive(Debug, Clone)]
 pub(crate) struct SmallKkt {
     k: usize,
     nc: usize,
-    /// The augmented matrix, row-major (k + nc)².
+    /// The augmented matrix, row-major (k + nc)², when k + nc > [`MAX_FIXED`].
     a: Vec<f64>,
-    /// The right-hand side, then the solution.
+    /// The right-hand side, then the solution, when k + nc > [`MAX_FIXED`].
     b: Vec<f64>,
+}
+
+/// The inputs of one solve, read in place.
+struct Kkt<'a> {
+    k: usize,
+    nc: usize,
+    m: &'a [f64],
+    phi_q: &'a [f64],
+    f: &'a [f64],
+    g: &'a [f64],
+}
+
+impl Kkt<'_> {
+    /// Row-major augmented matrix and right-hand side into `a` (n × n, n = k + nc)
+    /// and `b`; M and Φ_q are column-major (nalgebra).
+    #[inline(always)]
+    fn fill(&self, a: &mut [f64], b: &mut [f64]) {
+        let (k, nc) = (self.k, self.nc);
+        let n = k + nc;
+        let (a, b) = (&mut a[..n * n], &mut b[..n]);
+        let (ms, ps) = (&self.m[..k * k], &self.phi_q[..nc * k]);
+        for i in 0..k {
+            let row = &mut a[i * n..(i + 1) * n];
+            for j in 0..k {
+                row[j] = ms[j * k + i];
+            }
+            row[k..].copy_from_slice(&ps[i * nc..(i + 1) * nc]);
+        }
+        for r in 0..nc {
+            let row = &mut a[(k + r) * n..(k + r + 1) * n];
+            for j in 0..k {
+                row[j] = ps[j * nc + r];
+            }
+            row[k..].fill(0.0);
+        }
+        b[..k].copy_from_slice(&self.f[..k]);
+        b[k..].copy_from_slice(&self.g[..nc]);
+    }
+
+    /// Fill, eliminate in an N × N stack array and write x and λ.
+    #[inline(always)]
+    fn solve_fixed<const N: usize>(
+        &self,
+        x: &mut [f64],
+        lambda: &mut [f64],
+    ) -> Result<(), LinalgError> {
+        let mut a = [[0.0; N]; N];
+        let mut b = [0.0; N];
+        self.fill(a.as_flattened_mut(), &mut b);
+        eliminate::<N>(&mut a, &mut b)?;
+        x.copy_from_slice(&b[..self.k]);
+        lambda.copy_from_slice(&b[self.k..]);
+        Ok(())
+    }
+}
+
+/// Gaussian elimination with partial pivoting, then back substitution: `b` becomes
+/// the solution. Fails, as the dense LU does, when a pivot is NaN or below the
+/// relative threshold [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij|. Among rows of equal
+/// |a_ic| the last is the pivot (the rule of the flat kernel, [`eliminate_flat`]).
+#[inline(always)]
+fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<(), LinalgError> {
+    let mut amax = 0.0_f64;
+    for row in a.iter() {
+        for v in row {
+            amax = amax.max(v.abs());
+        }
+    }
+    let threshold = DEFAULT_PIVOT_TOLERANCE * amax;
+    for c in 0..N {
+        let (mut p, mut best) = (c, a[c][c].abs());
+        for i in (c + 1)..N {
+            let v = a[i][c].abs();
+            if v.total_cmp(&best).is_ge() {
+                (p, best) = (i, v);
+            }
+        }
+        let pivot = a[p][c];
+        if pivot.is_nan() || pivot.abs() <= threshold {
+            return Err(LinalgError::Singular {
+                pivot_index: c,
+                pivot,
+                threshold,
+            });
+        }
+        if p != c {
+            a.swap(c, p);
+            b.swap(c, p);
+        }
+        let inv = 1.0 / pivot;
+        let (top, rest) = a.split_at_mut(c + 1);
+        let pivot_row = &top[c];
+        let bc = b[c];
+        for (r, row) in rest.iter_mut().enumerate() {
+            let factor = row[c] * inv;
+            if factor != 0.0 {
+                for j in (c + 1)..N {
+                    row[j] -= factor * pivot_row[j];
+                }
+                b[c + 1 + r] -= factor * bc;
+            }
+        }
+    }
+    for c in (0..N).rev() {
+        let mut s = b[c];
+        for j in (c + 1)..N {
+            s -= a[c][j] * b[j];
+        }
+        b[c] = s / a[c][c];
+    }
+    Ok(())
+}
+
+/// [`eliminate`] on flat row-major storage of any size n.
+fn eliminate_flat(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), LinalgError> {
+    let threshold = DEFAULT_PIVOT_TOLERANCE * a.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))
+            .unwrap_or(c);
+        let pivot = a[p * n + c];
+        if pivot.is_nan() || pivot.abs() <= threshold {
+            return Err(LinalgError::Singular {
+                pivot_index: c,
+                pivot,
+                threshold,
+            });
+        }
+        if p != c {
+            for j in 0..n {
+                a.swap(c * n + j, p * n + j);
+            }
+            b.swap(c, p);
+        }
+        let inv = 1.0 / pivot;
+        for i in (c + 1)..n {
+            let factor = a[i * n + c] * inv;
+            if factor != 0.0 {
+                for j in (c + 1)..n {
+                    a[i * n + j] -= factor * a[c * n + j];
+                }
+                b[i] -= factor * b[c];
+            }
+        }
+    }
+    for c in (0..n).rev() {
+        let mut s = b[c];
+        for j in (c + 1)..n {
+            s -= a[c * n + j] * b[j];
+        }
+        b[c] = s / a[c * n + c];
+    }
+    Ok(())
 }
 
 impl SmallKkt {
     /// For k coordinates and nc constraints.
     pub(crate) fn new(k: usize, nc: usize) -> Self {
         let n = k + nc;
+        let flat = if n > MAX_FIXED { n } else { 0 };
         SmallKkt {
             k,
             nc,
-            a: vec![0.0; n * n],
-            b: vec![0.0; n],
-        }
-    }
-
-    /// Fill the augmented matrix and right-hand side from M (k × k), Φ_q (nc × k),
-    /// f and g.
-    fn fill(&mut self, m: &DMatrix<f64>, phi_q: &DMatrix<f64>, f: &DVector<f64>, g: &DVector<f64>) {
-        let (k, nc) = (self.k, self.nc);
-        let n = k + nc;
-        let (ms, ps) = (m.as_slice(), phi_q.as_slice());
-        for i in 0..k {
-            let row = &mut self.a[i * n..(i + 1) * n];
-            for j in 0..k {
-                row[j] = ms[j * k + i];
-            }
-            row[k..].copy_from_slice(&ps[i * nc..(i + 1) * nc]);
-            self.b[i] = f[i];
-        }
-        for r in 0..nc {
-            let row = &mut self.a[(k + r) * n..(k + r + 1) * n];
-            for j in 0..k {
-                row[j] = ps[j * nc + r];
-            }
-            row[k..].fill(0.0);
-            self.b[k + r] = g[r];
+            a: vec![0.0; flat * flat],
+            b: vec![0.0; flat],
         }
     }
 
@@ -71,48 +210,85 @@ impl SmallKkt {
         x: &mut [f64],
         lambda: &mut [f64],
     ) -> Result<(), LinalgError> {
-        self.fill(m, phi_q, f, g);
-        let n = self.k + self.nc;
-        let (a, b) = (&mut self.a, &mut self.b);
-        let threshold = DEFAULT_PIVOT_TOLERANCE * a.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
-        for c in 0..n {
-            let p = (c..n)
-                .max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))
-                .unwrap_or(c);
-            let pivot = a[p * n + c];
-            if pivot.is_nan() || pivot.abs() <= threshold {
-                return Err(LinalgError::Singular {
-                    pivot_index: c,
-                    pivot,
-                    threshold,
-                });
-            }
-            if p != c {
-                for j in 0..n {
-                    a.swap(c * n + j, p * n + j);
-                }
-                b.swap(c, p);
-            }
-            let inv = 1.0 / pivot;
-            for i in (c + 1)..n {
-                let factor = a[i * n + c] * inv;
-                if factor != 0.0 {
-                    for j in (c + 1)..n {
-                        a[i * n + j] -= factor * a[c * n + j];
-                    }
-                    b[i] -= factor * b[c];
-                }
+        let sys = Kkt {
+            k: self.k,
+            nc: self.nc,
+            m: m.as_slice(),
+            phi_q: phi_q.as_slice(),
+            f: f.as_slice(),
+            g: g.as_slice(),
+        };
+        match self.k + self.nc {
+            0 => Ok(()),
+            1 => sys.solve_fixed::<1>(x, lambda),
+            2 => sys.solve_fixed::<2>(x, lambda),
+            3 => sys.solve_fixed::<3>(x, lambda),
+            4 => sys.solve_fixed::<4>(x, lambda),
+            5 => sys.solve_fixed::<5>(x, lambda),
+            6 => sys.solve_fixed::<6>(x, lambda),
+            7 => sys.solve_fixed::<7>(x, lambda),
+            8 => sys.solve_fixed::<8>(x, lambda),
+            9 => sys.solve_fixed::<9>(x, lambda),
+            10 => sys.solve_fixed::<10>(x, lambda),
+            11 => sys.solve_fixed::<11>(x, lambda),
+            12 => sys.solve_fixed::<12>(x, lambda),
+            n => {
+                sys.fill(&mut self.a, &mut self.b);
+                eliminate_flat(n, &mut self.a, &mut self.b)?;
+                x.copy_from_slice(&self.b[..self.k]);
+                lambda.copy_from_slice(&self.b[self.k..]);
+                Ok(())
             }
         }
-        for c in (0..n).rev() {
-            let mut s = b[c];
-            for j in (c + 1)..n {
-                s -= a[c * n + j] * b[j];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every fixed-size kernel against the flat kernel on the same nonsymmetric,
+    /// pivoting-heavy systems: equal to the last bit (same operations in the same
+    /// order), and A x = b to 1e-12.
+    #[test]
+    fn fixed_kernels_equal_the_flat_elimination() {
+        fn check<const N: usize>() {
+            let mut seed = 0x9e37_79b9_7f4a_7c15_u64 ^ N as u64;
+            let mut rnd = || {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            };
+            let a0: [[f64; N]; N] = std::array::from_fn(|_| std::array::from_fn(|_| rnd()));
+            let b0: [f64; N] = std::array::from_fn(|_| rnd());
+            let (mut a, mut b) = (a0, b0);
+            eliminate::<N>(&mut a, &mut b).expect("regular");
+            let mut af: Vec<f64> = a0.iter().flatten().copied().collect();
+            let mut bf = b0.to_vec();
+            eliminate_flat(N, &mut af, &mut bf).expect("regular");
+            assert_eq!(b.to_vec(), bf, "n = {N}");
+            for i in 0..N {
+                let r: f64 = (0..N).map(|j| a0[i][j] * b[j]).sum::<f64>() - b0[i];
+                assert!(r.abs() < 1e-12, "n = {N}: residual {r:e}");
             }
-            b[c] = s / a[c * n + c];
+            // a zero column is singular at its index in both kernels
+            let mut z = a0;
+            for row in z.iter_mut() {
+                row[N - 1] = 0.0;
+            }
+            let mut bz = b0;
+            let e = eliminate::<N>(&mut z, &mut bz).unwrap_err();
+            assert!(
+                matches!(e, LinalgError::Singular { pivot_index, .. } if pivot_index == N - 1),
+                "{e:?}"
+            );
         }
-        x.copy_from_slice(&b[..self.k]);
-        lambda.copy_from_slice(&b[self.k..]);
-        Ok(())
+        check::<1>();
+        check::<2>();
+        check::<3>();
+        check::<5>();
+        check::<9>();
+        check::<12>();
     }
 }

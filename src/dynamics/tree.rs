@@ -32,6 +32,15 @@ pub struct SpatialTree {
     pub velocity: Vec<Motion>,
     /// Parent body of every body (ground: 0).
     pub parent: Vec<usize>,
+    /// Per joint coordinate j, the coordinates whose M entry with j the CRBA writes
+    /// (those of j's joint, then of every ancestor joint), flat: the entries of j are
+    /// `ancestors[ancestor_start[j]..ancestor_start[j + 1]]`.
+    pub(crate) ancestors: Vec<usize>,
+    /// Offsets into [`SpatialTree::ancestors`], one per coordinate and one more.
+    pub(crate) ancestor_start: Vec<usize>,
+    /// Every pair (i, j) with i a coordinate of a strict ancestor joint of j's joint
+    /// (the strictly off-diagonal-block entries of M, mirrored after the CRBA fill).
+    pub(crate) mirror: Vec<(usize, usize)>,
 }
 
 impl SpatialTree {
@@ -42,42 +51,98 @@ impl SpatialTree {
         for j in &model.joints {
             parent[j.child.0] = j.parent.0;
         }
+        let k = model.nq();
+        let (mut ancestors, mut ancestor_start, mut mirror) =
+            (Vec::new(), vec![0; k + 1], Vec::new());
+        let mut chain = vec![Vec::new(); k];
+        for j in &model.joints {
+            let own: Vec<usize> = j.coords.iter().map(|c| c.0).collect();
+            let mut up = Vec::new();
+            let mut body = j.parent.0;
+            while let Some(pj) = model.bodies[body].parent_joint {
+                let pj = &model.joints[pj.0];
+                up.extend(pj.coords.iter().map(|c| c.0));
+                body = pj.parent.0;
+            }
+            for &cj in &own {
+                chain[cj] = own.iter().chain(&up).copied().collect();
+                mirror.extend(up.iter().map(|&ci| (ci, cj)));
+            }
+        }
+        for (c, list) in chain.iter().enumerate() {
+            ancestors.extend_from_slice(list);
+            ancestor_start[c + 1] = ancestors.len();
+        }
         SpatialTree {
             poses: vec![Pose::identity(); nb],
-            columns: vec![Motion::ZERO; model.nq()],
+            columns: vec![Motion::ZERO; k],
             inertia: vec![Inertia::ZERO; nb],
             velocity: vec![Motion::ZERO; nb],
             parent,
+            ancestors,
+            ancestor_start,
+            mirror,
         }
+    }
+
+    /// The coordinates whose M entry with joint coordinate `j` the CRBA writes (its
+    /// joint's, then every ancestor joint's); empty for an actuator length.
+    #[inline]
+    pub(crate) fn ancestors_of(&self, j: usize) -> &[usize] {
+        &self.ancestors[self.ancestor_start[j]..self.ancestor_start[j + 1]]
     }
 
     /// Poses, joint columns, body inertias and velocities at (q, q̇).
     pub fn update(&mut self, model: &Model, q: &[f64], qdot: &[f64]) {
         body_poses(model, q, &mut self.poses);
+        self.update_from(model, q, qdot, None, None);
+    }
+
+    /// As [`SpatialTree::update`], with the poses already in `self.poses` and, when
+    /// given, the revolute and prismatic joint columns `cols` at the same q (the
+    /// spherical ones are computed here) and the body velocities `vel` at (q, q̇)
+    /// (from [`crate::model::columns`], as [`crate::Data`] computes them).
+    pub(crate) fn update_from(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qdot: &[f64],
+        cols: Option<&[Motion]>,
+        vel: Option<&[Motion]>,
+    ) {
         for j in &model.joints {
             let (p, b) = (j.parent.0, j.child.0);
-            let a = mat_mul(&self.poses[p].rot, &j.origin.rot);
-            let centre = self.poses[b].trans;
-            let mut vel = self.velocity[p];
+            let mut v = self.velocity[p];
             match j.kind {
                 JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
                     let c = j.coords[0].0;
-                    if let Some(s) = single_column(&j.kind, &a, &centre) {
-                        self.columns[c] = s;
+                    match cols {
+                        Some(cols) => self.columns[c] = cols[c],
+                        None => {
+                            let a = mat_mul(&self.poses[p].rot, &j.origin.rot);
+                            if let Some(s) = single_column(&j.kind, &a, &self.poses[b].trans) {
+                                self.columns[c] = s;
+                            }
+                        }
                     }
-                    vel = vel.add_scaled(&self.columns[c], qdot[c]);
+                    v = v.add_scaled(&self.columns[c], qdot[c]);
                 }
                 JointKind::Fixed => {}
                 JointKind::Spherical => {
+                    let a = mat_mul(&self.poses[p].rot, &j.origin.rot);
+                    let centre = self.poses[b].trans;
                     let idx = [j.coords[0].0, j.coords[1].0, j.coords[2].0, j.coords[3].0];
                     let e = idx.map(|i| q[i]);
                     for (col, &c) in euler_columns(&e).iter().zip(&idx) {
                         self.columns[c] = Motion::rotation_about(mat_vec(&a, col), &centre);
-                        vel = vel.add_scaled(&self.columns[c], qdot[c]);
+                        v = v.add_scaled(&self.columns[c], qdot[c]);
                     }
                 }
             }
-            self.velocity[b] = vel;
+            self.velocity[b] = match vel {
+                Some(vel) => vel[b],
+                None => v,
+            };
             let body = &model.bodies[b];
             let pose = &self.poses[b];
             let ic = rotate_inertia(&pose.rot, &body.inertia);

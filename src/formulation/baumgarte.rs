@@ -107,7 +107,12 @@ impl<'a> BaumgarteSystem<'a> {
         if constrained_or_driven {
             self.data.update_second_order(model, q, qd);
         }
-        self.dynamics.assemble_at(model, q, qd);
+        if self.body_jacobians || constrained_or_driven {
+            // Reuses the poses, joint columns and body velocities of those passes.
+            self.dynamics.assemble(model, &self.data, qd);
+        } else {
+            self.dynamics.assemble_at(model, q, qd);
+        }
         self.forces
             .generalized(model, t, q, qd, &self.data, &self.dynamics, &mut self.p)
             .map_err(|e| force_err(e, model, q))?;

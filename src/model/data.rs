@@ -77,6 +77,10 @@ pub struct Data {
     /// Whether `posesf` and `cols` hold the poses and joint columns at `columns_q`.
     columns_at_q: bool,
     columns_q: Vec<f64>,
+    /// Whether `vel` and `acc` hold the body velocities and accelerations at q̈ = 0
+    /// at (`columns_q`, `bias_a`).
+    bias_valid: bool,
+    bias_a: Vec<f64>,
     // scratch
     q8: Vec<D8>,
     poses8: Vec<Pose<D8>>,
@@ -221,6 +225,8 @@ impl Data {
             path: DerivativePath::Columns,
             columns_at_q: false,
             columns_q: vec![0.0; k],
+            bias_valid: false,
+            bias_a: vec![0.0; k],
             q8: vec![D8::constant(0.0); k],
             poses8: vec![Pose::identity(); nb],
             out8: vec![D8::constant(0.0); tot],
@@ -250,6 +256,7 @@ impl Data {
     pub fn update_values(&mut self, model: &Model, q: &[f64]) {
         self.q.copy_from_slice(q);
         self.columns_at_q = false;
+        self.bias_valid = false;
         stacked(model, q, &mut self.posesf, &mut self.outf);
         let (nc, n) = (model.nc(), model.ny());
         self.phi.copy_from_slice(&self.outf[..nc]);
@@ -489,6 +496,7 @@ impl Data {
     /// only the rows are evaluated in duals. With a spherical joint, the dense pass
     /// ([`Data::update_second_order_dense`]).
     pub fn update_second_order(&mut self, model: &Model, q: &[f64], a: &[f64]) {
+        self.bias_valid = false;
         if self.sparsity.spherical || self.path == DerivativePath::TreeJets {
             self.update_second_order_dense(model, q, a);
             return;
@@ -501,6 +509,8 @@ impl Data {
             self.columns_q.copy_from_slice(q);
         }
         velocities_and_bias(model, &self.cols, a, &mut self.vel, &mut self.acc);
+        self.bias_valid = true;
+        self.bias_a.copy_from_slice(a);
         for b in 0..model.bodies.len() {
             let (v, ac) = (&self.vel[b], &self.acc[b]);
             let c = com_position(model, &self.posesf, b);
@@ -559,6 +569,21 @@ impl Data {
             self.omega[b] = vee_skew(&mul_tr(&r1, &rre));
             self.jw_dot_a[b] = vee_skew(&mul_tr(&r2, &rre));
         }
+    }
+
+    /// The body poses and the revolute and prismatic joint columns of the last
+    /// derivative pass, if it was at `q` (the spherical-joint entries of the columns
+    /// are not set).
+    pub(crate) fn poses_and_columns_at(&self, q: &[f64]) -> Option<(&[Pose<f64>], &[Motion])> {
+        (self.columns_at_q && self.columns_q == q).then_some((&self.posesf[..], &self.cols[..]))
+    }
+
+    /// The body spatial velocities and accelerations at q̈ = 0 of the last
+    /// second-order pass ([`crate::model::columns::velocities_and_bias`]), if it was
+    /// at (`q`, `a`) (never for a model with a spherical joint).
+    pub(crate) fn bias_at(&self, q: &[f64], a: &[f64]) -> Option<(&[Motion], &[Motion])> {
+        (self.bias_valid && self.columns_at_q && self.columns_q == q && self.bias_a == a)
+            .then_some((&self.vel[..], &self.acc[..]))
     }
 
     /// Rows 3b..3b+3 of `jv` as a view.
