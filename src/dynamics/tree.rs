@@ -38,9 +38,6 @@ pub struct SpatialTree {
     pub(crate) ancestors: Vec<usize>,
     /// Offsets into [`SpatialTree::ancestors`], one per coordinate and one more.
     pub(crate) ancestor_start: Vec<usize>,
-    /// Every pair (i, j) with i a coordinate of a strict ancestor joint of j's joint
-    /// (the strictly off-diagonal-block entries of M, mirrored after the CRBA fill).
-    pub(crate) mirror: Vec<(usize, usize)>,
 }
 
 impl SpatialTree {
@@ -52,8 +49,7 @@ impl SpatialTree {
             parent[j.child.0] = j.parent.0;
         }
         let k = model.nq();
-        let (mut ancestors, mut ancestor_start, mut mirror) =
-            (Vec::new(), vec![0; k + 1], Vec::new());
+        let (mut ancestors, mut ancestor_start) = (Vec::new(), vec![0; k + 1]);
         let mut chain = vec![Vec::new(); k];
         for j in &model.joints {
             let own: Vec<usize> = j.coords.iter().map(|c| c.0).collect();
@@ -66,7 +62,6 @@ impl SpatialTree {
             }
             for &cj in &own {
                 chain[cj] = own.iter().chain(&up).copied().collect();
-                mirror.extend(up.iter().map(|&ci| (ci, cj)));
             }
         }
         for (c, list) in chain.iter().enumerate() {
@@ -81,7 +76,6 @@ impl SpatialTree {
             parent,
             ancestors,
             ancestor_start,
-            mirror,
         }
     }
 
