@@ -204,6 +204,9 @@ fn mass_matrix_zero_across_branches_and_for_actuator_lengths() {
 /// and Q^A equal those of `assemble_at` (which computes everything itself) to 1e-12
 /// relative, with Data up to date, with its second-order pass along another q̇, with
 /// its passes at another q (while `data.q` is still q), and on the tree-jet path.
+/// How a case brings `Data` into its state before `assemble`.
+type Prepare<'a> = dyn Fn(&mut Data) + 'a;
+
 #[test]
 fn assemble_from_data_equals_assemble_at_fresh_or_stale() {
     let mut rng = Lcg(0x5EED);
@@ -215,7 +218,7 @@ fn assemble_from_data_equals_assemble_at_fresh_or_stale() {
             let (q, qd) = random_state(&model, &mut rng);
             let (q2, qd2) = random_state(&model, &mut rng);
             fresh.assemble_at(&model, &q, &qd);
-            let cases: [(&str, &dyn Fn(&mut Data)); 4] = [
+            let cases: [(&str, &Prepare); 4] = [
                 ("up to date", &|d: &mut Data| {
                     d.update_kinematic_jacobians(&model, &q);
                     d.update_second_order(&model, &q, &qd);

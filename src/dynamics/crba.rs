@@ -17,8 +17,8 @@ use nalgebra::{DMatrix, DVector};
 /// of one entry per body; `tree` is up to date at q. Writes every entry of `m` and
 /// `qa`.
 ///
-/// Column j of M is written over the precomputed coordinate list of j's joint and
-/// its ancestors ([`SpatialTree::ancestors_of`]), each ancestor entry M_ij together
+/// Column j of M is written over the coordinate list of j's joint and its
+/// ancestors (precomputed by [`SpatialTree::new`]), each ancestor entry M_ij together
 /// with its mirror M_ji (measured faster than a separate symmetrisation pass, and M
 /// is zeroed as one slice: together 1.5× faster on a 64-link chain).
 pub fn composite_rigid_body(
