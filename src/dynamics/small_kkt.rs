@@ -92,10 +92,14 @@ impl Kkt<'_> {
 /// |a_ic| the last is the pivot (the rule of the flat kernel, [`eliminate_flat`]).
 #[inline(always)]
 fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<(), LinalgError> {
+    // `>` skips NaN as `f64::max` does, and compiles to a plain maximum.
     let mut amax = 0.0_f64;
     for row in a.iter() {
         for v in row {
-            amax = amax.max(v.abs());
+            let v = v.abs();
+            if v > amax {
+                amax = v;
+            }
         }
     }
     let threshold = DEFAULT_PIVOT_TOLERANCE * amax;
@@ -103,7 +107,8 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
         let (mut p, mut best) = (c, a[c][c].abs());
         for i in (c + 1)..N {
             let v = a[i][c].abs();
-            if v.total_cmp(&best).is_ge() {
+            // the order of `total_cmp` on |a_ic|: NaN above every number
+            if v >= best || v.is_nan() {
                 (p, best) = (i, v);
             }
         }
@@ -283,6 +288,22 @@ mod tests {
                 matches!(e, LinalgError::Singular { pivot_index, .. } if pivot_index == N - 1),
                 "{e:?}"
             );
+            // a NaN below the diagonal of the first column is taken as the pivot
+            // (`total_cmp` order) and reported, by both kernels
+            if N > 1 {
+                let mut w = a0;
+                w[N - 1][0] = f64::NAN;
+                let (mut bw, mut wf, mut bwf) = (b0, w.concat(), b0.to_vec());
+                for e in [
+                    eliminate::<N>(&mut w, &mut bw).unwrap_err(),
+                    eliminate_flat(N, &mut wf, &mut bwf).unwrap_err(),
+                ] {
+                    assert!(
+                        matches!(e, LinalgError::Singular { pivot_index: 0, pivot, .. } if pivot.is_nan()),
+                        "{e:?}"
+                    );
+                }
+            }
         }
         check::<1>();
         check::<2>();
