@@ -88,23 +88,70 @@ impl Dynamics {
     }
 
     /// M, Q^A (CRBA) and S (RNEA) at (`d.q`, `qdot`): `d` needs only its
-    /// configuration `q` (set by every evaluation pass of [`Data`]).
+    /// configuration `q` (set by every evaluation pass of [`Data`]). The body poses
+    /// and joint columns of `d`'s last derivative pass, and the body velocities and
+    /// accelerations of its second-order pass, are reused when they were computed
+    /// at the same (q, q̇); otherwise they are computed here.
     pub fn assemble(&mut self, model: &Model, d: &Data, qdot: &[f64]) {
-        self.assemble_at(model, d.q.as_slice(), qdot);
+        self.assemble_from(model, d, qdot, true);
+    }
+
+    /// S and Q^A as [`Dynamics::assemble`] (reusing `d`), without M: O(N) for the
+    /// articulated-body solve ([`aba`]), which needs only the tree. M is left all
+    /// NaN (filled once, when it last held a value) until
+    /// [`Dynamics::ensure_mass_matrix`] or a full assembly.
+    pub fn assemble_terms(&mut self, model: &Model, d: &Data, qdot: &[f64]) {
+        self.assemble_from(model, d, qdot, false);
     }
 
     /// M, Q^A (CRBA) and S (RNEA) at (q, q̇), without any kinematic data.
     pub fn assemble_at(&mut self, model: &Model, q: &[f64], qdot: &[f64]) {
+        self.assemble_fresh(model, q, qdot, true);
+    }
+
+    /// S and Q^A at (q, q̇) without any kinematic data and without M, as
+    /// [`Dynamics::assemble_terms`].
+    pub fn assemble_terms_at(&mut self, model: &Model, q: &[f64], qdot: &[f64]) {
+        self.assemble_fresh(model, q, qdot, false);
+    }
+
+    /// The assembly reusing `d` where it was computed at (q, q̇); M only if `mass`.
+    fn assemble_from(&mut self, model: &Model, d: &Data, qdot: &[f64], mass: bool) {
+        let q = d.q.as_slice();
+        let Some((poses, cols)) = d.poses_and_columns_at(q) else {
+            self.assemble_fresh(model, q, qdot, mass);
+            return;
+        };
+        self.qdot.copy_from_slice(qdot);
+        self.tree.poses.copy_from_slice(poses);
+        let bias = d.bias_at(q, qdot);
+        self.tree
+            .update_from(model, q, qdot, Some(cols), bias.map(|(vel, _)| vel));
+        self.mass_and_gravity(model, mass);
+        match bias {
+            Some((_, acc)) => rnea::velocity_product_force_from_bias(
+                model,
+                &self.tree,
+                acc,
+                &mut self.force,
+                &mut self.velocity_product,
+            ),
+            None => rnea::velocity_product_force(
+                model,
+                &self.tree,
+                qdot,
+                &mut self.acc,
+                &mut self.force,
+                &mut self.velocity_product,
+            ),
+        }
+    }
+
+    /// The assembly from the tree recomputed at (q, q̇); M only if `mass`.
+    fn assemble_fresh(&mut self, model: &Model, q: &[f64], qdot: &[f64], mass: bool) {
         self.qdot.copy_from_slice(qdot);
         self.tree.update(model, q, qdot);
-        crba::composite_rigid_body(
-            model,
-            &self.tree,
-            &mut self.composite,
-            &mut self.m,
-            &mut self.qa,
-        );
-        self.m_current = true;
+        self.mass_and_gravity(model, mass);
         rnea::velocity_product_force(
             model,
             &self.tree,
@@ -115,30 +162,30 @@ impl Dynamics {
         );
     }
 
-    /// S (RNEA) and Q^A (composite inertias) at (q, q̇), without M: O(N) for the
-    /// articulated-body solve ([`aba`]), which needs only the tree. M is left all
-    /// NaN (filled once, when it last held a value) until [`Dynamics::ensure_mass_matrix`]
-    /// or a full assembly.
-    pub fn assemble_terms_at(&mut self, model: &Model, q: &[f64], qdot: &[f64]) {
-        self.qdot.copy_from_slice(qdot);
-        self.tree.update(model, q, qdot);
+    /// From the up-to-date tree: M and Q^A by the CRBA if `mass`, else Q^A alone
+    /// from the composite inertias (O(N)) and M marked absent (all NaN).
+    fn mass_and_gravity(&mut self, model: &Model, mass: bool) {
+        if mass {
+            crba::composite_rigid_body(
+                model,
+                &self.tree,
+                &mut self.composite,
+                &mut self.m,
+                &mut self.qa,
+            );
+            self.m_current = true;
+            return;
+        }
         crba::gravity_force(model, &self.tree, &mut self.composite, &mut self.qa);
         if self.m_current {
             self.m.fill(f64::NAN);
             self.m_current = false;
         }
-        rnea::velocity_product_force(
-            model,
-            &self.tree,
-            qdot,
-            &mut self.acc,
-            &mut self.force,
-            &mut self.velocity_product,
-        );
     }
 
     /// Whether [`Dynamics::m`] holds M at the last evaluated q (false after
-    /// [`Dynamics::assemble_terms_at`] until [`Dynamics::ensure_mass_matrix`]).
+    /// [`Dynamics::assemble_terms`] or [`Dynamics::assemble_terms_at`] until
+    /// [`Dynamics::ensure_mass_matrix`]).
     pub fn has_mass_matrix(&self) -> bool {
         self.m_current
     }
@@ -148,14 +195,7 @@ impl Dynamics {
     /// same values).
     pub fn ensure_mass_matrix(&mut self, model: &Model) {
         if !self.m_current {
-            crba::composite_rigid_body(
-                model,
-                &self.tree,
-                &mut self.composite,
-                &mut self.m,
-                &mut self.qa,
-            );
-            self.m_current = true;
+            self.mass_and_gravity(model, true);
         }
     }
 

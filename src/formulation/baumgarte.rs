@@ -119,10 +119,13 @@ impl<'a> BaumgarteSystem<'a> {
         }
         // M is read by controllers, kinetic damping and the matrix solves; the
         // articulated-body solve needs only the tree (M stays NaN, never stale).
-        if controlled || self.needs_mass_matrix || self.solver.reads_mass_matrix() {
-            self.dynamics.assemble_at(model, q, qd);
-        } else {
-            self.dynamics.assemble_terms_at(model, q, qd);
+        let mass = controlled || self.needs_mass_matrix || self.solver.reads_mass_matrix();
+        match (self.body_jacobians || constrained_or_driven, mass) {
+            // Reuses the poses, joint columns and body velocities of those passes.
+            (true, true) => self.dynamics.assemble(model, &self.data, qd),
+            (true, false) => self.dynamics.assemble_terms(model, &self.data, qd),
+            (false, true) => self.dynamics.assemble_at(model, q, qd),
+            (false, false) => self.dynamics.assemble_terms_at(model, q, qd),
         }
         self.forces
             .generalized(model, t, q, qd, &self.data, &self.dynamics, &mut self.p)

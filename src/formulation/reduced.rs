@@ -84,7 +84,7 @@ impl ReducedEquations {
         if self.needs_mass_matrix || self.solver.reads_mass_matrix() {
             dynamics.assemble(model, data, qdot);
         } else {
-            dynamics.assemble_terms_at(model, q, qdot);
+            dynamics.assemble_terms(model, data, qdot);
         }
         forces
             .generalized(model, t, q, qdot, data, dynamics, p)
