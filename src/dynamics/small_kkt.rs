@@ -103,6 +103,9 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
         }
     }
     let threshold = DEFAULT_PIVOT_TOLERANCE * amax;
+    // 1 / pivot per column: the back substitution multiplies (a division's latency
+    // would chain it)
+    let mut inv_pivot = [0.0; N];
     for c in 0..N {
         let (mut p, mut best) = (c, a[c][c].abs());
         for i in (c + 1)..N {
@@ -125,6 +128,7 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
             b.swap(c, p);
         }
         let inv = 1.0 / pivot;
+        inv_pivot[c] = inv;
         let (top, rest) = a.split_at_mut(c + 1);
         let pivot_row = &top[c];
         let bc = b[c];
@@ -143,7 +147,7 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
         for j in (c + 1)..N {
             s -= a[c][j] * b[j];
         }
-        b[c] = s / a[c][c];
+        b[c] = s * inv_pivot[c];
     }
     Ok(())
 }
@@ -170,6 +174,8 @@ fn eliminate_flat(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), LinalgEr
             b.swap(c, p);
         }
         let inv = 1.0 / pivot;
+        // the diagonal keeps 1 / pivot for the back substitution (as [`eliminate`])
+        a[c * n + c] = inv;
         for i in (c + 1)..n {
             let factor = a[i * n + c] * inv;
             if factor != 0.0 {
@@ -185,7 +191,7 @@ fn eliminate_flat(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), LinalgEr
         for j in (c + 1)..n {
             s -= a[c * n + j] * b[j];
         }
-        b[c] = s / a[c * n + c];
+        b[c] = s * a[c * n + c];
     }
     Ok(())
 }
