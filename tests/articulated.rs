@@ -214,7 +214,7 @@ fn models_that_do_not_qualify_take_the_matrix_path() {
     }
     let mut rng = Lcg(9);
     for (name, model) in shipped_models_loaded() {
-        let (k, nc) = (model.nq(), model.nc());
+        let k = model.nq();
         let qualifies = Articulated::for_model(&model).is_some();
         let forces = Forces { elements: vec![] };
         let mut sys = BaumgarteSystem::new(&model, &forces);
@@ -225,21 +225,8 @@ fn models_that_do_not_qualify_take_the_matrix_path() {
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(sys.used_articulated(), qualifies, "{name}");
         assert_eq!(sys.dynamics.has_mass_matrix(), !qualifies, "{name}");
-        sys.dynamics.ensure_mass_matrix(&model);
-        let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
-        let g = DVector::from_fn(nc, |r, _| {
-            -(sys.data.phi_dd[r] + sys.alpha * sys.data.phi[r] + sys.beta * sys.data.phi_d[r])
-        });
-        let mut x = vec![0.0; k];
-        let mut lam = DVector::zeros(nc);
-        ConstrainedSolve::new(k, nc)
-            .solve_dense(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
-            .unwrap();
-        let e = qdd
-            .iter()
-            .zip(&x)
-            .fold(0.0_f64, |s, (a, b)| s.max((a - b).abs()))
-            / x.iter().fold(1.0_f64, |s, v| s.max(v.abs()));
+        let (_, _, x, _) = baumgarte_oracle(&model, &mut sys);
+        let e = rel_max_diff(&qdd, x.as_slice());
         assert!(e <= 1e-12, "{name}: q̈ differs by {e:e}");
     }
 }
@@ -256,7 +243,7 @@ fn massless_leaf_falls_back_to_the_matrix_solve() {
         model.bodies[last].mass = 0.0;
         model.bodies[last].inertia = [[0.0; 3]; 3];
         let mut art = Articulated::for_model(&model).expect("qualifies");
-        let (k, nc) = (model.nq(), model.nc());
+        let k = model.nq();
         let mut rng = Lcg(5);
         let (q, qd) = random_state(&model, &mut rng, 1);
         let mut dy = Dynamics::new(&model);
@@ -273,20 +260,8 @@ fn massless_leaf_falls_back_to_the_matrix_solve() {
             continue;
         }
         r.unwrap_or_else(|e| panic!("{name}: {e}"));
-        let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
-        let g = DVector::from_fn(nc, |r, _| {
-            -(sys.data.phi_dd[r] + sys.alpha * sys.data.phi[r] + sys.beta * sys.data.phi_d[r])
-        });
-        let mut x = vec![0.0; k];
-        let mut lam = DVector::zeros(nc);
-        ConstrainedSolve::new(k, nc)
-            .solve_dense(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
-            .unwrap();
-        let e = qdd
-            .iter()
-            .zip(&x)
-            .fold(0.0_f64, |s, (a, b)| s.max((a - b).abs()))
-            / x.iter().fold(1.0_f64, |s, v| s.max(v.abs()));
+        let (_, _, x, _) = baumgarte_oracle(&model, &mut sys);
+        let e = rel_max_diff(&qdd, x.as_slice());
         assert!(e <= 1e-12, "{name}: q̈ differs by {e:e}");
     }
 }

@@ -12,7 +12,7 @@
 
 mod common;
 use common::*;
-use compound::dynamics::constrained::{ConstrainedSolve, SMALL_KKT};
+use compound::dynamics::constrained::SMALL_KKT;
 use compound::dynamics::forces::Forces;
 use compound::formulation::BaumgarteSystem;
 use compound::Model;
@@ -57,7 +57,6 @@ fn solves_equal_the_dense_lu(small_limit: usize) {
         };
         let mut sys = BaumgarteSystem::new(&model, &forces);
         sys.solver_mut().small_limit = small_limit;
-        let mut oracle = ConstrainedSolve::new(k, nc);
         let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
         let mut worst = 0.0f64;
         for trial in 0..10 {
@@ -74,19 +73,9 @@ fn solves_equal_the_dense_lu(small_limit: usize) {
                 !sys.used_dense_fallback(),
                 "{name} #{trial}: fell back to the LU"
             );
-            // the articulated-body path leaves M unassembled: ask for it
-            sys.dynamics.ensure_mass_matrix(&model);
-            // the right-hand side the system solved, rebuilt
-            let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
-            let g = DVector::from_fn(nc, |r, _| {
-                -(sys.data.phi_dd[r] + sys.alpha * sys.data.phi[r] + sys.beta * sys.data.phi_d[r])
-            });
-            let mut x = vec![0.0; k];
-            let mut lam = DVector::zeros(nc);
-            oracle
-                .solve_dense(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
-                .unwrap();
-            let x = DVector::from_vec(x);
+            // the right-hand side the system solved, rebuilt (M assembled if the
+            // articulated-body path left it out), and the LU oracle's solution
+            let (f, g, x, lam) = baumgarte_oracle(&model, &mut sys);
             let res = |xx: &DVector<f64>, ll: &DVector<f64>| {
                 (&sys.dynamics.m * xx + sys.data.phi_q.transpose() * ll - &f).amax()
                     + (&sys.data.phi_q * xx - &g).amax()

@@ -43,6 +43,14 @@ fn allocations(f: impl FnOnce()) -> usize {
     ALLOCATIONS.with(|c| c.get()) - before
 }
 
+/// Allocations of one right-hand-side evaluation of `sys` at `x`, after a first
+/// (warm-up) evaluation.
+fn rhs_allocations(sys: &mut impl OdeSystem<Error = compound::Error>, x: &[f64]) -> usize {
+    let mut dx = vec![0.0; x.len()];
+    sys.rhs(0.0, x, &mut dx).unwrap();
+    allocations(|| sys.rhs(0.0, x, &mut dx).unwrap())
+}
+
 #[test]
 fn counter_sees_an_allocation() {
     let n = allocations(|| {
@@ -74,25 +82,16 @@ fn one_rhs_of_each_formulation_allocates_nothing() {
 
         let mut bs = BaumgarteSystem::new(&model, &forces);
         let x = bs.initial_state(&q0, &qd);
-        let mut dx = vec![0.0; x.len()];
-        bs.rhs(0.0, &x, &mut dx).unwrap();
-        let n = allocations(|| bs.rhs(0.0, &x, &mut dx).unwrap());
-        assert_eq!(n, 0, "{name}: Baumgarte");
+        assert_eq!(rhs_allocations(&mut bs, &x), 0, "{name}: Baumgarte");
 
         let mut is = InputSpaceSystem::new(&model, &forces, &q0);
         let x = is.initial_state(&q0, &qd);
-        let mut dx = vec![0.0; x.len()];
-        is.rhs(0.0, &x, &mut dx).unwrap();
-        let n = allocations(|| is.rhs(0.0, &x, &mut dx).unwrap());
-        assert_eq!(n, 0, "{name}: input space");
+        assert_eq!(rhs_allocations(&mut is, &x), 0, "{name}: input space");
 
         if model.nz() > 0 {
             let mut os = OperationalSpaceSystem::new(&model, &forces, &q0).unwrap();
             let x = os.initial_state(&q0, &qd);
-            let mut dx = vec![0.0; x.len()];
-            os.rhs(0.0, &x, &mut dx).unwrap();
-            let n = allocations(|| os.rhs(0.0, &x, &mut dx).unwrap());
-            assert_eq!(n, 0, "{name}: operational space");
+            assert_eq!(rhs_allocations(&mut os, &x), 0, "{name}: operational space");
         }
     }
 }
@@ -108,27 +107,18 @@ fn articulated_path_allocates_nothing() {
         let qd = vec![0.0; model.nq()];
         let mut bs = BaumgarteSystem::new(&model, &forces);
         let x = bs.initial_state(&q0, &qd);
-        let mut dx = vec![0.0; x.len()];
-        bs.rhs(0.0, &x, &mut dx).unwrap();
+        assert_eq!(rhs_allocations(&mut bs, &x), 0, "{name}: Baumgarte");
         assert!(bs.used_articulated(), "{name}: the articulated path ran");
-        let n = allocations(|| bs.rhs(0.0, &x, &mut dx).unwrap());
-        assert_eq!(n, 0, "{name}: Baumgarte");
         if model.nc() == 0 {
             continue;
         }
         let mut is = InputSpaceSystem::new(&model, &forces, &q0);
         let x = is.initial_state(&q0, &qd);
-        let mut dx = vec![0.0; x.len()];
-        is.rhs(0.0, &x, &mut dx).unwrap();
-        let n = allocations(|| is.rhs(0.0, &x, &mut dx).unwrap());
-        assert_eq!(n, 0, "{name}: input space");
+        assert_eq!(rhs_allocations(&mut is, &x), 0, "{name}: input space");
         if model.nz() > 0 {
             let mut os = OperationalSpaceSystem::new(&model, &forces, &q0).unwrap();
             let x = os.initial_state(&q0, &qd);
-            let mut dx = vec![0.0; x.len()];
-            os.rhs(0.0, &x, &mut dx).unwrap();
-            let n = allocations(|| os.rhs(0.0, &x, &mut dx).unwrap());
-            assert_eq!(n, 0, "{name}: operational space");
+            assert_eq!(rhs_allocations(&mut os, &x), 0, "{name}: operational space");
         }
     }
 }

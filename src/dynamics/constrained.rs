@@ -267,6 +267,35 @@ fn joint_tree(model: &Model) -> Option<(Vec<usize>, Vec<Vec<usize>>)> {
     (order.len() == k && branched).then_some((order, ancestors))
 }
 
+/// Y = A⁻¹Φ_qᵀ into `y` (k × nc, column-major; `solve` applies A⁻¹ in place: the
+/// factor of M̃ or the articulated-body factorisation of M), then the Schur
+/// complement C = Φ_q Y (nc × nc, SPD) into `fc`, factored. `ps` is Φ_q column-major.
+fn schur_complement(
+    ps: &[f64],
+    k: usize,
+    nc: usize,
+    y: &mut [f64],
+    fc: &mut Factor,
+    mut solve: impl FnMut(&mut [f64]),
+) -> Result<(), LinalgError> {
+    for a in 0..nc {
+        let ya = &mut y[a * k..(a + 1) * k];
+        for (i, v) in ya.iter_mut().enumerate() {
+            *v = ps[i * nc + a];
+        }
+        solve(ya);
+    }
+    for a in 0..nc {
+        for b in 0..=a {
+            let yb = &y[b * k..(b + 1) * k];
+            let v: f64 = (0..k).map(|i| ps[i * nc + a] * yb[i]).sum();
+            fc.l[b * nc + a] = v;
+        }
+    }
+    let max_c = (0..nc).fold(0.0_f64, |a, i| a.max(fc.l[i * nc + i]));
+    fc.factor(DEFAULT_PIVOT_TOLERANCE * max_c)
+}
+
 /// Preallocated workspace of the constrained solve (see the module docs).
 #[derive(Debug, Clone)]
 pub struct ConstrainedSolve {
@@ -436,22 +465,7 @@ impl ConstrainedSolve {
         let (k, nc) = (self.k, self.nc);
         if nc > 0 {
             let ps = phi_q.as_slice();
-            for a in 0..nc {
-                let ya = &mut self.y[a * k..(a + 1) * k];
-                for (i, v) in ya.iter_mut().enumerate() {
-                    *v = ps[i * nc + a];
-                }
-                art.solve(ya);
-            }
-            for a in 0..nc {
-                for b in 0..=a {
-                    let yb = &self.y[b * k..(b + 1) * k];
-                    let v: f64 = (0..k).map(|i| ps[i * nc + a] * yb[i]).sum();
-                    self.fc.l[b * nc + a] = v;
-                }
-            }
-            let max_c = (0..nc).fold(0.0_f64, |a, i| a.max(self.fc.l[i * nc + i]));
-            if self.fc.factor(DEFAULT_PIVOT_TOLERANCE * max_c).is_err() {
+            if schur_complement(ps, k, nc, &mut self.y, &mut self.fc, |v| art.solve(v)).is_err() {
                 return false;
             }
         }
@@ -460,30 +474,9 @@ impl ConstrainedSolve {
         self.apply_articulated(art, phi_q, f, g, x, lambda);
         if self.refinement {
             art.mass_times(tree, x, &mut self.res);
-            let ps = phi_q.as_slice();
-            for i in 0..k {
-                let mut v = f[i] - self.res[i];
-                for (p, l) in ps[i * nc..(i + 1) * nc].iter().zip(lambda.iter()) {
-                    v -= p * l;
-                }
-                self.res[i] = v;
-            }
-            for r in 0..nc {
-                self.res_c[r] = g[r] - (0..k).map(|j| ps[j * nc + r] * x[j]).sum::<f64>();
-            }
-            let (res, res_c) = (
-                std::mem::take(&mut self.res),
-                std::mem::take(&mut self.res_c),
-            );
-            let (mut dx, mut dl) = (std::mem::take(&mut self.dx), std::mem::take(&mut self.dl));
-            self.apply_articulated(art, phi_q, &res, &res_c, &mut dx, &mut dl);
-            for (xi, d) in x.iter_mut().zip(&dx) {
-                *xi += d;
-            }
-            for (l, d) in lambda.iter_mut().zip(&dl) {
-                *l += d;
-            }
-            (self.res, self.res_c, self.dx, self.dl) = (res, res_c, dx, dl);
+            self.refine(phi_q, f, g, x, lambda, |s, r, rc, dx, dl| {
+                s.apply_articulated(art, phi_q, r, rc, dx, dl)
+            });
         }
         true
     }
@@ -540,7 +533,10 @@ impl ConstrainedSolve {
             let (f, g) = (f.as_slice(), g.as_slice());
             self.apply(phi_q, f, g, x, lambda.as_mut_slice());
             if self.refinement {
-                self.refine(m, phi_q, f, g, x, lambda.as_mut_slice());
+                self.mass_times_matrix(m, x);
+                self.refine(phi_q, f, g, x, lambda.as_mut_slice(), |s, r, rc, dx, dl| {
+                    s.apply(phi_q, r, rc, dx, dl)
+                });
             }
             return Ok(());
         }
@@ -612,22 +608,8 @@ impl ConstrainedSolve {
         }
         let max_aug = (0..k).fold(0.0_f64, |a, i| a.max(self.fm.l[i * k + i]));
         self.fm.factor(DEFAULT_PIVOT_TOLERANCE * max_aug)?;
-        for a in 0..nc {
-            let ya = &mut self.y[a * k..(a + 1) * k];
-            for (i, v) in ya.iter_mut().enumerate() {
-                *v = ps[i * nc + a];
-            }
-            self.fm.solve(ya);
-        }
-        for a in 0..nc {
-            for b in 0..=a {
-                let yb = &self.y[b * k..(b + 1) * k];
-                let v: f64 = (0..k).map(|i| ps[i * nc + a] * yb[i]).sum();
-                self.fc.l[b * nc + a] = v;
-            }
-        }
-        let max_c = (0..nc).fold(0.0_f64, |a, i| a.max(self.fc.l[i * nc + i]));
-        self.fc.factor(DEFAULT_PIVOT_TOLERANCE * max_c)
+        let fm = &self.fm;
+        schur_complement(ps, k, nc, &mut self.y, &mut self.fc, |v| fm.solve(v))
     }
 
     /// With the factors of [`ConstrainedSolve::factor`]: x and λ for the
@@ -664,24 +646,22 @@ impl ConstrainedSolve {
         }
     }
 
-    /// One step of iterative refinement: the residuals r1 = f − M x − Φᵀλ,
-    /// r2 = g − Φ x, solved with the same factors and added.
+    /// One step of iterative refinement, with M x already in `self.res`: the
+    /// residuals r1 = f − M x − Φᵀλ, r2 = g − Φ x, solved by `apply` with the same
+    /// factors (matrix or articulated) and added.
     fn refine(
         &mut self,
-        m: &DMatrix<f64>,
         phi_q: &DMatrix<f64>,
         f: &[f64],
         g: &[f64],
         x: &mut [f64],
         lambda: &mut [f64],
+        mut apply: impl FnMut(&mut Self, &[f64], &[f64], &mut [f64], &mut [f64]),
     ) {
         let (k, nc) = (self.k, self.nc);
-        let (ms, ps) = (m.as_slice(), phi_q.as_slice());
+        let ps = phi_q.as_slice();
         for i in 0..k {
-            let mut v = f[i];
-            for j in 0..k {
-                v -= ms[j * k + i] * x[j];
-            }
+            let mut v = f[i] - self.res[i];
             for (p, l) in ps[i * nc..(i + 1) * nc].iter().zip(lambda.iter()) {
                 v -= p * l;
             }
@@ -695,7 +675,7 @@ impl ConstrainedSolve {
             std::mem::take(&mut self.res_c),
         );
         let (mut dx, mut dl) = (std::mem::take(&mut self.dx), std::mem::take(&mut self.dl));
-        self.apply(phi_q, &res, &res_c, &mut dx, &mut dl);
+        apply(self, &res, &res_c, &mut dx, &mut dl);
         for (xi, d) in x.iter_mut().zip(&dx) {
             *xi += d;
         }
@@ -703,6 +683,14 @@ impl ConstrainedSolve {
             *l += d;
         }
         (self.res, self.res_c, self.dx, self.dl) = (res, res_c, dx, dl);
+    }
+
+    /// M x into `self.res` (M column-major, symmetric: read by rows).
+    fn mass_times_matrix(&mut self, m: &DMatrix<f64>, x: &[f64]) {
+        let k = self.k;
+        for (i, col) in m.as_slice().chunks_exact(k.max(1)).enumerate().take(k) {
+            self.res[i] = col.iter().zip(x).map(|(a, b)| a * b).sum();
+        }
     }
 
     /// The dense LU of the augmented matrix (fallback, and the test oracle).

@@ -136,14 +136,7 @@ impl Dynamics {
                 &mut self.force,
                 &mut self.velocity_product,
             ),
-            None => rnea::velocity_product_force(
-                model,
-                &self.tree,
-                qdot,
-                &mut self.acc,
-                &mut self.force,
-                &mut self.velocity_product,
-            ),
+            None => self.velocity_product_force(model, qdot),
         }
     }
 
@@ -152,6 +145,11 @@ impl Dynamics {
         self.qdot.copy_from_slice(qdot);
         self.tree.update(model, q, qdot);
         self.mass_and_gravity(model, mass);
+        self.velocity_product_force(model, qdot);
+    }
+
+    /// S by the full RNEA (its own outward sweep) from the up-to-date tree.
+    fn velocity_product_force(&mut self, model: &Model, qdot: &[f64]) {
         rnea::velocity_product_force(
             model,
             &self.tree,

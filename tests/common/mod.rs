@@ -138,3 +138,37 @@ pub fn urdf_rejected(
         .unwrap_or_else(|| panic!("expected a located diagnostic, got {e}"));
     (e.to_string(), d, bad)
 }
+
+/// The right-hand side (f, g) of the constrained system `sys` solved at its last
+/// acceleration, rebuilt from its terms (M assembled first if the articulated-body
+/// path left it out), and the dense LU oracle's (q̈, λ) for it: (f, g, q̈, λ).
+pub fn baumgarte_oracle(
+    model: &Model,
+    sys: &mut compound::formulation::BaumgarteSystem,
+) -> (
+    nalgebra::DVector<f64>,
+    nalgebra::DVector<f64>,
+    nalgebra::DVector<f64>,
+    nalgebra::DVector<f64>,
+) {
+    let (k, nc) = (model.nq(), model.nc());
+    sys.dynamics.ensure_mass_matrix(model);
+    let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
+    let g = nalgebra::DVector::from_fn(nc, |r, _| {
+        -(sys.data.phi_dd[r] + sys.alpha * sys.data.phi[r] + sys.beta * sys.data.phi_d[r])
+    });
+    let mut x = vec![0.0; k];
+    let mut lam = nalgebra::DVector::zeros(nc);
+    compound::dynamics::constrained::ConstrainedSolve::new(k, nc)
+        .solve_dense(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
+        .unwrap_or_else(|e| panic!("{}: the LU oracle: {e}", model.name));
+    (f, g, nalgebra::DVector::from_vec(x), lam)
+}
+
+/// max |a − b| / max(1, max |b|).
+pub fn rel_max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |s, (x, y)| s.max((x - y).abs()))
+        / b.iter().fold(1.0_f64, |s, v| s.max(v.abs()))
+}
