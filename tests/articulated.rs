@@ -15,7 +15,6 @@
 mod common;
 use common::*;
 use compound::dynamics::aba::Articulated;
-use compound::dynamics::constrained::ConstrainedSolve;
 use compound::dynamics::forces::Forces;
 use compound::dynamics::Dynamics;
 use compound::formulation::{BaumgarteSystem, InputSpaceSystem};
@@ -121,7 +120,6 @@ fn articulated_solve_equals_the_dense_lu_of_the_augmented_matrix() {
             let mut sys = BaumgarteSystem::new(&model, &forces);
             sys.solver_mut().small_limit = small_limit;
             let small = k + nc <= small_limit;
-            let mut oracle = ConstrainedSolve::new(k, nc);
             for trial in 0..6 {
                 let (q, qd) = random_state(&model, &mut rng, trial);
                 let mut qdd = vec![0.0; k];
@@ -129,24 +127,24 @@ fn articulated_solve_equals_the_dense_lu_of_the_augmented_matrix() {
                     .unwrap_or_else(|e| panic!("{name} #{trial}: {e}"));
                 assert_eq!(sys.used_articulated(), !small, "{name}: the path that ran");
                 assert!(!sys.used_dense_fallback(), "{name}");
+                let mut t_tree = None;
                 if !small {
                     assert!(!sys.dynamics.has_mass_matrix(), "{name}: M not assembled");
                     assert!(sys.dynamics.m.iter().all(|v| v.is_nan()), "{name}: M NaN");
+                    t_tree = Some(sys.dynamics.kinetic_energy());
                 }
-                sys.dynamics.ensure_mass_matrix(&model);
+                // M assembled, and the LU oracle on the same right-hand side
+                let (f, _, x, lam) = baumgarte_oracle(&model, &mut sys);
                 assert!(sys.dynamics.m.iter().all(|v| v.is_finite()));
-                let f = &sys.dynamics.velocity_product + &sys.dynamics.qa + &sys.p;
-                let g = DVector::from_fn(nc, |r, _| {
-                    -(sys.data.phi_dd[r]
-                        + sys.alpha * sys.data.phi[r]
-                        + sys.beta * sys.data.phi_d[r])
-                });
-                let mut x = vec![0.0; k];
-                let mut lam = DVector::zeros(nc);
-                oracle
-                    .solve_dense(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
-                    .unwrap();
-                let x = DVector::from_vec(x);
+                if let Some(t_tree) = t_tree {
+                    // T without M (½ Σ vᵀ I v over the tree) equals ½ q̇ᵀ M q̇
+                    let t_m = sys.dynamics.kinetic_energy();
+                    assert!(
+                        (t_tree - t_m).abs() <= 1e-12 * t_m.abs().max(1e-3),
+                        "{name} #{trial}: T from the tree {t_tree:e}, from M {t_m:e}"
+                    );
+                    assert!(t_m > 1e-3, "{name}: vacuous T");
+                }
                 let xs = DVector::from_vec(qdd);
                 let e_x = (&xs - &x).amax() / x.amax().max(1.0);
                 let e_l = if nc == 0 {

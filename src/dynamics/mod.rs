@@ -273,9 +273,19 @@ impl Dynamics {
         }
     }
 
-    /// Kinetic energy T = ½ q̇ᵀ M q̇ (Eq. in §5.3); NaN when M was not assembled
-    /// ([`Dynamics::has_mass_matrix`]).
+    /// Kinetic energy T = ½ q̇ᵀ M q̇ (Eq. in §5.3). When M was not assembled
+    /// ([`Dynamics::has_mass_matrix`]) it is the same sum over the bodies of the
+    /// last evaluation's tree, T = ½ Σ v_bᵀ I_b v_b (spatial velocity and inertia).
     pub fn kinetic_energy(&self) -> f64 {
+        if !self.m_current {
+            let t = &self.tree;
+            return 0.5
+                * t.velocity
+                    .iter()
+                    .zip(&t.inertia)
+                    .map(|(v, i)| v.dot_force(&i.apply(v)))
+                    .sum::<f64>();
+        }
         let k = self.qdot.len();
         let mut t = 0.0;
         for i in 0..k {
