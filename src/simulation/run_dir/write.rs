@@ -140,8 +140,11 @@ impl StagedDir {
                 Err(e) => return Err(io(&self.target)(e)),
             }
             let moved = std::fs::rename(&self.tmp, &self.target);
-            if moved.is_err() && old.exists() {
-                let _ = std::fs::rename(&old, &self.target);
+            // Put the previous run back; if another run's complete directory took
+            // the place meanwhile, the previous one is superseded: remove it, so
+            // that no `.old` sibling is left behind.
+            if moved.is_err() && old.exists() && std::fs::rename(&old, &self.target).is_err() {
+                let _ = std::fs::remove_dir_all(&old);
             }
             moved.map_err(io(&self.target))?;
             let _ = std::fs::remove_dir_all(&old);
