@@ -50,7 +50,10 @@
 use super::aba::Articulated;
 use super::small_kkt::SmallKkt;
 use super::Dynamics;
-use crate::math::linalg::{LinalgError, LuWorkspace, DEFAULT_PIVOT_TOLERANCE};
+use crate::math::linalg::{
+    cholesky_factor_in_place, cholesky_solve_in_place, LinalgError, LuWorkspace,
+    DEFAULT_PIVOT_TOLERANCE,
+};
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
 
@@ -135,28 +138,7 @@ impl Factor {
         };
         let l = &mut self.l;
         let Pattern::Tree { order, anc, start } = &self.pattern else {
-            // Left-looking column Cholesky on the lower triangle.
-            for j in 0..n {
-                let (left, right) = l.split_at_mut(j * n);
-                let col_j = &mut right[..n];
-                for k in 0..j {
-                    let col_k = &left[k * n..(k + 1) * n];
-                    let l_jk = col_k[j];
-                    if l_jk != 0.0 {
-                        for i in j..n {
-                            col_j[i] -= col_k[i] * l_jk;
-                        }
-                    }
-                }
-                let s = check(j, col_j[j])?;
-                col_j[j] = s;
-                let inv = 1.0 / s;
-                self.inv[j] = inv;
-                for v in &mut col_j[(j + 1)..n] {
-                    *v *= inv;
-                }
-            }
-            return Ok(());
+            return cholesky_factor_in_place(l, n, threshold, Some(&mut self.inv));
         };
         // Leaves first: L_cc = √M_cc, L_ci = M_ci / L_cc for the ancestors i, and
         // M_ij −= L_ci L_cj for the ancestors i of c and j = i or j an ancestor of i.
@@ -189,26 +171,8 @@ impl Factor {
         let n = self.n;
         let (l, inv) = (&self.l, &self.inv);
         let Pattern::Tree { order, anc, start } = &self.pattern else {
-            // L y = b (column oriented), then Lᵀ x = y (dot-product oriented).
             let divide = matches!(self.pattern, Pattern::Dense { divide: true });
-            for k in 0..n {
-                let col = &l[k * n..(k + 1) * n];
-                let bk = if divide { b[k] / col[k] } else { b[k] * inv[k] };
-                b[k] = bk;
-                if bk != 0.0 {
-                    for i in (k + 1)..n {
-                        b[i] -= col[i] * bk;
-                    }
-                }
-            }
-            for k in (0..n).rev() {
-                let col = &l[k * n..(k + 1) * n];
-                let mut s = b[k];
-                for i in (k + 1)..n {
-                    s -= col[i] * b[i];
-                }
-                b[k] = if divide { s / col[k] } else { s * inv[k] };
-            }
+            cholesky_solve_in_place(l, n, (!divide).then_some(&inv[..]), b);
             return;
         };
         // Lᵀ y = b, leaves first; then L x = y, root first.
@@ -307,7 +271,6 @@ pub struct ConstrainedSolve {
     fc: Factor,
     /// Y = M̃⁻¹Φ_qᵀ, column-major k × nc.
     y: Vec<f64>,
-    rhs: Vec<f64>,
     res: Vec<f64>,
     res_c: Vec<f64>,
     dx: Vec<f64>,
@@ -370,7 +333,6 @@ impl ConstrainedSolve {
             fm,
             fc: Factor::dense(nc, false),
             y: vec![0.0; k * nc],
-            rhs: vec![0.0; k],
             res: vec![0.0; k],
             res_c: vec![0.0; nc],
             dx: vec![0.0; k],
@@ -491,12 +453,25 @@ impl ConstrainedSolve {
         x: &mut [f64],
         lambda: &mut [f64],
     ) {
-        let (k, nc) = (self.k, self.nc);
+        let nc = self.nc;
         x.copy_from_slice(f);
         art.solve(x);
         if nc == 0 {
             return;
         }
+        self.schur_back_substitution(phi_q, g, x, lambda);
+    }
+
+    /// With x = A⁻¹ f̃ in `x` (A = M̃ or M, `y` = A⁻¹Φ_qᵀ and C factored):
+    /// λ = C⁻¹(Φ_q x − g), then x ← x − Y λ.
+    fn schur_back_substitution(
+        &self,
+        phi_q: &DMatrix<f64>,
+        g: &[f64],
+        x: &mut [f64],
+        lambda: &mut [f64],
+    ) {
+        let (k, nc) = (self.k, self.nc);
         let ps = phi_q.as_slice();
         for (a, l) in lambda.iter_mut().enumerate() {
             *l = (0..k).map(|i| ps[i * nc + a] * x[i]).sum::<f64>() - g[a];
@@ -622,28 +597,22 @@ impl ConstrainedSolve {
         x: &mut [f64],
         lambda: &mut [f64],
     ) {
-        let (k, nc) = (self.k, self.nc);
+        let nc = self.nc;
         if nc == 0 {
             x.copy_from_slice(f);
             self.fm.solve(x);
             return;
         }
         let ps = phi_q.as_slice();
-        for (j, r) in self.rhs.iter_mut().enumerate() {
+        for (j, r) in x.iter_mut().enumerate() {
             let mut v = f[j];
             for (p, g) in ps[j * nc..(j + 1) * nc].iter().zip(g) {
                 v += self.rho * p * g;
             }
             *r = v;
         }
-        self.fm.solve(&mut self.rhs);
-        for (a, l) in lambda.iter_mut().enumerate() {
-            *l = (0..k).map(|i| ps[i * nc + a] * self.rhs[i]).sum::<f64>() - g[a];
-        }
-        self.fc.solve(lambda);
-        for (i, xi) in x.iter_mut().enumerate() {
-            *xi = self.rhs[i] - (0..nc).map(|a| self.y[a * k + i] * lambda[a]).sum::<f64>();
-        }
+        self.fm.solve(x);
+        self.schur_back_substitution(phi_q, g, x, lambda);
     }
 
     /// One step of iterative refinement, with M x already in `self.res`: the

@@ -234,6 +234,78 @@ fn check_tolerance(name: &'static str, value: f64) -> Result<f64, LinalgError> {
 // LU
 // ---------------------------------------------------------------------------
 
+/// Left-looking column Cholesky `A = L Lᵀ` in place on the lower triangle of the
+/// column-major `n × n` slice `l` (Golub & Van Loan, *Matrix Computations*, 4th ed.,
+/// Alg. 4.2.1). A reduced diagonal element `d ≤ threshold`, `≤ 0` or not finite is
+/// [`LinalgError::NotPositiveDefinite`]. With `inv`, 1 / L_ii is stored there too.
+pub(crate) fn cholesky_factor_in_place(
+    l: &mut [f64],
+    n: usize,
+    threshold: f64,
+    mut inv: Option<&mut [f64]>,
+) -> Result<(), LinalgError> {
+    for j in 0..n {
+        let (left, right) = l.split_at_mut(j * n);
+        let col_j = &mut right[..n];
+        for k in 0..j {
+            let col_k = &left[k * n..(k + 1) * n];
+            let l_jk = col_k[j];
+            if l_jk != 0.0 {
+                for i in j..n {
+                    col_j[i] -= col_k[i] * l_jk;
+                }
+            }
+        }
+        let d = col_j[j];
+        if d <= threshold || d <= 0.0 || !d.is_finite() {
+            return Err(LinalgError::NotPositiveDefinite {
+                index: j,
+                value: d,
+                threshold,
+            });
+        }
+        let s = d.sqrt();
+        col_j[j] = s;
+        let r = 1.0 / s;
+        if let Some(inv) = inv.as_deref_mut() {
+            inv[j] = r;
+        }
+        for v in &mut col_j[(j + 1)..n] {
+            *v *= r;
+        }
+    }
+    Ok(())
+}
+
+/// `b ← A⁻¹ b` with the factor of [`cholesky_factor_in_place`]: L y = b (column
+/// oriented), then Lᵀ x = y (dot-product oriented). Divides by L_ii, or multiplies
+/// by the stored reciprocals `inv` when given (faster: a division's latency would
+/// chain the substitutions).
+pub(crate) fn cholesky_solve_in_place(l: &[f64], n: usize, inv: Option<&[f64]>, b: &mut [f64]) {
+    let scale = |v: f64, k: usize, d: f64| match inv {
+        Some(inv) => v * inv[k],
+        None => v / d,
+    };
+    for k in 0..n {
+        let col = &l[k * n..(k + 1) * n];
+        let bk = scale(b[k], k, col[k]);
+        b[k] = bk;
+        if bk != 0.0 {
+            for i in (k + 1)..n {
+                b[i] -= col[i] * bk;
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        let col = &l[k * n..(k + 1) * n];
+        let mut s = b[k];
+        for i in (k + 1)..n {
+            s -= col[i] * b[i];
+        }
+        b[k] = scale(s, k, col[k]);
+    }
+}
+
 /// Preallocated LU factorisation `P A = L U` with partial (row) pivoting for an `n × n`
 /// matrix.
 ///
@@ -321,8 +393,6 @@ macro_rules! small_size {
         }
     };
 }
-#[allow(unused_imports)]
-pub(crate) use small_size;
 
 /// `P A = L U` in place on the column-major `n × n` matrix `lu` (partial pivoting,
 /// Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1, column oriented);
@@ -630,63 +700,14 @@ impl CholeskyWorkspace {
         }
         let max_diag = (0..n).fold(0.0_f64, |m, i| m.max(src[i * n + i]));
         let threshold = self.rel_tol * max_diag;
-        let l = &mut self.l;
-        l.copy_from_slice(src);
-        // Left-looking column Cholesky on the lower triangle.
-        for j in 0..n {
-            let (left, right) = l.split_at_mut(j * n);
-            let col_j = &mut right[..n];
-            for k in 0..j {
-                let col_k = &left[k * n..(k + 1) * n];
-                let l_jk = col_k[j];
-                if l_jk != 0.0 {
-                    for i in j..n {
-                        col_j[i] -= col_k[i] * l_jk;
-                    }
-                }
-            }
-            let d = col_j[j];
-            if d <= threshold || d <= 0.0 || !d.is_finite() {
-                return Err(LinalgError::NotPositiveDefinite {
-                    index: j,
-                    value: d,
-                    threshold,
-                });
-            }
-            let s = d.sqrt();
-            col_j[j] = s;
-            let inv = 1.0 / s;
-            for v in &mut col_j[(j + 1)..n] {
-                *v *= inv;
-            }
-        }
+        self.l.copy_from_slice(src);
+        cholesky_factor_in_place(&mut self.l, n, threshold, None)?;
         self.factored = true;
         Ok(())
     }
 
     fn solve_slice(&self, b: &mut [f64]) {
-        let n = self.n;
-        let l = &self.l;
-        // L y = b (column oriented forward substitution).
-        for k in 0..n {
-            let col = &l[k * n..(k + 1) * n];
-            b[k] /= col[k];
-            let bk = b[k];
-            if bk != 0.0 {
-                for i in (k + 1)..n {
-                    b[i] -= col[i] * bk;
-                }
-            }
-        }
-        // Lᵀ x = y (dot-product oriented back substitution).
-        for k in (0..n).rev() {
-            let col = &l[k * n..(k + 1) * n];
-            let mut s = b[k];
-            for i in (k + 1)..n {
-                s -= col[i] * b[i];
-            }
-            b[k] = s / col[k];
-        }
+        cholesky_solve_in_place(&self.l, self.n, None, b);
     }
 
     fn ensure_factored(&self, op: &'static str) -> Result<(), LinalgError> {

@@ -110,6 +110,24 @@ pub enum DerivativePath {
 }
 
 #[inline]
+/// Entry (`row`, `col`) of the stacked Jacobian [Φ_q; r_q; s_q] (`nc`, `n`: the
+/// numbers of constraints and inputs).
+fn set_row_derivative(
+    (phi_q, r_q, s_q): (&mut DMatrix<f64>, &mut DMatrix<f64>, &mut DMatrix<f64>),
+    (nc, n): (usize, usize),
+    row: usize,
+    col: usize,
+    d: f64,
+) {
+    if row < nc {
+        phi_q[(row, col)] = d;
+    } else if row < nc + n {
+        r_q[(row - nc, col)] = d;
+    } else {
+        s_q[(row - nc - n, col)] = d;
+    }
+}
+
 fn eps(x: &D8, i: usize) -> f64 {
     x.eps[i]
 }
@@ -402,14 +420,8 @@ impl Data {
             let deps = &self.sparsity.row_coords[row];
             let lo = deps.partition_point(|&c| c < start);
             for &col in deps[lo..].iter().take_while(|&&c| c < end) {
-                let d = eps(v, col - start);
-                if row < nc {
-                    self.phi_q[(row, col)] = d;
-                } else if row < nc + n {
-                    self.r_q[(row - nc, col)] = d;
-                } else {
-                    self.s_q[(row - nc - n, col)] = d;
-                }
+                let jac = (&mut self.phi_q, &mut self.r_q, &mut self.s_q);
+                set_row_derivative(jac, (nc, n), row, col, eps(v, col - start));
             }
         }
     }
@@ -435,16 +447,11 @@ impl Data {
                 };
             }
             stacked(model, &self.q8, &mut self.poses8, &mut self.out8);
-            for (row, v) in self.out8.iter().enumerate() {
+            for row in 0..self.out8.len() {
                 for col in start..end {
-                    let d = eps(v, col - start);
-                    if row < nc {
-                        self.phi_q[(row, col)] = d;
-                    } else if row < nc + n {
-                        self.r_q[(row - nc, col)] = d;
-                    } else {
-                        self.s_q[(row - nc - n, col)] = d;
-                    }
+                    let d = eps(&self.out8[row], col - start);
+                    let jac = (&mut self.phi_q, &mut self.r_q, &mut self.s_q);
+                    set_row_derivative(jac, (nc, n), row, col, d);
                 }
             }
             for b in 0..if bodies { nb } else { 0 } {
