@@ -24,7 +24,7 @@
 //! not a rigid motion; [`crate::model::sparsity::Sparsity`] marks the passes that
 //! touch them and [`crate::Data`] evaluates those with jets through the tree.
 
-use crate::kinematics::maps::D8;
+use crate::math::jet::Jet;
 use crate::math::spatial::Motion;
 use crate::math::{cross, mat_mul, mat_vec, Mat3, Pose, Vec3};
 use crate::model::{JointKind, Model};
@@ -76,17 +76,23 @@ pub fn velocities_and_bias(
     }
 }
 
-/// The jet pose of a body from its f64 `pose`: direction i of the jet is the
-/// derivative along coordinate `start + i`, nonzero for the coordinates in `coords`
-/// (the body's ancestor coordinates, sorted) that lie in `start..end`.
-pub fn jet_pose(
+/// The jet pose of a body from its f64 `pose`, written into `out`: direction i of
+/// the jet is the derivative along coordinate `start + i`, nonzero for the
+/// coordinates in `coords` (the body's ancestor coordinates, sorted) that lie in
+/// `start..end` (`end - start ≤ N`).
+pub fn jet_pose<const N: usize>(
     pose: &Pose<f64>,
     coords: &[usize],
-    start: usize,
-    end: usize,
+    (start, end): (usize, usize),
     cols: &[Motion],
-) -> Pose<D8> {
-    let mut out: Pose<D8> = Pose::from_f64(&pose.rot, &pose.trans);
+    out: &mut Pose<Jet<N>>,
+) {
+    for r in 0..3 {
+        for c in 0..3 {
+            out.rot[r][c] = Jet::constant(pose.rot[r][c]);
+        }
+        out.trans[r] = Jet::constant(pose.trans[r]);
+    }
     let lo = coords.partition_point(|&c| c < start);
     for &j in coords[lo..].iter().take_while(|&&c| c < end) {
         let i = j - start;
@@ -103,22 +109,20 @@ pub fn jet_pose(
             out.trans[r].eps[i] = d[r];
         }
     }
-    out
 }
 
 /// The second-order dual pose of a body along q(t) = q + t a from its f64 `pose`,
-/// spatial velocity `vel` and acceleration at q̈ = 0 `acc` (module docs).
-pub fn dual2_pose(pose: &Pose<f64>, vel: &Motion, acc: &Motion) -> Pose<Dual2_64> {
+/// spatial velocity `vel` and acceleration at q̈ = 0 `acc` (module docs), written
+/// into `out`.
+pub fn dual2_pose(pose: &Pose<f64>, vel: &Motion, acc: &Motion, out: &mut Pose<Dual2_64>) {
     let (w, al) = (&vel.w, &acc.w);
-    let mut out: Pose<Dual2_64> = Pose::from_f64(&pose.rot, &pose.trans);
     for c in 0..3 {
         let col = [pose.rot[0][c], pose.rot[1][c], pose.rot[2][c]];
         let d1 = cross(w, &col);
         let wd1 = cross(w, &d1);
         let ad = cross(al, &col);
         for r in 0..3 {
-            out.rot[r][c].v1 = d1[r];
-            out.rot[r][c].v2 = ad[r] + wd1[r];
+            out.rot[r][c] = Dual2_64::new(pose.rot[r][c], d1[r], ad[r] + wd1[r]);
         }
     }
     let o = &pose.trans;
@@ -126,8 +130,6 @@ pub fn dual2_pose(pose: &Pose<f64>, vel: &Motion, acc: &Motion) -> Pose<Dual2_64
     let wo1 = cross(w, &o1);
     let o2 = acc.point_velocity(o);
     for r in 0..3 {
-        out.trans[r].v1 = o1[r];
-        out.trans[r].v2 = o2[r] + wo1[r];
+        out.trans[r] = Dual2_64::new(o[r], o1[r], o2[r] + wo1[r]);
     }
-    out
 }

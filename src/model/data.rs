@@ -7,6 +7,7 @@
 use crate::kinematics::maps::{
     body_poses, body_poses_sparse, com_position, stacked, stacked_rows, CHUNK, D8,
 };
+use crate::math::jet::Jet;
 use crate::math::spatial::Motion;
 use crate::math::*;
 use crate::model::columns::{dual2_pose, jet_pose, joint_columns, velocities_and_bias};
@@ -22,7 +23,9 @@ use num_dual::Dual2_64;
 /// velocity) and `jw` (angular velocity, world frame). After
 /// [`Data::update_second_order`] with direction `a` (usually q̇): `phi_dd` = Φ''(q)[a, a],
 /// `r_dd`, `s_dd`, and per body the velocity-product accelerations
-/// `jv_dot_a` = J̇_v a and `jw_dot_a` = J̇_ω a, plus the velocities `v_com`, `omega`.
+/// `jv_dot_a` = J̇_v a and `jw_dot_a` = J̇_ω a, plus the velocities `v_com`, `omega`
+/// (these four are NaN when the Jacobian pass before was
+/// [`Data::update_kinematic_jacobians`], which computes no body terms).
 #[derive(Debug, Clone)]
 pub struct Data {
     /// Configuration the values were computed at.
@@ -81,10 +84,17 @@ pub struct Data {
     /// at (`columns_q`, `bias_a`).
     bias_valid: bool,
     bias_a: Vec<f64>,
+    /// Whether the second-order pass computes the per-body terms (`jv_dot_a`,
+    /// `jw_dot_a`, `v_com`, `omega`): false after a Jacobian pass without body
+    /// Jacobians ([`Data::update_kinematic_jacobians`]), true after any other update.
+    body_terms_wanted: bool,
+    /// Whether those per-body terms hold values (they are NaN otherwise).
+    body_terms_current: bool,
     // scratch
-    q8: Vec<D8>,
-    poses8: Vec<Pose<D8>>,
-    out8: Vec<D8>,
+    /// Jets of the chunks of [`CHUNK`] directions.
+    wide: Jets<CHUNK>,
+    /// Jets of a model with k ≤ [`NARROW`] coordinates (one chunk, half the width).
+    narrow: Jets<NARROW>,
     q2: Vec<Dual2_64>,
     poses2: Vec<Pose<Dual2_64>>,
     out2: Vec<Dual2_64>,
@@ -128,8 +138,97 @@ fn set_row_derivative(
     }
 }
 
-fn eps(x: &D8, i: usize) -> f64 {
+/// Φ, r, s from the stacked row values [Φ; r; s] (`nc`, `n`: the numbers of
+/// constraints and inputs).
+fn scatter_values(
+    (phi, r, s): (&mut DVector<f64>, &mut DVector<f64>, &mut DVector<f64>),
+    (nc, n): (usize, usize),
+    values: impl Iterator<Item = f64>,
+) {
+    for (i, v) in values.enumerate() {
+        if i < nc {
+            phi[i] = v;
+        } else if i < nc + n {
+            r[i - nc] = v;
+        } else {
+            s[i - nc - n] = v;
+        }
+    }
+}
+
+fn eps<const N: usize>(x: &Jet<N>, i: usize) -> f64 {
     x.eps[i]
+}
+
+/// The width of the narrow jets: models with at most this many coordinates
+/// differentiate in one chunk of this width instead of [`CHUNK`].
+const NARROW: usize = 4;
+
+/// Jet scratch of one width: the seeded coordinates, the body poses the rows read
+/// and the rows [Φ; r; s].
+#[derive(Debug, Clone)]
+struct Jets<const N: usize> {
+    q: Vec<Jet<N>>,
+    poses: Vec<Pose<Jet<N>>>,
+    out: Vec<Jet<N>>,
+}
+
+impl<const N: usize> Jets<N> {
+    fn new(k: usize, nb: usize, rows: usize) -> Self {
+        Jets {
+            q: vec![Jet::constant(0.0); k],
+            poses: vec![Pose::identity(); nb],
+            out: vec![Jet::constant(0.0); rows],
+        }
+    }
+
+    /// The rows of the column chunk `start..end` (at most N coordinates): the jet
+    /// poses of the bodies the rows read, built from the joint `cols` at `posesf`;
+    /// `q` must hold the chunk's coordinates seeded and the others constant.
+    fn rows_from_columns(
+        &mut self,
+        model: &Model,
+        sp: &Sparsity,
+        (posesf, cols): (&[Pose<f64>], &[Motion]),
+        (start, end): (usize, usize),
+    ) {
+        for &b in &sp.direct {
+            let pose = &mut self.poses[b];
+            jet_pose(&posesf[b], &sp.body_coords[b], (start, end), cols, pose);
+        }
+        stacked_rows(model, &self.q, &self.poses, &mut self.out);
+    }
+
+    /// Φ_q, r_q, s_q entries of coordinates `start..end` (chunk `start / CHUNK`)
+    /// from the jets in `out`, inside each row's dependency set.
+    fn write_rows(&self, sp: &Sparsity, jac: JacobianRows<'_>, (start, end): (usize, usize)) {
+        let JacobianRows {
+            phi_q,
+            r_q,
+            s_q,
+            nc,
+            n,
+        } = jac;
+        for &row in &sp.chunk_rows[start / CHUNK] {
+            let v = &self.out[row];
+            let deps = &sp.row_coords[row];
+            let lo = deps.partition_point(|&c| c < start);
+            for &col in deps[lo..].iter().take_while(|&&c| c < end) {
+                let d = eps(v, col - start);
+                set_row_derivative((phi_q, r_q, s_q), (nc, n), row, col, d);
+            }
+        }
+    }
+}
+
+/// The stacked Jacobian [Φ_q; r_q; s_q] to write, with the numbers of constraints
+/// and inputs.
+struct JacobianRows<'a> {
+    phi_q: &'a mut DMatrix<f64>,
+    r_q: &'a mut DMatrix<f64>,
+    s_q: &'a mut DMatrix<f64>,
+    nc: usize,
+    n: usize,
 }
 
 /// Component-wise f64 view of a dual matrix, read by reference (no copies of the
@@ -245,9 +344,10 @@ impl Data {
             columns_q: vec![0.0; k],
             bias_valid: false,
             bias_a: vec![0.0; k],
-            q8: vec![D8::constant(0.0); k],
-            poses8: vec![Pose::identity(); nb],
-            out8: vec![D8::constant(0.0); tot],
+            body_terms_wanted: true,
+            body_terms_current: true,
+            wide: Jets::new(k, nb, tot),
+            narrow: Jets::new(if k <= NARROW { k } else { 0 }, nb, tot),
             q2: vec![Dual2_64::from(0.0); k],
             poses2: vec![Pose::identity(); nb],
             out2: vec![Dual2_64::from(0.0); tot],
@@ -272,14 +372,20 @@ impl Data {
 
     /// Values only (f64 pass): Φ, r, s, body poses and centres of mass.
     pub fn update_values(&mut self, model: &Model, q: &[f64]) {
+        self.update_poses(model, q);
+        stacked_rows(model, q, &self.posesf, &mut self.outf);
+        let (nc, n) = (model.nc(), model.ny());
+        let values = self.outf.iter().copied();
+        scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+    }
+
+    /// The body poses (f64), rotations, origins and centres of mass at `q`.
+    fn update_poses(&mut self, model: &Model, q: &[f64]) {
         self.q.copy_from_slice(q);
         self.columns_at_q = false;
         self.bias_valid = false;
-        stacked(model, q, &mut self.posesf, &mut self.outf);
-        let (nc, n) = (model.nc(), model.ny());
-        self.phi.copy_from_slice(&self.outf[..nc]);
-        self.r.copy_from_slice(&self.outf[nc..nc + n]);
-        self.s.copy_from_slice(&self.outf[nc + n..]);
+        self.body_terms_wanted = true;
+        body_poses(model, q, &mut self.posesf);
         for b in 0..model.bodies.len() {
             self.rot[b] = self.posesf[b].rot;
             self.origin[b] = self.posesf[b].trans;
@@ -311,12 +417,56 @@ impl Data {
     /// tree instead (only through the bodies that depend on it and that the rows
     /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
-        self.update_values(model, q);
+        self.update_poses(model, q);
+        self.body_terms_wanted = bodies;
         joint_columns(model, &self.posesf, &mut self.cols);
         self.columns_at_q = true;
         self.columns_q.copy_from_slice(q);
+        // Φ, r, s: the values of the first column chunk's jets (the rows evaluated
+        // there are all rows, and their f64 parts are the f64 evaluation), else an
+        // f64 pass of the rows.
+        let values_from_jets = if self.narrow_column_path(model) {
+            self.narrow_passes(model, q, bodies)
+        } else {
+            self.wide_passes(model, q, bodies)
+        };
+        if !values_from_jets {
+            stacked_rows(model, q, &self.posesf, &mut self.outf);
+            let (nc, n) = (model.nc(), model.ny());
+            let values = self.outf.iter().copied();
+            scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+        }
+    }
+
+    /// Whether the model differentiates in one narrow column chunk (k ≤ [`NARROW`],
+    /// no spherical-joint coordinate, the columns path).
+    fn narrow_column_path(&self, model: &Model) -> bool {
+        model.nq() <= NARROW
+            && self.path == DerivativePath::Columns
+            && self.sparsity.column_chunk.first() == Some(&true)
+    }
+
+    /// The one narrow chunk; true if its jets set Φ, r, s.
+    fn narrow_passes(&mut self, model: &Model, q: &[f64], bodies: bool) -> bool {
         let k = model.nq();
-        for (qi, &v) in self.q8.iter_mut().zip(q) {
+        let used = self.sparsity.chunk_used[0];
+        if used {
+            self.narrow_rows_from_columns(model, q);
+            let values = self.narrow.out.iter().map(|v| v.re);
+            let (nc, n) = (model.nc(), model.ny());
+            scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+        }
+        if bodies {
+            self.chunk_bodies_from_columns(0, k);
+        }
+        used
+    }
+
+    /// The chunks of [`CHUNK`] coordinates; true if a column chunk's jets set Φ, r, s.
+    fn wide_passes(&mut self, model: &Model, q: &[f64], bodies: bool) -> bool {
+        let k = model.nq();
+        let mut values_set = false;
+        for (qi, &v) in self.wide.q.iter_mut().zip(q) {
             *qi = D8::constant(v);
         }
         for chunk in 0..self.sparsity.active.len() {
@@ -327,11 +477,17 @@ impl Data {
             }
             let column = self.sparsity.column_chunk[chunk] && self.path == DerivativePath::Columns;
             for i in start..end {
-                self.q8[i] = D8::variable(q[i], i - start);
+                self.wide.q[i] = D8::variable(q[i], i - start);
             }
             if column {
                 if used {
                     self.chunk_rows_from_columns(model, start, end);
+                    if !values_set {
+                        let values = self.wide.out.iter().map(|v| v.re);
+                        let (nc, n) = (model.nc(), model.ny());
+                        scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+                        values_set = true;
+                    }
                 }
                 if bodies {
                     self.chunk_bodies_from_columns(start, end);
@@ -340,19 +496,43 @@ impl Data {
                 self.chunk_through_tree(model, chunk, bodies);
             }
             for i in start..end {
-                self.q8[i] = D8::constant(q[i]);
+                self.wide.q[i] = D8::constant(q[i]);
             }
         }
+        values_set
     }
 
-    /// Rows of one column chunk: jet poses of the bodies the rows read, then the rows.
+    /// Rows of one column chunk of the wide jets, and their derivatives.
     fn chunk_rows_from_columns(&mut self, model: &Model, start: usize, end: usize) {
-        let sp = &self.sparsity;
-        for &b in &sp.direct {
-            self.poses8[b] = jet_pose(&self.posesf[b], &sp.body_coords[b], start, end, &self.cols);
+        let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
+        self.wide
+            .rows_from_columns(model, sp, geometry, (start, end));
+        let jac = JacobianRows {
+            phi_q: &mut self.phi_q,
+            r_q: &mut self.r_q,
+            s_q: &mut self.s_q,
+            nc: model.nc(),
+            n: model.ny(),
+        };
+        self.wide.write_rows(sp, jac, (start, end));
+    }
+
+    /// The rows of a model with k ≤ [`NARROW`] coordinates in one narrow chunk.
+    fn narrow_rows_from_columns(&mut self, model: &Model, q: &[f64]) {
+        let k = model.nq();
+        for (i, (qi, &v)) in self.narrow.q.iter_mut().zip(q).enumerate() {
+            *qi = Jet::variable(v, i);
         }
-        stacked_rows(model, &self.q8, &self.poses8, &mut self.out8);
-        self.write_row_derivatives(model, start, end);
+        let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
+        self.narrow.rows_from_columns(model, sp, geometry, (0, k));
+        let jac = JacobianRows {
+            phi_q: &mut self.phi_q,
+            r_q: &mut self.r_q,
+            s_q: &mut self.s_q,
+            nc: model.nc(),
+            n: model.ny(),
+        };
+        self.narrow.write_rows(sp, jac, (0, k));
     }
 
     /// Body Jacobians of one column chunk: J_ω = ω_j, J_v = v_Oj + ω_j × c_b.
@@ -379,13 +559,13 @@ impl Data {
         let active = &sp.active[chunk];
         body_poses_sparse(
             model,
-            &self.q8,
+            &self.wide.q,
             &self.posesf,
             named,
             active,
-            &mut self.poses8,
+            &mut self.wide.poses,
         );
-        stacked_rows(model, &self.q8, &self.poses8, &mut self.out8);
+        stacked_rows(model, &self.wide.q, &self.wide.poses, &mut self.wide.out);
         self.write_row_derivatives(model, start, end);
         if !bodies {
             return;
@@ -395,9 +575,9 @@ impl Data {
             if !sp.active[chunk][b] {
                 continue;
             }
-            let c = com_position(model, &self.poses8, b);
+            let c = com_position(model, &self.wide.poses, b);
             let jet = BodyJet {
-                rot: &self.poses8[b].rot,
+                rot: &self.wide.poses[b].rot,
                 com: &c,
                 rot_value: &self.rot[b],
             };
@@ -411,19 +591,16 @@ impl Data {
         }
     }
 
-    /// Φ_q, r_q, s_q entries of coordinates `start..end` (chunk `start / CHUNK`)
-    /// from the jets in `out8`, inside each row's dependency set.
+    /// Φ_q, r_q, s_q entries of coordinates `start..end` from the wide jets.
     fn write_row_derivatives(&mut self, model: &Model, start: usize, end: usize) {
-        let (nc, n) = (model.nc(), model.ny());
-        for &row in &self.sparsity.chunk_rows[start / CHUNK] {
-            let v = &self.out8[row];
-            let deps = &self.sparsity.row_coords[row];
-            let lo = deps.partition_point(|&c| c < start);
-            for &col in deps[lo..].iter().take_while(|&&c| c < end) {
-                let jac = (&mut self.phi_q, &mut self.r_q, &mut self.s_q);
-                set_row_derivative(jac, (nc, n), row, col, eps(v, col - start));
-            }
-        }
+        let jac = JacobianRows {
+            phi_q: &mut self.phi_q,
+            r_q: &mut self.r_q,
+            s_q: &mut self.s_q,
+            nc: model.nc(),
+            n: model.ny(),
+        };
+        self.wide.write_rows(&self.sparsity, jac, (start, end));
     }
 
     /// The former dense chunked passes (every body, every chunk, every entry), kept
@@ -439,24 +616,29 @@ impl Data {
         // One pass at least (the values), then one per chunk of CHUNK directions.
         loop {
             let end = (start + CHUNK).min(k);
-            for (i, qi) in self.q8.iter_mut().enumerate() {
+            for (i, qi) in self.wide.q.iter_mut().enumerate() {
                 *qi = if (start..end).contains(&i) {
                     D8::variable(q[i], i - start)
                 } else {
                     D8::constant(q[i])
                 };
             }
-            stacked(model, &self.q8, &mut self.poses8, &mut self.out8);
-            for row in 0..self.out8.len() {
+            stacked(
+                model,
+                &self.wide.q,
+                &mut self.wide.poses,
+                &mut self.wide.out,
+            );
+            for row in 0..self.wide.out.len() {
                 for col in start..end {
-                    let d = eps(&self.out8[row], col - start);
+                    let d = eps(&self.wide.out[row], col - start);
                     let jac = (&mut self.phi_q, &mut self.r_q, &mut self.s_q);
                     set_row_derivative(jac, (nc, n), row, col, d);
                 }
             }
             for b in 0..if bodies { nb } else { 0 } {
-                let pose = &self.poses8[b];
-                let c = com_position(model, &self.poses8, b);
+                let pose = &self.wide.poses[b];
+                let c = com_position(model, &self.wide.poses, b);
                 let rre = map3(&pose.rot, |x| x.re);
                 let jet = BodyJet {
                     rot: &pose.rot,
@@ -481,7 +663,7 @@ impl Data {
                 break;
             }
         }
-        for (i, v) in self.out8.iter().enumerate() {
+        for (i, v) in self.wide.out.iter().enumerate() {
             if i < nc {
                 self.phi[i] = v.re;
             } else if i < nc + n {
@@ -518,6 +700,36 @@ impl Data {
         velocities_and_bias(model, &self.cols, a, &mut self.vel, &mut self.acc);
         self.bias_valid = true;
         self.bias_a.copy_from_slice(a);
+        self.second_order_body_terms(model);
+        for &b in &self.sparsity.direct {
+            let (pose, vel, acc) = (&self.posesf[b], &self.vel[b], &self.acc[b]);
+            dual2_pose(pose, vel, acc, &mut self.poses2[b]);
+        }
+        for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
+            *d = Dual2_64::new(qi, ai, 0.0);
+        }
+        stacked_rows(model, &self.q2, &self.poses2, &mut self.out2);
+        self.copy_second_order_rows(model);
+    }
+
+    /// The per-body terms of the second-order pass from the body velocities and
+    /// accelerations at q̈ = 0, when wanted; otherwise they are set to NaN (once).
+    fn second_order_body_terms(&mut self, model: &Model) {
+        if !self.body_terms_wanted {
+            if self.body_terms_current {
+                for v in [
+                    &mut self.omega,
+                    &mut self.v_com,
+                    &mut self.jw_dot_a,
+                    &mut self.jv_dot_a,
+                ] {
+                    v.fill([f64::NAN; 3]);
+                }
+                self.body_terms_current = false;
+            }
+            return;
+        }
+        self.body_terms_current = true;
         for b in 0..model.bodies.len() {
             let (v, ac) = (&self.vel[b], &self.acc[b]);
             let c = com_position(model, &self.posesf, b);
@@ -529,14 +741,6 @@ impl Data {
             self.jw_dot_a[b] = ac.w;
             self.jv_dot_a[b] = [ac_c[0] + wvc[0], ac_c[1] + wvc[1], ac_c[2] + wvc[2]];
         }
-        for &b in &self.sparsity.direct {
-            self.poses2[b] = dual2_pose(&self.posesf[b], &self.vel[b], &self.acc[b]);
-        }
-        for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
-            *d = Dual2_64::new(qi, ai, 0.0);
-        }
-        stacked_rows(model, &self.q2, &self.poses2, &mut self.out2);
-        self.copy_second_order_rows(model);
     }
 
     /// Φ''[a, a], Φ_q a, r''[a, a], s''[a, a] and s_q a from the duals in `out2`.
@@ -560,6 +764,7 @@ impl Data {
     /// a spherical joint.
     #[doc(hidden)]
     pub fn update_second_order_dense(&mut self, model: &Model, q: &[f64], a: &[f64]) {
+        self.body_terms_current = true;
         for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
             *d = Dual2_64::new(qi, ai, 0.0);
         }
