@@ -272,7 +272,12 @@ fn dependency_sets_of_a_branched_loop() {
 }
 
 /// max |a − b| / max(1, max |b|) over two slices of 3-vectors.
+/// Largest |a − b| relative to the largest |b| (at least 1); infinite if an entry
+/// of `a` is not finite (`f64::max` alone would skip a NaN).
 fn rel3(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    if a.iter().flatten().any(|x| !x.is_finite()) {
+        return f64::INFINITY;
+    }
     let scale = b.iter().flatten().fold(1.0f64, |m, x| m.max(x.abs()));
     a.iter()
         .flatten()
@@ -295,9 +300,14 @@ fn second_order_pass_equals_the_dense_oracle() {
         for trial in 0..6 {
             let q = random_q(&model, &mut rng);
             let qd = rng.vec(model.nq(), 1.5);
-            // odd trials reuse the poses and columns of a Jacobian pass at the same q
-            if trial % 2 == 1 {
+            // trials 1, 4 reuse the poses and columns of a kinematic Jacobian pass at
+            // the same q (no body terms wanted: they are NaN); trials 2, 5 those of the
+            // pass with body Jacobians; trials 0, 3 compute their own
+            let kinematic_only = trial % 3 == 1;
+            if kinematic_only {
                 sparse.update_kinematic_jacobians(&model, &q);
+            } else if trial % 3 == 2 {
+                sparse.update_jacobians(&model, &q);
             }
             sparse.update_second_order(&model, &q, &qd);
             dense.update_second_order_dense(&model, &q, &qd);
@@ -321,6 +331,11 @@ fn second_order_pass_equals_the_dense_oracle() {
                 ("v_com", &sparse.v_com, &dense.v_com),
                 ("omega", &sparse.omega, &dense.omega),
             ] {
+                if kinematic_only && !sparse.sparsity.spherical {
+                    let nan = a.iter().flatten().all(|x| x.is_nan());
+                    assert!(nan, "{name} #{trial}: {what} should be NaN (not wanted)");
+                    continue;
+                }
                 let e = rel3(a, b);
                 assert!(e <= 1e-12, "{name} #{trial}: {what} differs by {e:e}");
             }

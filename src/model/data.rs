@@ -24,8 +24,8 @@ use num_dual::Dual2_64;
 /// [`Data::update_second_order`] with direction `a` (usually q̇): `phi_dd` = Φ''(q)[a, a],
 /// `r_dd`, `s_dd`, and per body the velocity-product accelerations
 /// `jv_dot_a` = J̇_v a and `jw_dot_a` = J̇_ω a, plus the velocities `v_com`, `omega`
-/// (these four are NaN when the Jacobian pass before was
-/// [`Data::update_kinematic_jacobians`], which computes no body terms).
+/// (these four are NaN when the second-order pass follows
+/// [`Data::update_kinematic_jacobians`] at the same q: no body terms are wanted).
 #[derive(Debug, Clone)]
 pub struct Data {
     /// Configuration the values were computed at.
@@ -85,8 +85,8 @@ pub struct Data {
     bias_valid: bool,
     bias_a: Vec<f64>,
     /// Whether the second-order pass computes the per-body terms (`jv_dot_a`,
-    /// `jw_dot_a`, `v_com`, `omega`): false after a Jacobian pass without body
-    /// Jacobians ([`Data::update_kinematic_jacobians`]), true after any other update.
+    /// `jw_dot_a`, `v_com`, `omega`): false when it follows a Jacobian pass without
+    /// body Jacobians at the same q ([`Data::update_kinematic_jacobians`]).
     body_terms_wanted: bool,
     /// Whether those per-body terms hold values (they are NaN otherwise).
     body_terms_current: bool,
@@ -692,6 +692,7 @@ impl Data {
         }
         // The poses and columns of the Jacobian pass at the same q are reused.
         if !(self.columns_at_q && self.columns_q == q) {
+            self.body_terms_wanted = true;
             body_poses(model, q, &mut self.posesf);
             joint_columns(model, &self.posesf, &mut self.cols);
             self.columns_at_q = true;
