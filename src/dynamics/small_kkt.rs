@@ -9,6 +9,13 @@
 //! Partial pivoting is backward stable here; the result equals the dense LU oracle
 //! [`super::constrained::ConstrainedSolve::solve_dense`] to rounding.
 //!
+//! When every diagonal entry of M is positive the elimination first runs in the
+//! natural order, without row interchanges ([`eliminate_definite`]): with M
+//! positive definite its pivots are those of M's Cholesky factorisation and of the
+//! Schur complement −Φ_q M⁻¹ Φ_qᵀ, as stable as Cholesky, and no pivot search
+//! lies on the critical path of the elimination. A pivot of the wrong sign or near
+//! zero sends the system to the pivoted kernel.
+//!
 //! The size n = k + nc is dispatched once per call to a const-generic kernel
 //! ([`eliminate`]), so every loop has a compile-time trip count and no index is
 //! bounds-checked; sizes above [`MAX_FIXED`] use the same elimination on a flat
@@ -79,7 +86,14 @@ impl Kkt<'_> {
         let mut a = [[0.0; N]; N];
         let mut b = [0.0; N];
         self.fill(a.as_flattened_mut(), &mut b);
-        eliminate::<N>(&mut a, &mut b)?;
+        // A positive diagonal of M (every coordinate carries inertia) allows the
+        // elimination in the natural order; it falls back to row interchanges when a
+        // pivot shows M is not positive definite or the constraints lose rank.
+        let definite = (0..self.k).all(|i| self.m[i * self.k + i] > 0.0);
+        if !(definite && eliminate_definite::<N>(&mut a, &mut b, self.k)) {
+            self.fill(a.as_flattened_mut(), &mut b);
+            eliminate::<N>(&mut a, &mut b)?;
+        }
         x.copy_from_slice(&b[..self.k]);
         lambda.copy_from_slice(&b[self.k..]);
         Ok(())
@@ -142,6 +156,60 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
             }
         }
     }
+    back_substitute(a, b, &inv_pivot);
+    Ok(())
+}
+
+/// The elimination in the natural order (no row interchanges) of a KKT matrix whose
+/// M block (the first `k` rows and columns) is positive definite: then the first
+/// k pivots are those of the LDLᵀ (Cholesky) factorisation of M and the last nc
+/// those of the Schur complement −Φ_q M⁻¹ Φ_qᵀ, negative definite when Φ_q has full
+/// rank: the range-space method of Nocedal & Wright, *Numerical Optimization*, 2nd
+/// ed., §16.2, with Cholesky's stability and no pivot search on the critical path.
+/// Returns false, with `a` and `b` overwritten, as soon as a pivot is not of that
+/// sign or is within [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij| of zero (or NaN);
+/// the caller then refills and eliminates with row interchanges ([`eliminate`]).
+#[inline(always)]
+fn eliminate_definite<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N], k: usize) -> bool {
+    let mut amax = 0.0_f64;
+    for row in a.iter() {
+        for v in row {
+            let v = v.abs();
+            if v > amax {
+                amax = v;
+            }
+        }
+    }
+    let threshold = DEFAULT_PIVOT_TOLERANCE * amax;
+    let mut inv_pivot = [0.0; N];
+    for c in 0..N {
+        let pivot = a[c][c];
+        // M's pivots positive, the Schur complement's negative (NaN fails both)
+        let signed = if c < k { pivot } else { -pivot };
+        if !(signed > threshold) {
+            return false;
+        }
+        let inv = 1.0 / pivot;
+        inv_pivot[c] = inv;
+        let (top, rest) = a.split_at_mut(c + 1);
+        let pivot_row = &top[c];
+        let bc = b[c];
+        for (r, row) in rest.iter_mut().enumerate() {
+            let factor = row[c] * inv;
+            for j in (c + 1)..N {
+                row[j] -= factor * pivot_row[j];
+            }
+            b[c + 1 + r] -= factor * bc;
+        }
+    }
+    back_substitute(a, b, &inv_pivot);
+    true
+}
+
+/// x = U⁻¹ b in place, U the upper triangle of `a` with the diagonal given by its
+/// reciprocals `inv_pivot`.
+#[inline(always)]
+fn back_substitute<const N: usize>(a: &[[f64; N]; N], b: &mut [f64; N], inv_pivot: &[f64; N]) {
     for c in (0..N).rev() {
         let mut s = b[c];
         for j in (c + 1)..N {
@@ -149,7 +217,6 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
         }
         b[c] = s * inv_pivot[c];
     }
-    Ok(())
 }
 
 /// [`eliminate`] on flat row-major storage of any size n.
@@ -317,5 +384,107 @@ mod tests {
         check::<5>();
         check::<9>();
         check::<12>();
+    }
+
+    /// A KKT matrix [M Φᵀ; Φ 0] of size N with k coordinates: M = B Bᵀ + δ I
+    /// (positive definite for δ > 0), Φ random (full rank almost surely).
+    fn kkt<const N: usize>(k: usize, delta: f64, seed: u64) -> ([[f64; N]; N], [f64; N]) {
+        let mut seed = seed;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let bm: Vec<f64> = (0..k * k).map(|_| rnd()).collect();
+        let mut a = [[0.0; N]; N];
+        for i in 0..k {
+            for j in 0..k {
+                a[i][j] = (0..k).map(|l| bm[i * k + l] * bm[j * k + l]).sum::<f64>();
+            }
+            a[i][i] += delta;
+        }
+        for r in k..N {
+            for j in 0..k {
+                let v = rnd();
+                a[r][j] = v;
+                a[j][r] = v;
+            }
+        }
+        (a, std::array::from_fn(|_| rnd()))
+    }
+
+    /// The natural-order elimination of a KKT matrix with M positive definite
+    /// equals the pivoted elimination to 1e-12 relative (two backward-stable
+    /// solves of well-conditioned systems) and solves A x = b to 1e-12; it declines
+    /// an indefinite M, a rank-deficient Φ and a NaN, and the pivoted kernel then
+    /// solves the regular ones.
+    #[test]
+    fn natural_order_elimination_of_definite_systems() {
+        fn check<const N: usize>(k: usize) {
+            for seed in 1..20u64 {
+                let (a0, b0) = kkt::<N>(k, 0.5, seed * 7919 + N as u64);
+                let (mut a, mut b) = (a0, b0);
+                assert!(
+                    eliminate_definite::<N>(&mut a, &mut b, k),
+                    "n = {N}, k = {k}"
+                );
+                let (mut ap, mut bp) = (a0, b0);
+                eliminate::<N>(&mut ap, &mut bp).expect("regular");
+                let scale = bp.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for i in 0..N {
+                    assert!(
+                        (b[i] - bp[i]).abs() <= 1e-12 * scale,
+                        "n = {N}: {b:?} vs {bp:?}"
+                    );
+                    let r: f64 = (0..N).map(|j| a0[i][j] * b[j]).sum::<f64>() - b0[i];
+                    assert!(r.abs() < 1e-12, "n = {N}: residual {r:e}");
+                }
+            }
+            // indefinite M: a negative eigenvalue direction on the diagonal
+            let (mut a, mut b) = kkt::<N>(k, 0.5, 99);
+            a[0][0] = -1.0;
+            assert!(!eliminate_definite::<N>(&mut a, &mut b, k));
+            // rank-deficient Φ (two equal rows): the Schur complement is singular
+            if N - k >= 2 {
+                let (mut a, mut b) = kkt::<N>(k, 0.5, 98);
+                for j in 0..k {
+                    a[k + 1][j] = a[k][j];
+                    a[j][k + 1] = a[j][k];
+                }
+                assert!(!eliminate_definite::<N>(&mut a, &mut b, k));
+            }
+            let (mut a, mut b) = kkt::<N>(k, 0.5, 97);
+            a[k - 1][k - 1] = f64::NAN;
+            assert!(!eliminate_definite::<N>(&mut a, &mut b, k));
+        }
+        check::<3>(2);
+        check::<5>(3);
+        check::<9>(7);
+        check::<12>(8);
+    }
+
+    /// `SmallKkt::solve` with a massless coordinate (a zero row and column of M,
+    /// the loader's cylinder length) takes the pivoted kernel and solves the
+    /// regular constrained problem: x and λ satisfy both block rows to 1e-12.
+    #[test]
+    fn massless_coordinate_is_solved_with_row_interchanges() {
+        let (k, nc) = (3, 1);
+        // M = diag(2, 1, 0); the constraint q0 + q1 + q2 = g makes it regular
+        let m = DMatrix::from_row_slice(k, k, &[2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        let phi_q = DMatrix::from_row_slice(nc, k, &[1.0, 1.0, 1.0]);
+        let f = DVector::from_vec(vec![1.0, -2.0, 0.5]);
+        let g = DVector::from_vec(vec![0.25]);
+        let (mut x, mut lambda) = (vec![0.0; k], vec![0.0; nc]);
+        SmallKkt::new(k, nc)
+            .solve(&m, &phi_q, &f, &g, &mut x, &mut lambda)
+            .expect("regular");
+        // third row: 0 · x2 + λ = 0.5, so λ = 0.5 exactly
+        assert!((lambda[0] - 0.5).abs() < 1e-12, "{lambda:?}");
+        for i in 0..k {
+            let r = m[(i, i)] * x[i] + lambda[0] - f[i];
+            assert!(r.abs() < 1e-12, "row {i}: {r:e}");
+        }
+        assert!((x.iter().sum::<f64>() - g[0]).abs() < 1e-12, "{x:?}");
     }
 }
