@@ -483,6 +483,7 @@ impl ConstrainedSolve {
     }
 
     /// Solve [M Φᵀ; Φ 0] [x; λ] = [f; g]: x into `x` (length k), λ into `lambda`.
+    /// M must be symmetric (a mass matrix); only that is read of it.
     /// The error is that of the LU of the augmented matrix when it is singular.
     pub fn solve(
         &mut self,

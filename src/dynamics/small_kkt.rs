@@ -51,7 +51,7 @@ struct Kkt<'a> {
 
 impl Kkt<'_> {
     /// Row-major augmented matrix and right-hand side into `a` (n × n, n = k + nc)
-    /// and `b`; M and Φ_q are column-major (nalgebra).
+    /// and `b`; M (symmetric) and Φ_q are column-major (nalgebra).
     #[inline(always)]
     fn fill(&self, a: &mut [f64], b: &mut [f64]) {
         let (k, nc) = (self.k, self.nc);
@@ -60,9 +60,8 @@ impl Kkt<'_> {
         let (ms, ps) = (&self.m[..k * k], &self.phi_q[..nc * k]);
         for i in 0..k {
             let row = &mut a[i * n..(i + 1) * n];
-            for j in 0..k {
-                row[j] = ms[j * k + i];
-            }
+            // M is symmetric: its column i is its row i, read contiguously
+            row[..k].copy_from_slice(&ms[i * k..(i + 1) * k]);
             row[k..].copy_from_slice(&ps[i * nc..(i + 1) * nc]);
         }
         for r in 0..nc {
@@ -276,9 +275,10 @@ impl SmallKkt {
         }
     }
 
-    /// x and λ: elimination with row interchanges, then back substitution. Fails,
-    /// as the dense LU does, when a pivot is below the relative threshold
-    /// [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij|.
+    /// x and λ (M symmetric): elimination in the natural order when M's diagonal is
+    /// positive, else (or when that declines) with row interchanges, then back
+    /// substitution. Fails, as the dense LU does, when a pivot is below the
+    /// relative threshold [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij|.
     pub(crate) fn solve(
         &mut self,
         m: &DMatrix<f64>,

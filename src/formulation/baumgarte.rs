@@ -189,6 +189,14 @@ fn non_finite_force(
     rhs_c: &DVector<f64>,
 ) -> Option<String> {
     let bad = |v: f64| !v.is_finite() || v.abs() > 1e150;
+    // One branch-free scan first (NaN fails `<=`); the diagnosis only on a hit.
+    let terms = [&dynamics.velocity_product, &dynamics.qa, p, rhs_c];
+    let all_fine = terms
+        .iter()
+        .all(|t| t.iter().fold(true, |ok, v| ok & (v.abs() <= 1e150)));
+    if all_fine {
+        return None;
+    }
     for (i, c) in model.coordinates.iter().enumerate() {
         for (what, v) in [
             ("the velocity-product force S", dynamics.velocity_product[i]),
