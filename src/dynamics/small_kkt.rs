@@ -10,7 +10,7 @@
 //! [`super::constrained::ConstrainedSolve::solve_dense`] to rounding.
 //!
 //! When every diagonal entry of M is positive the elimination first runs in the
-//! natural order, without row interchanges ([`eliminate_definite`]): with M
+//! natural order, without row interchanges ([`eliminate_structured`]): with M
 //! positive definite its pivots are those of M's Cholesky factorisation and of the
 //! Schur complement −Φ_q M⁻¹ Φ_qᵀ, as stable as Cholesky, and no pivot search
 //! lies on the critical path of the elimination. A pivot of the wrong sign or near
@@ -85,18 +85,54 @@ impl Kkt<'_> {
         let mut a = [[0.0; N]; N];
         let mut b = [0.0; N];
         self.fill(a.as_flattened_mut(), &mut b);
-        // A positive diagonal of M (every coordinate carries inertia) allows the
-        // elimination in the natural order; it falls back to row interchanges when a
-        // pivot shows M is not positive definite or the constraints lose rank.
-        let definite = (0..self.k).all(|i| self.m[i * self.k + i] > 0.0);
-        if !(definite && eliminate_definite::<N>(&mut a, &mut b, self.k)) {
+        // Coordinates with inertia (M_ii > 0) are eliminated first, in the natural
+        // order; massless ones (M_ii = 0, a cylinder length) are moved behind them
+        // and eliminated with the constraints, with row interchanges. A negative or
+        // NaN diagonal, or a pivot that declines, sends the system to the pivoted
+        // kernel from the start.
+        let k = self.k;
+        let diagonal = |i: usize| self.m[i * k + i];
+        let structured = (0..k).all(|i| diagonal(i) >= 0.0);
+        let mut moves = [(0, 0); N];
+        let mut massive = k;
+        if structured {
+            // swap each massless coordinate with the last massive one behind it
+            let mut n_moves = 0;
+            for i in (0..k).rev() {
+                if diagonal(i) == 0.0 {
+                    massive -= 1;
+                    if i != massive {
+                        swap_symmetric(&mut a, &mut b, i, massive);
+                    }
+                    moves[n_moves] = (i, massive);
+                    n_moves += 1;
+                }
+            }
+        }
+        if !(structured && eliminate_structured::<N>(&mut a, &mut b, massive, k)) {
             self.fill(a.as_flattened_mut(), &mut b);
             eliminate::<N>(&mut a, &mut b)?;
+            moves = [(0, 0); N];
         }
-        x.copy_from_slice(&b[..self.k]);
-        lambda.copy_from_slice(&b[self.k..]);
+        // undo the moves on the solution, last first
+        for &(i, j) in moves[..k - massive].iter().rev() {
+            b.swap(i, j);
+        }
+        x.copy_from_slice(&b[..k]);
+        lambda.copy_from_slice(&b[k..]);
         Ok(())
     }
+}
+
+/// Swap coordinates `i` and `j` of the system (rows and columns of `a`, entries
+/// of `b`): a symmetric permutation.
+#[inline(always)]
+fn swap_symmetric<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N], i: usize, j: usize) {
+    a.swap(i, j);
+    for row in a.iter_mut() {
+        row.swap(i, j);
+    }
+    b.swap(i, j);
 }
 
 /// Gaussian elimination with partial pivoting, then back substitution: `b` becomes
@@ -105,29 +141,12 @@ impl Kkt<'_> {
 /// |a_ic| the last is the pivot (the rule of the flat kernel, [`eliminate_flat`]).
 #[inline(always)]
 fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<(), LinalgError> {
-    // `>` skips NaN as `f64::max` does, and compiles to a plain maximum.
-    let mut amax = 0.0_f64;
-    for row in a.iter() {
-        for v in row {
-            let v = v.abs();
-            if v > amax {
-                amax = v;
-            }
-        }
-    }
-    let threshold = DEFAULT_PIVOT_TOLERANCE * amax;
+    let threshold = DEFAULT_PIVOT_TOLERANCE * max_abs(a);
     // 1 / pivot per column: the back substitution multiplies (a division's latency
     // would chain it)
     let mut inv_pivot = [0.0; N];
     for c in 0..N {
-        let (mut p, mut best) = (c, a[c][c].abs());
-        for i in (c + 1)..N {
-            let v = a[i][c].abs();
-            // the order of `total_cmp` on |a_ic|: NaN above every number
-            if v >= best || v.is_nan() {
-                (p, best) = (i, v);
-            }
-        }
+        let p = pivot_row(a, c);
         let pivot = a[p][c];
         if pivot.is_nan() || pivot.abs() <= threshold {
             return Err(LinalgError::Singular {
@@ -136,40 +155,60 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
                 threshold,
             });
         }
-        if p != c {
-            a.swap(c, p);
-            b.swap(c, p);
-        }
-        let inv = 1.0 / pivot;
-        inv_pivot[c] = inv;
-        let (top, rest) = a.split_at_mut(c + 1);
-        let pivot_row = &top[c];
-        let bc = b[c];
-        for (r, row) in rest.iter_mut().enumerate() {
-            let factor = row[c] * inv;
-            if factor != 0.0 {
-                for j in (c + 1)..N {
-                    row[j] -= factor * pivot_row[j];
-                }
-                b[c + 1 + r] -= factor * bc;
-            }
-        }
+        inv_pivot[c] = eliminate_column(a, b, c, p);
     }
     back_substitute(a, b, &inv_pivot);
     Ok(())
 }
 
-/// The elimination in the natural order (no row interchanges) of a KKT matrix whose
-/// M block (the first `k` rows and columns) is positive definite: then the first
-/// k pivots are those of the LDLᵀ (Cholesky) factorisation of M and the last nc
-/// those of the Schur complement −Φ_q M⁻¹ Φ_qᵀ, negative definite when Φ_q has full
-/// rank: the range-space method of Nocedal & Wright, *Numerical Optimization*, 2nd
-/// ed., §16.2, with Cholesky's stability and no pivot search on the critical path.
-/// Returns false, with `a` and `b` overwritten, as soon as a pivot is not of that
-/// sign or is within [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij| of zero (or NaN);
-/// the caller then refills and eliminates with row interchanges ([`eliminate`]).
+/// The structured elimination of a KKT matrix whose first `massive` coordinates
+/// have a positive definite block of M and whose others (up to `k`) are massless:
+/// the first `massive` columns in the natural order, without row interchanges
+/// (their pivots are those of the Cholesky factorisation of that block: as
+/// stable as Cholesky, and no pivot search on the critical path); then, when every
+/// coordinate has inertia, the constraint columns in the natural order as well
+/// (the pivots of the Schur complement −Φ_q M⁻¹ Φ_qᵀ, negative definite when Φ_q
+/// has full rank: the range-space method of Nocedal & Wright, *Numerical
+/// Optimization*, 2nd ed., §16.2), else the trailing block of the massless
+/// coordinates and the constraints with partial pivoting.
+///
+/// Returns false, with `a` and `b` overwritten, as soon as a pivot is not of the
+/// expected sign or is within [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij| of zero
+/// (or NaN); the caller then refills and eliminates with row interchanges
+/// throughout ([`eliminate`]).
 #[inline(always)]
-fn eliminate_definite<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N], k: usize) -> bool {
+fn eliminate_structured<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+    massive: usize,
+    k: usize,
+) -> bool {
+    let threshold = DEFAULT_PIVOT_TOLERANCE * max_abs(a);
+    let natural = if massive == k { N } else { massive };
+    let mut inv_pivot = [0.0; N];
+    for c in 0..N {
+        let p = if c < natural { c } else { pivot_row(a, c) };
+        let pivot = a[p][c];
+        // M's pivots positive, the Schur complement's negative (NaN fails both)
+        let ok = if c < massive {
+            pivot > threshold
+        } else if c < natural {
+            -pivot > threshold
+        } else {
+            pivot.abs() > threshold
+        };
+        if !ok {
+            return false;
+        }
+        inv_pivot[c] = eliminate_column(a, b, c, p);
+    }
+    back_substitute(a, b, &inv_pivot);
+    true
+}
+
+/// max |a_ij| (`>` skips NaN as `f64::max` does, and compiles to a plain maximum).
+#[inline(always)]
+fn max_abs<const N: usize>(a: &[[f64; N]; N]) -> f64 {
     let mut amax = 0.0_f64;
     for row in a.iter() {
         for v in row {
@@ -179,30 +218,50 @@ fn eliminate_definite<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N], k
             }
         }
     }
-    let threshold = DEFAULT_PIVOT_TOLERANCE * amax;
-    let mut inv_pivot = [0.0; N];
-    for c in 0..N {
-        let pivot = a[c][c];
-        // M's pivots positive, the Schur complement's negative (NaN fails both)
-        let signed = if c < k { pivot } else { -pivot };
-        if !(signed > threshold) {
-            return false;
+    amax
+}
+
+/// The partial-pivoting row of column `c`: the largest |a_ic|, i ≥ c, the last
+/// among equals, NaN above every number (the order of `total_cmp`).
+#[inline(always)]
+fn pivot_row<const N: usize>(a: &[[f64; N]; N], c: usize) -> usize {
+    let (mut p, mut best) = (c, a[c][c].abs());
+    for (i, row) in a.iter().enumerate().skip(c + 1) {
+        let v = row[c].abs();
+        if v >= best || v.is_nan() {
+            (p, best) = (i, v);
         }
-        let inv = 1.0 / pivot;
-        inv_pivot[c] = inv;
-        let (top, rest) = a.split_at_mut(c + 1);
-        let pivot_row = &top[c];
-        let bc = b[c];
-        for (r, row) in rest.iter_mut().enumerate() {
-            let factor = row[c] * inv;
+    }
+    p
+}
+
+/// Eliminate column `c` below the pivot in row `p` (swapped into row `c` first);
+/// returns 1 / pivot.
+#[inline(always)]
+fn eliminate_column<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+    c: usize,
+    p: usize,
+) -> f64 {
+    if p != c {
+        a.swap(c, p);
+        b.swap(c, p);
+    }
+    let inv = 1.0 / a[c][c];
+    let (top, rest) = a.split_at_mut(c + 1);
+    let pivot_row = &top[c];
+    let bc = b[c];
+    for (r, row) in rest.iter_mut().enumerate() {
+        let factor = row[c] * inv;
+        if factor != 0.0 {
             for j in (c + 1)..N {
                 row[j] -= factor * pivot_row[j];
             }
             b[c + 1 + r] -= factor * bc;
         }
     }
-    back_substitute(a, b, &inv_pivot);
-    true
+    inv
 }
 
 /// x = U⁻¹ b in place, U the upper triangle of `a` with the diagonal given by its
@@ -426,7 +485,7 @@ mod tests {
                 let (a0, b0) = kkt::<N>(k, 0.5, seed * 7919 + N as u64);
                 let (mut a, mut b) = (a0, b0);
                 assert!(
-                    eliminate_definite::<N>(&mut a, &mut b, k),
+                    eliminate_structured::<N>(&mut a, &mut b, k, k),
                     "n = {N}, k = {k}"
                 );
                 let (mut ap, mut bp) = (a0, b0);
@@ -444,7 +503,7 @@ mod tests {
             // indefinite M: a negative eigenvalue direction on the diagonal
             let (mut a, mut b) = kkt::<N>(k, 0.5, 99);
             a[0][0] = -1.0;
-            assert!(!eliminate_definite::<N>(&mut a, &mut b, k));
+            assert!(!eliminate_structured::<N>(&mut a, &mut b, k, k));
             // rank-deficient Φ (two equal rows): the Schur complement is singular
             if N - k >= 2 {
                 let (mut a, mut b) = kkt::<N>(k, 0.5, 98);
@@ -452,16 +511,72 @@ mod tests {
                     a[k + 1][j] = a[k][j];
                     a[j][k + 1] = a[j][k];
                 }
-                assert!(!eliminate_definite::<N>(&mut a, &mut b, k));
+                assert!(!eliminate_structured::<N>(&mut a, &mut b, k, k));
             }
             let (mut a, mut b) = kkt::<N>(k, 0.5, 97);
             a[k - 1][k - 1] = f64::NAN;
-            assert!(!eliminate_definite::<N>(&mut a, &mut b, k));
+            assert!(!eliminate_structured::<N>(&mut a, &mut b, k, k));
         }
         check::<3>(2);
         check::<5>(3);
         check::<9>(7);
         check::<12>(8);
+    }
+
+    /// Massless coordinates anywhere among the k (zero rows and columns of M, M
+    /// positive definite on the others, constraints that make the problem
+    /// regular): the structured elimination accepts the permuted system, and
+    /// `SmallKkt::solve` equals the pivoted kernel on the original one to 1e-12.
+    #[test]
+    fn massless_coordinates_are_moved_behind_and_pivoted_with_the_constraints() {
+        fn check<const N: usize>(k: usize, massless: &[usize]) {
+            for seed in 1..12u64 {
+                let (mut a0, b0) = kkt::<N>(k, 0.5, seed * 104_729 + N as u64);
+                for &i in massless {
+                    for j in 0..k {
+                        a0[i][j] = 0.0;
+                        a0[j][i] = 0.0;
+                    }
+                }
+                let (mut ap, mut bp) = (a0, b0);
+                eliminate::<N>(&mut ap, &mut bp).expect("regular");
+                // structured path on the permuted system
+                let (mut a, mut b) = (a0, b0);
+                let mut massive = k;
+                for &i in massless.iter().rev() {
+                    massive -= 1;
+                    if i != massive {
+                        swap_symmetric(&mut a, &mut b, i, massive);
+                    }
+                }
+                assert!(
+                    eliminate_structured::<N>(&mut a, &mut b, massive, k),
+                    "n = {N}"
+                );
+                // through SmallKkt (column-major M and Φ_q)
+                let m = DMatrix::from_fn(k, k, |i, j| a0[i][j]);
+                let phi_q = DMatrix::from_fn(N - k, k, |r, j| a0[k + r][j]);
+                let f = DVector::from_fn(k, |i, _| b0[i]);
+                let g = DVector::from_fn(N - k, |r, _| b0[k + r]);
+                let (mut x, mut lambda) = (vec![0.0; k], vec![0.0; N - k]);
+                SmallKkt::new(k, N - k)
+                    .solve(&m, &phi_q, &f, &g, &mut x, &mut lambda)
+                    .expect("regular");
+                let got: Vec<f64> = x.iter().chain(&lambda).copied().collect();
+                let scale = bp.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for i in 0..N {
+                    let e = (got[i] - bp[i]).abs();
+                    assert!(
+                        e <= 1e-12 * scale,
+                        "n = {N}, {massless:?}: {got:?} vs {bp:?}"
+                    );
+                }
+            }
+        }
+        check::<5>(3, &[0]);
+        check::<9>(7, &[2]);
+        check::<9>(7, &[1, 5]);
+        check::<12>(9, &[0, 4, 8]);
     }
 
     /// `SmallKkt::solve` with a massless coordinate (a zero row and column of M,
