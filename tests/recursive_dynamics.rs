@@ -255,3 +255,86 @@ fn assemble_from_data_equals_assemble_at_fresh_or_stale() {
         }
     }
 }
+
+/// A random unit quaternion's rotation and a random symmetric positive definite
+/// inertia (B Bᵀ + 0.01 1, entries of either sign off the diagonal).
+fn random_rotation_and_inertia(rng: &mut Lcg) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+    let e = rng.vec(4, 1.0);
+    let n = e.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let r = compound::math::euler_parameters(&[e[0] / n, e[1] / n, e[2] / n, e[3] / n]);
+    let b: Vec<f64> = rng.vec(9, 0.5);
+    let mut i = [[0.0; 3]; 3];
+    for (a, row) in i.iter_mut().enumerate() {
+        for (c, x) in row.iter_mut().enumerate() {
+            *x = (0..3).map(|k| b[3 * a + k] * b[3 * c + k]).sum::<f64>();
+            if a == c {
+                *x += 0.01;
+            }
+        }
+    }
+    (r, i)
+}
+
+/// The symmetric product `spatial::rotate_symmetric` (six unique entries) equals
+/// the dense R I Rᵀ of two matrix products to 1e-14 relative to the largest entry,
+/// and is exactly symmetric, on random rotations and inertias.
+#[test]
+fn symmetric_rotation_of_inertia_equals_dense_product() {
+    use compound::math::{mat_mul, spatial::rotate_symmetric, transpose};
+    let mut rng = Lcg(41);
+    for _ in 0..200 {
+        let (r, i) = random_rotation_and_inertia(&mut rng);
+        let dense = mat_mul(&mat_mul(&r, &i), &transpose(&r));
+        let got = rotate_symmetric(&r, &i);
+        let scale = dense.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for a in 0..3 {
+            for c in 0..3 {
+                let err = (got[a][c] - dense[a][c]).abs() / scale;
+                assert!(err < 1e-14, "({a}, {c}): {} vs {}", got[a][c], dense[a][c]);
+                assert_eq!(got[a][c], got[c][a]);
+            }
+        }
+    }
+}
+
+/// `Inertia::from_body` (six unique entries of Ī = I_c + m(|c|² 1 − c cᵀ)) against
+/// the dense parallel-axis sum written entry by entry, and `Inertia::weight`
+/// against `Inertia::apply` of the pure translation (0, g): 1e-14 relative.
+#[test]
+fn spatial_inertia_from_body_and_weight_equal_dense_forms() {
+    use compound::math::spatial::{Inertia, Motion};
+    let mut rng = Lcg(43);
+    for _ in 0..200 {
+        let (_, ic) = random_rotation_and_inertia(&mut rng);
+        let m = rng.range(0.1, 5.0);
+        let c = rng.vec(3, 2.0);
+        let c = [c[0], c[1], c[2]];
+        let got = Inertia::from_body(m, &c, &ic);
+        let cc: f64 = c.iter().map(|x| x * x).sum();
+        let scale = got
+            .ibar
+            .iter()
+            .flatten()
+            .fold(0.0_f64, |s, x| s.max(x.abs()));
+        for a in 0..3 {
+            assert!((got.h[a] - m * c[a]).abs() <= 1e-15 * m * c[a].abs());
+            for b in 0..3 {
+                let delta = if a == b { cc } else { 0.0 };
+                let want = ic[a][b] + m * (delta - c[a] * c[b]);
+                assert!((got.ibar[a][b] - want).abs() / scale < 1e-14, "({a}, {b})");
+            }
+        }
+        let g = rng.vec(3, 10.0);
+        let g = [g[0], g[1], g[2]];
+        let (w, want) = (got.weight(&g), got.apply(&Motion::translation(g)));
+        let fs = want
+            .n
+            .iter()
+            .chain(&want.f)
+            .fold(0.0_f64, |s, x| s.max(x.abs()));
+        for a in 0..3 {
+            assert!((w.n[a] - want.n[a]).abs() / fs < 1e-14);
+            assert!((w.f[a] - want.f[a]).abs() / fs < 1e-14);
+        }
+    }
+}

@@ -9,7 +9,7 @@
 //! Q^A_i = S_iᵀ Iᶜ_b (0, g) (the subtree's weight as a wrench about the origin).
 
 use super::tree::SpatialTree;
-use crate::math::spatial::{Inertia, Motion};
+use crate::math::spatial::Inertia;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
 
@@ -33,12 +33,11 @@ pub fn composite_rigid_body(
     ms.fill(0.0);
     qa.fill(0.0);
     composite.copy_from_slice(&tree.inertia);
-    let gravity = Motion::translation(model.gravity);
     let cols = &tree.columns[..k];
     for j in model.joints.iter().rev() {
         let b = j.child.0;
         let ic = composite[b];
-        let weight = ic.apply(&gravity);
+        let weight = ic.weight(&model.gravity);
         for &cj in &j.coords {
             let cj = cj.0;
             let f = ic.apply(&cols[cj]);
@@ -73,12 +72,11 @@ pub fn gravity_force(
 ) {
     qa.fill(0.0);
     composite.copy_from_slice(&tree.inertia);
-    let gravity = Motion::translation(model.gravity);
     for j in model.joints.iter().rev() {
         let b = j.child.0;
         let ic = composite[b];
         if !j.coords.is_empty() {
-            let w = ic.apply(&gravity);
+            let w = ic.weight(&model.gravity);
             for &c in &j.coords {
                 qa[c.0] = tree.columns[c.0].dot_force(&w);
             }

@@ -14,10 +14,10 @@
 //! Coordinates that are not joint coordinates (actuator lengths) get no column.
 
 use crate::kinematics::maps::body_poses;
-use crate::math::spatial::{Inertia, Motion};
-use crate::math::{mat_mul, mat_vec, transpose, Mat3, Pose, Vec3};
+use crate::math::spatial::{rotate_symmetric, Inertia, Motion};
+use crate::math::{mat_mul, mat_vec, Pose, Vec3};
 use crate::model::columns::single_column;
-use crate::model::{JointKind, Model};
+use crate::model::{Joint, JointKind, Model};
 
 /// Preallocated spatial quantities of the tree at (q, q̇).
 #[derive(Debug, Clone)]
@@ -104,50 +104,72 @@ impl SpatialTree {
         cols: Option<&[Motion]>,
         vel: Option<&[Motion]>,
     ) {
+        if let Some(cols) = cols {
+            self.columns.copy_from_slice(cols);
+        }
+        match vel {
+            Some(vel) => {
+                self.velocity.copy_from_slice(vel);
+                self.spherical_columns(model, q);
+            }
+            None => self.columns_and_velocities(model, q, qdot, cols.is_none()),
+        }
+        for (b, body) in model.bodies.iter().enumerate().skip(1) {
+            let pose = &self.poses[b];
+            let ic = rotate_symmetric(&pose.rot, &body.inertia);
+            self.inertia[b] = Inertia::from_body(body.mass, &pose.point(&body.com), &ic);
+        }
+    }
+
+    /// The spherical joint columns at q (the others are in place), for a model
+    /// whose velocities come from elsewhere.
+    fn spherical_columns(&mut self, model: &Model, q: &[f64]) {
+        for j in &model.joints {
+            if j.kind == JointKind::Spherical {
+                self.spherical(j, q);
+            }
+        }
+    }
+
+    /// The columns of the spherical joint `j` at q.
+    fn spherical(&mut self, j: &Joint, q: &[f64]) {
+        let a = mat_mul(&self.poses[j.parent.0].rot, &j.origin.rot);
+        let centre = self.poses[j.child.0].trans;
+        let idx = [j.coords[0].0, j.coords[1].0, j.coords[2].0, j.coords[3].0];
+        let e = idx.map(|i| q[i]);
+        for (col, &c) in euler_columns(&e).iter().zip(&idx) {
+            self.columns[c] = Motion::rotation_about(mat_vec(&a, col), &centre);
+        }
+    }
+
+    /// The body velocities outward, and the joint columns (the revolute and
+    /// prismatic ones only if `single`, the spherical ones always).
+    fn columns_and_velocities(&mut self, model: &Model, q: &[f64], qdot: &[f64], single: bool) {
         for j in &model.joints {
             let (p, b) = (j.parent.0, j.child.0);
             let mut v = self.velocity[p];
             match j.kind {
                 JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
                     let c = j.coords[0].0;
-                    match cols {
-                        Some(cols) => self.columns[c] = cols[c],
-                        None => {
-                            let a = mat_mul(&self.poses[p].rot, &j.origin.rot);
-                            if let Some(s) = single_column(&j.kind, &a, &self.poses[b].trans) {
-                                self.columns[c] = s;
-                            }
+                    if single {
+                        let a = mat_mul(&self.poses[p].rot, &j.origin.rot);
+                        if let Some(s) = single_column(&j.kind, &a, &self.poses[b].trans) {
+                            self.columns[c] = s;
                         }
                     }
                     v = v.add_scaled(&self.columns[c], qdot[c]);
                 }
                 JointKind::Fixed => {}
                 JointKind::Spherical => {
-                    let a = mat_mul(&self.poses[p].rot, &j.origin.rot);
-                    let centre = self.poses[b].trans;
-                    let idx = [j.coords[0].0, j.coords[1].0, j.coords[2].0, j.coords[3].0];
-                    let e = idx.map(|i| q[i]);
-                    for (col, &c) in euler_columns(&e).iter().zip(&idx) {
-                        self.columns[c] = Motion::rotation_about(mat_vec(&a, col), &centre);
-                        v = v.add_scaled(&self.columns[c], qdot[c]);
+                    self.spherical(j, q);
+                    for c in &j.coords {
+                        v = v.add_scaled(&self.columns[c.0], qdot[c.0]);
                     }
                 }
             }
-            self.velocity[b] = match vel {
-                Some(vel) => vel[b],
-                None => v,
-            };
-            let body = &model.bodies[b];
-            let pose = &self.poses[b];
-            let ic = rotate_inertia(&pose.rot, &body.inertia);
-            self.inertia[b] = Inertia::from_body(body.mass, &pose.point(&body.com), &ic);
+            self.velocity[b] = v;
         }
     }
-}
-
-/// R I Rᵀ.
-fn rotate_inertia(r: &Mat3<f64>, i: &Mat3<f64>) -> Mat3<f64> {
-    mat_mul(&mat_mul(r, i), &transpose(r))
 }
 
 /// Joint model of a spherical joint in Euler parameters, in the joint frame: the
@@ -169,7 +191,7 @@ pub fn euler_columns(e: &[f64; 4]) -> [Vec3<f64>; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::euler_parameters;
+    use crate::math::{euler_parameters, transpose};
 
     /// ω = 2 E(e) ė against vee(Ṙ Rᵀ) of the pose map's rotation by central
     /// differences along a tangent ė on the sphere, and E(e) e = 0.

@@ -150,19 +150,33 @@ impl Inertia {
 
     /// A body of mass `m`, centre of mass `c` and rotational inertia `ic` about the
     /// centre of mass, all in world coordinates (parallel-axis theorem, Eq. 2.63).
+    /// `ic` is read as symmetric (its upper triangle), and Ī is exactly symmetric.
+    #[inline]
     pub fn from_body(m: f64, c: &Vec3<f64>, ic: &Mat3<f64>) -> Inertia {
-        let cc = dot(c, c);
-        let mut ibar = *ic;
-        for i in 0..3 {
-            for j in 0..3 {
-                let delta = if i == j { cc } else { 0.0 };
-                ibar[i][j] += m * (delta - c[i] * c[j]);
-            }
-        }
+        let h = scale3(c, m);
+        // Ī = I_c + m (|c|² 1 − c cᵀ): the diagonal gains m (c_j² + c_k²), an
+        // off-diagonal entry −m c_i c_j; the six unique entries, then mirrored.
+        let xx = ic[0][0] + (h[1] * c[1] + h[2] * c[2]);
+        let yy = ic[1][1] + (h[0] * c[0] + h[2] * c[2]);
+        let zz = ic[2][2] + (h[0] * c[0] + h[1] * c[1]);
+        let xy = ic[0][1] - h[0] * c[1];
+        let xz = ic[0][2] - h[0] * c[2];
+        let yz = ic[1][2] - h[1] * c[2];
         Inertia {
             m,
-            h: scale3(c, m),
-            ibar,
+            h,
+            ibar: [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]],
+        }
+    }
+
+    /// I (0, g): the weight of the body under the uniform gravity `g` as a wrench
+    /// about the origin (n = h × g, f = m g), [`Inertia::apply`] of a pure
+    /// translation without the terms that vanish with ω = 0.
+    #[inline]
+    pub fn weight(&self, g: &Vec3<f64>) -> Force {
+        Force {
+            n: cross(&self.h, g),
+            f: scale3(g, self.m),
         }
     }
 
@@ -198,6 +212,30 @@ impl Inertia {
             }
         }
     }
+}
+
+/// R I Rᵀ for a symmetric I (its upper triangle is read), as a symmetric product:
+/// T = R I, then only the six unique entries T Rᵀ (45 multiplications instead of
+/// the 54 of two dense products), mirrored, so the result is exactly symmetric.
+#[inline]
+pub fn rotate_symmetric(r: &Mat3<f64>, i: &Mat3<f64>) -> Mat3<f64> {
+    let (a, b, c) = (i[0][0], i[1][1], i[2][2]);
+    let (d, e, f) = (i[0][1], i[0][2], i[1][2]);
+    let row = |[r0, r1, r2]: Vec3<f64>| {
+        [
+            r0 * a + r1 * d + r2 * e,
+            r0 * d + r1 * b + r2 * f,
+            r0 * e + r1 * f + r2 * c,
+        ]
+    };
+    let t = [row(r[0]), row(r[1]), row(r[2])];
+    let xx = dot(&t[0], &r[0]);
+    let yy = dot(&t[1], &r[1]);
+    let zz = dot(&t[2], &r[2]);
+    let xy = dot(&t[0], &r[1]);
+    let xz = dot(&t[0], &r[2]);
+    let yz = dot(&t[1], &r[2]);
+    [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
 }
 
 #[cfg(test)]
