@@ -47,15 +47,14 @@ pub fn velocity_product_force_from_bias(
     s: &mut DVector<f64>,
 ) {
     s.fill(0.0);
-    for j in &model.joints {
-        let b = j.child.0;
-        let v = &tree.velocity[b];
-        let i = &tree.inertia[b];
-        force[b] = i.apply(&acc[b]) + v.cross_force(&i.apply(v));
-    }
+    force.fill(Force::ZERO);
+    // One inward sweep: when body b is reached its children have added their forces
+    // into force[b], so b's own I a + v ×* I v completes it there.
     for j in model.joints.iter().rev() {
         let (p, b) = (j.parent.0, j.child.0);
-        let f = force[b];
+        let v = &tree.velocity[b];
+        let i = &tree.inertia[b];
+        let f = force[b] + i.apply(&acc[b]) + v.cross_force(&i.apply(v));
         for &c in &j.coords {
             s[c.0] = -tree.columns[c.0].dot_force(&f);
         }
