@@ -35,7 +35,13 @@ use num_dual::Dual2_64;
 /// that are not joint coordinates are left untouched). `cols.len()` is `model.nq()`.
 pub fn joint_columns(model: &Model, poses: &[Pose<f64>], cols: &mut [Motion]) {
     for j in &model.joints {
-        let a = mat_mul(&poses[j.parent.0].rot, &j.origin.rot);
+        let parent = &poses[j.parent.0].rot;
+        // URDF joint origins are mostly pure translations: A is then R_parent
+        let a = if j.origin.rot == Pose::<f64>::IDENTITY.rot {
+            *parent
+        } else {
+            mat_mul(parent, &j.origin.rot)
+        };
         if let Some(s) = single_column(&j.kind, &a, &poses[j.child.0].trans) {
             cols[j.coords[0].0] = s;
         }
