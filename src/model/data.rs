@@ -231,6 +231,26 @@ struct JacobianRows<'a> {
     n: usize,
 }
 
+impl<'a> JacobianRows<'a> {
+    fn new(
+        (phi_q, r_q, s_q): (
+            &'a mut DMatrix<f64>,
+            &'a mut DMatrix<f64>,
+            &'a mut DMatrix<f64>,
+        ),
+        model: &Model,
+    ) -> Self {
+        let (nc, n) = (model.nc(), model.ny());
+        JacobianRows {
+            phi_q,
+            r_q,
+            s_q,
+            nc,
+            n,
+        }
+    }
+}
+
 /// Component-wise f64 view of a dual matrix, read by reference (no copies of the
 /// dual entries).
 #[inline]
@@ -507,13 +527,7 @@ impl Data {
         let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
         self.wide
             .rows_from_columns(model, sp, geometry, (start, end));
-        let jac = JacobianRows {
-            phi_q: &mut self.phi_q,
-            r_q: &mut self.r_q,
-            s_q: &mut self.s_q,
-            nc: model.nc(),
-            n: model.ny(),
-        };
+        let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
         self.wide.write_rows(sp, jac, (start, end));
     }
 
@@ -525,13 +539,7 @@ impl Data {
         }
         let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
         self.narrow.rows_from_columns(model, sp, geometry, (0, k));
-        let jac = JacobianRows {
-            phi_q: &mut self.phi_q,
-            r_q: &mut self.r_q,
-            s_q: &mut self.s_q,
-            nc: model.nc(),
-            n: model.ny(),
-        };
+        let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
         self.narrow.write_rows(sp, jac, (0, k));
     }
 
@@ -593,13 +601,7 @@ impl Data {
 
     /// Φ_q, r_q, s_q entries of coordinates `start..end` from the wide jets.
     fn write_row_derivatives(&mut self, model: &Model, start: usize, end: usize) {
-        let jac = JacobianRows {
-            phi_q: &mut self.phi_q,
-            r_q: &mut self.r_q,
-            s_q: &mut self.s_q,
-            nc: model.nc(),
-            n: model.ny(),
-        };
+        let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
         self.wide.write_rows(&self.sparsity, jac, (start, end));
     }
 
