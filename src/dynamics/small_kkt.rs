@@ -251,14 +251,18 @@ fn eliminate_column<const N: usize>(
     let inv = 1.0 / a[c][c];
     let (top, rest) = a.split_at_mut(c + 1);
     let pivot_row = &top[c];
-    let bc = b[c];
-    for (r, row) in rest.iter_mut().enumerate() {
+    let (b_top, b_rest) = b.split_at_mut(c + 1);
+    let bc = b_top[c];
+    for (row, bi) in rest.iter_mut().zip(b_rest.iter_mut()) {
         let factor = row[c] * inv;
         if factor != 0.0 {
-            for j in (c + 1)..N {
-                row[j] -= factor * pivot_row[j];
+            // The whole row, a loop of fixed length N: the entries left of c are
+            // never read again (the back substitution reads the upper triangle),
+            // and those right of c get the same operations as a loop from c + 1.
+            for (v, &p) in row.iter_mut().zip(pivot_row) {
+                *v -= factor * p;
             }
-            b[c + 1 + r] -= factor * bc;
+            *bi -= factor * bc;
         }
     }
     inv
