@@ -9,12 +9,16 @@
 //! Partial pivoting is backward stable here; the result equals the dense LU oracle
 //! [`super::constrained::ConstrainedSolve::solve_dense`] to rounding.
 //!
-//! When every diagonal entry of M is positive the elimination first runs in the
-//! natural order, without row interchanges ([`eliminate_structured`]): with M
-//! positive definite its pivots are those of M's Cholesky factorisation and of the
-//! Schur complement −Φ_q M⁻¹ Φ_qᵀ, as stable as Cholesky, and no pivot search
-//! lies on the critical path of the elimination. A pivot of the wrong sign or near
-//! zero sends the system to the pivoted kernel.
+//! When no diagonal entry of M is negative the elimination is structured first
+//! ([`eliminate_structured`]): the coordinates with inertia in the natural order,
+//! without row interchanges (with their block of M positive definite the pivots
+//! are those of its Cholesky factorisation: as stable as Cholesky, and no pivot
+//! search on the critical path); then, if every coordinate has inertia, the
+//! constraints in the natural order too (the pivots of the Schur complement
+//! −Φ_q M⁻¹ Φ_qᵀ), else the massless coordinates, moved behind the others by a
+//! symmetric permutation, together with the constraints, with partial pivoting.
+//! A pivot of the wrong sign or near zero sends the system to the pivoted kernel.
+//! The flat kernel of the larger sizes is the pivoted one only.
 //!
 //! The size n = k + nc is dispatched once per call to a const-generic kernel
 //! ([`eliminate`]), so every loop has a compile-time trip count and no index is
@@ -91,37 +95,50 @@ impl Kkt<'_> {
         // NaN diagonal, or a pivot that declines, sends the system to the pivoted
         // kernel from the start.
         let k = self.k;
-        let diagonal = |i: usize| self.m[i * k + i];
-        let structured = (0..k).all(|i| diagonal(i) >= 0.0);
-        let mut moves = [(0, 0); N];
-        let mut massive = k;
-        if structured {
-            // swap each massless coordinate with the last massive one behind it
-            let mut n_moves = 0;
-            for i in (0..k).rev() {
-                if diagonal(i) == 0.0 {
-                    massive -= 1;
-                    if i != massive {
-                        swap_symmetric(&mut a, &mut b, i, massive);
-                    }
-                    moves[n_moves] = (i, massive);
-                    n_moves += 1;
-                }
-            }
-        }
-        if !(structured && eliminate_structured::<N>(&mut a, &mut b, massive, k)) {
+        let m_ii = |i: usize| self.m[i * k + i];
+        let (mut moves, mut n_moves) = ([(0, 0); N], 0);
+        let structured = (0..k).all(|i| m_ii(i) >= 0.0) && {
+            (moves, n_moves) = move_massless_behind(&mut a, &mut b, k, m_ii);
+            eliminate_structured::<N>(&mut a, &mut b, k - n_moves, k)
+        };
+        if !structured {
+            n_moves = 0;
             self.fill(a.as_flattened_mut(), &mut b);
             eliminate::<N>(&mut a, &mut b)?;
-            moves = [(0, 0); N];
         }
         // undo the moves on the solution, last first
-        for &(i, j) in moves[..k - massive].iter().rev() {
+        for &(i, j) in moves[..n_moves].iter().rev() {
             b.swap(i, j);
         }
         x.copy_from_slice(&b[..k]);
         lambda.copy_from_slice(&b[k..]);
         Ok(())
     }
+}
+
+/// Move the massless coordinates among the first `k` (`m_ii(i) == 0`) behind the
+/// massive ones by symmetric swaps, each with the last massive coordinate behind
+/// it: returns the swaps made, in order, and their number (the number of massless
+/// coordinates).
+#[inline(always)]
+fn move_massless_behind<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+    k: usize,
+    m_ii: impl Fn(usize) -> f64,
+) -> ([(usize, usize); N], usize) {
+    let (mut moves, mut n) = ([(0, 0); N], 0);
+    for i in (0..k).rev() {
+        if m_ii(i) == 0.0 {
+            let slot = k - 1 - n;
+            if i != slot {
+                swap_symmetric(a, b, i, slot);
+            }
+            moves[n] = (i, slot);
+            n += 1;
+        }
+    }
+    (moves, n)
 }
 
 /// Swap coordinates `i` and `j` of the system (rows and columns of `a`, entries
@@ -303,7 +320,8 @@ fn eliminate_flat(n: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), LinalgEr
             b.swap(c, p);
         }
         let inv = 1.0 / pivot;
-        // the diagonal keeps 1 / pivot for the back substitution (as [`eliminate`])
+        // the diagonal keeps 1 / pivot for the back substitution ([`eliminate`]
+        // keeps the same reciprocals in an array)
         a[c * n + c] = inv;
         for i in (c + 1)..n {
             let factor = a[i * n + c] * inv;
@@ -546,15 +564,10 @@ mod tests {
                 eliminate::<N>(&mut ap, &mut bp).expect("regular");
                 // structured path on the permuted system
                 let (mut a, mut b) = (a0, b0);
-                let mut massive = k;
-                for &i in massless.iter().rev() {
-                    massive -= 1;
-                    if i != massive {
-                        swap_symmetric(&mut a, &mut b, i, massive);
-                    }
-                }
+                let (_, moved) = move_massless_behind(&mut a, &mut b, k, |i| a0[i][i]);
+                assert_eq!(moved, massless.len(), "n = {N}");
                 assert!(
-                    eliminate_structured::<N>(&mut a, &mut b, massive, k),
+                    eliminate_structured::<N>(&mut a, &mut b, k - moved, k),
                     "n = {N}"
                 );
                 // through SmallKkt (column-major M and Φ_q)
@@ -584,21 +597,22 @@ mod tests {
     }
 
     /// `SmallKkt::solve` with a massless coordinate (a zero row and column of M,
-    /// the loader's cylinder length) takes the pivoted kernel and solves the
-    /// regular constrained problem: x and λ satisfy both block rows to 1e-12.
+    /// the loader's cylinder length) in the middle, moved behind and pivoted with
+    /// the constraint: x and λ satisfy both block rows to 1e-12, and λ is the
+    /// exact 0.5 the massless row forces.
     #[test]
-    fn massless_coordinate_is_solved_with_row_interchanges() {
+    fn massless_coordinate_gives_the_exact_solution() {
         let (k, nc) = (3, 1);
-        // M = diag(2, 1, 0); the constraint q0 + q1 + q2 = g makes it regular
-        let m = DMatrix::from_row_slice(k, k, &[2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        // M = diag(2, 0, 1); the constraint q0 + q1 + q2 = g makes it regular
+        let m = DMatrix::from_row_slice(k, k, &[2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
         let phi_q = DMatrix::from_row_slice(nc, k, &[1.0, 1.0, 1.0]);
-        let f = DVector::from_vec(vec![1.0, -2.0, 0.5]);
+        let f = DVector::from_vec(vec![1.0, 0.5, -2.0]);
         let g = DVector::from_vec(vec![0.25]);
         let (mut x, mut lambda) = (vec![0.0; k], vec![0.0; nc]);
         SmallKkt::new(k, nc)
             .solve(&m, &phi_q, &f, &g, &mut x, &mut lambda)
             .expect("regular");
-        // third row: 0 · x2 + λ = 0.5, so λ = 0.5 exactly
+        // second row: 0 · x1 + λ = 0.5, so λ = 0.5 exactly
         assert!((lambda[0] - 0.5).abs() < 1e-12, "{lambda:?}");
         for i in 0..k {
             let r = m[(i, i)] * x[i] + lambda[0] - f[i];
