@@ -138,13 +138,13 @@ fn set_row_derivative(
     }
 }
 
-/// Φ, r, s from the stacked row values [Φ; r; s] (`nc`, `n`: the numbers of
-/// constraints and inputs).
+/// Φ, r, s from the stacked row values [Φ; r; s] of `model`.
 fn scatter_values(
     (phi, r, s): (&mut DVector<f64>, &mut DVector<f64>, &mut DVector<f64>),
-    (nc, n): (usize, usize),
+    model: &Model,
     values: impl Iterator<Item = f64>,
 ) {
+    let (nc, n) = (model.nc(), model.ny());
     for (i, v) in values.enumerate() {
         if i < nc {
             phi[i] = v;
@@ -197,6 +197,20 @@ impl<const N: usize> Jets<N> {
             jet_pose(&posesf[b], &sp.body_coords[b], (start, end), cols, pose);
         }
         stacked_rows(model, &self.q, &self.poses, &mut self.out);
+    }
+
+    /// [`Jets::rows_from_columns`], then their derivatives into `jac`
+    /// ([`Jets::write_rows`]).
+    fn rows_and_derivatives_from_columns(
+        &mut self,
+        model: &Model,
+        sp: &Sparsity,
+        geometry: (&[Pose<f64>], &[Motion]),
+        jac: JacobianRows<'_>,
+        chunk: (usize, usize),
+    ) {
+        self.rows_from_columns(model, sp, geometry, chunk);
+        self.write_rows(sp, jac, chunk);
     }
 
     /// Φ_q, r_q, s_q entries of coordinates `start..end` (chunk `start / CHUNK`)
@@ -367,7 +381,11 @@ impl Data {
             body_terms_wanted: true,
             body_terms_current: true,
             wide: Jets::new(k, nb, tot),
-            narrow: Jets::new(if k <= NARROW { k } else { 0 }, nb, tot),
+            narrow: if k <= NARROW {
+                Jets::new(k, nb, tot)
+            } else {
+                Jets::new(0, 0, 0)
+            },
             q2: vec![Dual2_64::from(0.0); k],
             poses2: vec![Pose::identity(); nb],
             out2: vec![Dual2_64::from(0.0); tot],
@@ -393,10 +411,14 @@ impl Data {
     /// Values only (f64 pass): Φ, r, s, body poses and centres of mass.
     pub fn update_values(&mut self, model: &Model, q: &[f64]) {
         self.update_poses(model, q);
+        self.rows_at_poses(model, q);
+    }
+
+    /// Φ, r, s by an f64 pass of the rows at the poses of [`Data::update_poses`].
+    fn rows_at_poses(&mut self, model: &Model, q: &[f64]) {
         stacked_rows(model, q, &self.posesf, &mut self.outf);
-        let (nc, n) = (model.nc(), model.ny());
         let values = self.outf.iter().copied();
-        scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+        scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
     }
 
     /// The body poses (f64), rotations, origins and centres of mass at `q`.
@@ -451,10 +473,7 @@ impl Data {
             self.wide_passes(model, q, bodies)
         };
         if !values_from_jets {
-            stacked_rows(model, q, &self.posesf, &mut self.outf);
-            let (nc, n) = (model.nc(), model.ny());
-            let values = self.outf.iter().copied();
-            scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+            self.rows_at_poses(model, q);
         }
     }
 
@@ -473,8 +492,7 @@ impl Data {
         if used {
             self.narrow_rows_from_columns(model, q);
             let values = self.narrow.out.iter().map(|v| v.re);
-            let (nc, n) = (model.nc(), model.ny());
-            scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+            scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
         }
         if bodies {
             self.chunk_bodies_from_columns(0, k);
@@ -504,8 +522,7 @@ impl Data {
                     self.chunk_rows_from_columns(model, start, end);
                     if !values_set {
                         let values = self.wide.out.iter().map(|v| v.re);
-                        let (nc, n) = (model.nc(), model.ny());
-                        scatter_values((&mut self.phi, &mut self.r, &mut self.s), (nc, n), values);
+                        scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
                         values_set = true;
                     }
                 }
@@ -525,10 +542,9 @@ impl Data {
     /// Rows of one column chunk of the wide jets, and their derivatives.
     fn chunk_rows_from_columns(&mut self, model: &Model, start: usize, end: usize) {
         let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
-        self.wide
-            .rows_from_columns(model, sp, geometry, (start, end));
         let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
-        self.wide.write_rows(sp, jac, (start, end));
+        let wide = &mut self.wide;
+        wide.rows_and_derivatives_from_columns(model, sp, geometry, jac, (start, end));
     }
 
     /// The rows of a model with k ≤ [`NARROW`] coordinates in one narrow chunk.
@@ -538,9 +554,9 @@ impl Data {
             *qi = Jet::variable(v, i);
         }
         let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
-        self.narrow.rows_from_columns(model, sp, geometry, (0, k));
         let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
-        self.narrow.write_rows(sp, jac, (0, k));
+        let narrow = &mut self.narrow;
+        narrow.rows_and_derivatives_from_columns(model, sp, geometry, jac, (0, k));
     }
 
     /// Body Jacobians of one column chunk: J_ω = ω_j, J_v = v_Oj + ω_j × c_b.
@@ -665,15 +681,8 @@ impl Data {
                 break;
             }
         }
-        for (i, v) in self.wide.out.iter().enumerate() {
-            if i < nc {
-                self.phi[i] = v.re;
-            } else if i < nc + n {
-                self.r[i - nc] = v.re;
-            } else {
-                self.s[i - nc - n] = v.re;
-            }
-        }
+        let values = self.wide.out.iter().map(|v| v.re);
+        scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
     }
 
     /// Second directional derivatives along `a`: Φ''[a, a], r''[a, a], s''[a, a]
