@@ -15,8 +15,8 @@
 
 use crate::kinematics::maps::body_poses;
 use crate::math::spatial::{rotate_symmetric, Inertia, Motion};
-use crate::math::{mat_mul, mat_vec, Pose, Vec3};
-use crate::model::columns::single_column;
+use crate::math::{mat_vec, Pose, Vec3};
+use crate::model::columns::{joint_frame_rotation, single_column};
 use crate::model::{Joint, JointKind, Model};
 
 /// Preallocated spatial quantities of the tree at (q, q̇).
@@ -133,7 +133,7 @@ impl SpatialTree {
 
     /// The columns of the spherical joint `j` at q.
     fn spherical(&mut self, j: &Joint, q: &[f64]) {
-        let a = mat_mul(&self.poses[j.parent.0].rot, &j.origin.rot);
+        let a = joint_frame_rotation(&self.poses[j.parent.0].rot, j);
         let centre = self.poses[j.child.0].trans;
         let idx = [j.coords[0].0, j.coords[1].0, j.coords[2].0, j.coords[3].0];
         let e = idx.map(|i| q[i]);
@@ -152,7 +152,7 @@ impl SpatialTree {
                 JointKind::Revolute { .. } | JointKind::Prismatic { .. } => {
                     let c = j.coords[0].0;
                     if single {
-                        let a = mat_mul(&self.poses[p].rot, &j.origin.rot);
+                        let a = joint_frame_rotation(&self.poses[p].rot, j);
                         if let Some(s) = single_column(&j.kind, &a, &self.poses[b].trans) {
                             self.columns[c] = s;
                         }
@@ -191,7 +191,7 @@ pub fn euler_columns(e: &[f64; 4]) -> [Vec3<f64>; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::{euler_parameters, transpose};
+    use crate::math::{euler_parameters, mat_mul, transpose};
 
     /// ω = 2 E(e) ė against vee(Ṙ Rᵀ) of the pose map's rotation by central
     /// differences along a tangent ė on the sphere, and E(e) e = 0.

@@ -188,12 +188,14 @@ fn non_finite_force(
     p: &DVector<f64>,
     rhs_c: &DVector<f64>,
 ) -> Option<String> {
-    let bad = |v: f64| !v.is_finite() || v.abs() > 1e150;
+    // |v| above this is called enormous (it would overflow the solve's products)
+    const ENORMOUS: f64 = 1e150;
+    let bad = |v: f64| !v.is_finite() || v.abs() > ENORMOUS;
     // One branch-free scan first (NaN fails `<=`); the diagnosis only on a hit.
     let terms = [&dynamics.velocity_product, &dynamics.qa, p, rhs_c];
     let all_fine = terms
         .iter()
-        .all(|t| t.iter().fold(true, |ok, v| ok & (v.abs() <= 1e150)));
+        .all(|t| t.iter().fold(true, |ok, v| ok & (v.abs() <= ENORMOUS)));
     if all_fine {
         return None;
     }

@@ -27,7 +27,7 @@
 use crate::math::jet::Jet;
 use crate::math::spatial::Motion;
 use crate::math::{cross, mat_mul, mat_vec, Mat3, Pose, Vec3};
-use crate::model::{JointKind, Model};
+use crate::model::{Joint, JointKind, Model};
 use num_dual::Dual2_64;
 
 /// Per coordinate, the column S_j of its joint at the f64 `poses` (revolute and
@@ -35,16 +35,21 @@ use num_dual::Dual2_64;
 /// that are not joint coordinates are left untouched). `cols.len()` is `model.nq()`.
 pub fn joint_columns(model: &Model, poses: &[Pose<f64>], cols: &mut [Motion]) {
     for j in &model.joints {
-        let parent = &poses[j.parent.0].rot;
-        // URDF joint origins are mostly pure translations: A is then R_parent
-        let a = if j.origin.rot == Pose::<f64>::IDENTITY.rot {
-            *parent
-        } else {
-            mat_mul(parent, &j.origin.rot)
-        };
+        let a = joint_frame_rotation(&poses[j.parent.0].rot, j);
         if let Some(s) = single_column(&j.kind, &a, &poses[j.child.0].trans) {
             cols[j.coords[0].0] = s;
         }
+    }
+}
+
+/// The ground-frame rotation of joint `j`'s frame, A = R_parent O.R, from its
+/// parent body's rotation (URDF joint origins are mostly pure translations: A is
+/// then R_parent, without the product).
+pub fn joint_frame_rotation(parent: &Mat3<f64>, j: &Joint) -> Mat3<f64> {
+    if j.origin.rot == Pose::<f64>::IDENTITY.rot {
+        *parent
+    } else {
+        mat_mul(parent, &j.origin.rot)
     }
 }
 
