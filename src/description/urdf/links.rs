@@ -203,7 +203,8 @@ impl<'a, 'i> Reader<'a, 'i> {
                 Some("give the inertia about the centre of mass; the principal moments must be positive (check the signs of ixy, ixz, iyz); only izz alone is accepted as the planar form".into()),
             ));
         }
-        let w = rotate_inertia(r, &i_local);
+        // I_link = R I Rᵀ, exactly symmetric
+        let w = crate::math::spatial::rotate_symmetric(r, &i_local);
         let rows = w
             .iter()
             .map(|row| {
@@ -217,28 +218,4 @@ impl<'a, 'i> Reader<'a, 'i> {
         spec.matrix = Some(self.spanned(rows, &range));
         Ok(spec)
     }
-}
-
-/// I_link = R I Rᵀ, symmetrised.
-fn rotate_inertia(r: &Mat3<f64>, i_local: &Mat3<f64>) -> Mat3<f64> {
-    let mut w = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let mut s = 0.0;
-            for k in 0..3 {
-                for l2 in 0..3 {
-                    s += r[i][k] * i_local[k][l2] * r[j][l2];
-                }
-            }
-            w[i][j] = s;
-        }
-    }
-    for i in 0..3 {
-        for j in 0..i {
-            let avg = 0.5 * (w[i][j] + w[j][i]);
-            w[i][j] = avg;
-            w[j][i] = avg;
-        }
-    }
-    w
 }
