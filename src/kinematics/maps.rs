@@ -212,15 +212,59 @@ pub fn body_poses_f64(model: &Model, q: &[f64]) -> Vec<Pose<f64>> {
     poses
 }
 
+/// What the rows read of the bodies: world points and rotated directions in the
+/// scalar `D`. The rows ([`constraints`], [`outputs`], [`stacked_rows`]) are written
+/// once against it. A slice of body poses is the plain form (any scalar, poses
+/// computed through the tree); [`crate::model::columns::ColumnJets`] and
+/// [`crate::model::columns::MotionDual2`] give the same numbers directly from the
+/// joint motion columns and body motions, for only the points the rows read.
+pub trait BodyGeometry<D> {
+    /// World position of the body-fixed point `local` of body `body`.
+    fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<D>;
+    /// R_body v: the body-fixed direction `v` in world coordinates.
+    fn rotate(&self, body: usize, v: &Vec3<f64>) -> Vec3<D>;
+}
+
+impl<D: Real> BodyGeometry<D> for [Pose<D>] {
+    #[inline]
+    fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<D> {
+        self[body].point(local)
+    }
+    #[inline]
+    fn rotate(&self, body: usize, v: &Vec3<f64>) -> Vec3<D> {
+        mat_vec_f(&self[body].rot, v)
+    }
+}
+
+impl<D: Real> BodyGeometry<D> for Vec<Pose<D>> {
+    #[inline]
+    fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<D> {
+        self[..].point(body, local)
+    }
+    #[inline]
+    fn rotate(&self, body: usize, v: &Vec3<f64>) -> Vec3<D> {
+        self[..].rotate(body, v)
+    }
+}
+
 /// World position of a named point.
 #[inline]
-pub fn point_position<D: Real>(model: &Model, poses: &[Pose<D>], p: PointId) -> Vec3<D> {
+pub fn point_position<D: Real, G: BodyGeometry<D> + ?Sized>(
+    model: &Model,
+    poses: &G,
+    p: PointId,
+) -> Vec3<D> {
     let pt = &model.points[p.0];
-    poses[pt.body.0].point(&pt.local)
+    poses.point(pt.body.0, &pt.local)
 }
 
 /// Φ(q), Eq. (4.1) / (3.2): writes `model.nc()` values.
-pub fn constraints<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]) {
+pub fn constraints<D: Real, G: BodyGeometry<D> + ?Sized>(
+    model: &Model,
+    q: &[D],
+    poses: &G,
+    out: &mut [D],
+) {
     let half = 0.5;
     for blk in &model.constraints {
         let r = blk.row;
@@ -278,7 +322,12 @@ pub fn inputs<D: Real>(model: &Model, q: &[D], out: &mut [D]) {
 }
 
 /// z = s(q), Eq. (4.2) / (3.3).
-pub fn outputs<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]) {
+pub fn outputs<D: Real, G: BodyGeometry<D> + ?Sized>(
+    model: &Model,
+    q: &[D],
+    poses: &G,
+    out: &mut [D],
+) {
     for (o, out_def) in out.iter_mut().zip(&model.outputs) {
         *o = match &out_def.kind {
             OutputKind::PointComponent { point, axis } => {
@@ -290,7 +339,7 @@ pub fn outputs<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]
                 axis,
                 reference,
             } => {
-                let ru = mat_vec_f(&poses[body.0].rot, reference);
+                let ru = poses.rotate(body.0, reference);
                 let w = [
                     axis[1] * reference[2] - axis[2] * reference[1],
                     axis[2] * reference[0] - axis[0] * reference[2],
@@ -309,12 +358,17 @@ pub fn outputs<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]
 /// differentiates.
 pub fn stacked<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>], out: &mut [D]) {
     body_poses(model, q, poses);
-    stacked_rows(model, q, poses, out);
+    stacked_rows(model, q, &*poses, out);
 }
 
 /// `out = [Φ(q); r(q); s(q)]` from body poses already in `poses` (only those of the
 /// bodies the rows name and their ancestors are read).
-pub fn stacked_rows<D: Real>(model: &Model, q: &[D], poses: &[Pose<D>], out: &mut [D]) {
+pub fn stacked_rows<D: Real, G: BodyGeometry<D> + ?Sized>(
+    model: &Model,
+    q: &[D],
+    poses: &G,
+    out: &mut [D],
+) {
     let (nc, n) = (model.nc(), model.ny());
     let (phi, rest) = out.split_at_mut(nc);
     let (r, s) = rest.split_at_mut(n);

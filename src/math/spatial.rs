@@ -39,8 +39,9 @@ pub struct Inertia {
     pub ibar: Mat3<f64>,
 }
 
+/// a + b.
 #[inline]
-fn add3(a: &Vec3<f64>, b: &Vec3<f64>) -> Vec3<f64> {
+pub(crate) fn add3(a: &Vec3<f64>, b: &Vec3<f64>) -> Vec3<f64> {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 

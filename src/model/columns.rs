@@ -24,7 +24,9 @@
 //! not a rigid motion; [`crate::model::sparsity::Sparsity`] marks the passes that
 //! touch them and [`crate::Data`] evaluates those with jets through the tree.
 
+use crate::kinematics::maps::BodyGeometry;
 use crate::math::jet::Jet;
+use crate::math::spatial::add3;
 use crate::math::spatial::Motion;
 use crate::math::{cross, mat_mul, mat_vec, Mat3, Pose, Vec3};
 use crate::model::{Joint, JointKind, Model};
@@ -87,60 +89,96 @@ pub fn velocities_and_bias(
     }
 }
 
-/// The jet pose of a body from its f64 `pose`, written into `out`: direction i of
-/// the jet is the derivative along coordinate `start + i`, nonzero for the
-/// coordinates in `coords` (the body's ancestor coordinates, sorted) that lie in
-/// `start..end` (`end - start ≤ N`).
-pub fn jet_pose<const N: usize>(
-    pose: &Pose<f64>,
-    coords: &[usize],
-    (start, end): (usize, usize),
-    cols: &[Motion],
-    out: &mut Pose<Jet<N>>,
-) {
-    for r in 0..3 {
-        for c in 0..3 {
-            out.rot[r][c] = Jet::constant(pose.rot[r][c]);
-        }
-        out.trans[r] = Jet::constant(pose.trans[r]);
-    }
-    let lo = coords.partition_point(|&c| c < start);
-    for &j in coords[lo..].iter().take_while(|&&c| c < end) {
-        let i = j - start;
-        let s = &cols[j];
-        for c in 0..3 {
-            let col = [pose.rot[0][c], pose.rot[1][c], pose.rot[2][c]];
-            let d = cross(&s.w, &col);
+/// The jets of the points and directions the rows read, for one column chunk,
+/// straight from the joint motion columns (no jet poses): a body-fixed point at p
+/// has ∂p/∂q_j = v_Oj + ω_j × p and a body-fixed direction u has ∂u/∂q_j = ω_j × u,
+/// for the body's ancestor coordinates j in the chunk (module docs). Direction
+/// i of a jet is coordinate `start + i`; the others of the body are not in the chunk.
+#[derive(Clone, Copy)]
+pub struct ColumnJets<'a> {
+    /// f64 body poses at q.
+    pub poses: &'a [Pose<f64>],
+    /// Joint motion columns at q, one per coordinate.
+    pub cols: &'a [Motion],
+    /// Per body, its ancestor coordinates, sorted.
+    pub body_coords: &'a [Vec<usize>],
+    /// The chunk's coordinates `start..end` (at most N of them).
+    pub chunk: (usize, usize),
+}
+
+impl ColumnJets<'_> {
+    /// The jet of the world vector `x` of body `body` whose derivative along
+    /// column S_j is `d(S_j, x)`.
+    #[inline]
+    fn jet<const N: usize>(
+        &self,
+        body: usize,
+        x: Vec3<f64>,
+        d: impl Fn(&Motion, &Vec3<f64>) -> Vec3<f64>,
+    ) -> Vec3<Jet<N>> {
+        let mut out = x.map(Jet::constant);
+        let (start, end) = self.chunk;
+        let coords = &self.body_coords[body];
+        let lo = coords.partition_point(|&c| c < start);
+        for &j in coords[lo..].iter().take_while(|&&c| c < end) {
+            let dx = d(&self.cols[j], &x);
             for r in 0..3 {
-                out.rot[r][c].eps[i] = d[r];
+                out[r].eps[j - start] = dx[r];
             }
         }
-        let d = s.point_velocity(&pose.trans);
-        for r in 0..3 {
-            out.trans[r].eps[i] = d[r];
-        }
+        out
     }
 }
 
-/// The second-order dual pose of a body along q(t) = q + t a from its f64 `pose`,
-/// spatial velocity `vel` and acceleration at q̈ = 0 `acc` (module docs), written
-/// into `out`.
-pub fn dual2_pose(pose: &Pose<f64>, vel: &Motion, acc: &Motion, out: &mut Pose<Dual2_64>) {
-    let (w, al) = (&vel.w, &acc.w);
-    for c in 0..3 {
-        let col = [pose.rot[0][c], pose.rot[1][c], pose.rot[2][c]];
-        let d1 = cross(w, &col);
-        let wd1 = cross(w, &d1);
-        let ad = cross(al, &col);
-        for r in 0..3 {
-            out.rot[r][c] = Dual2_64::new(pose.rot[r][c], d1[r], ad[r] + wd1[r]);
-        }
+impl<const N: usize> BodyGeometry<Jet<N>> for ColumnJets<'_> {
+    #[inline]
+    fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<Jet<N>> {
+        let p = self.poses[body].point(local);
+        self.jet(body, p, |s, p| s.point_velocity(p))
     }
-    let o = &pose.trans;
-    let o1 = vel.point_velocity(o);
-    let wo1 = cross(w, &o1);
-    let o2 = acc.point_velocity(o);
-    for r in 0..3 {
-        out.trans[r] = Dual2_64::new(o[r], o1[r], o2[r] + wo1[r]);
+    #[inline]
+    fn rotate(&self, body: usize, v: &Vec3<f64>) -> Vec3<Jet<N>> {
+        let u = mat_vec(&self.poses[body].rot, v);
+        self.jet(body, u, |s, u| cross(&s.w, u))
+    }
+}
+
+/// The second-order duals of the points and directions the rows read along
+/// q(t) = q + t a, straight from the body motions (no dual poses): with (ω, v_O)
+/// the body's spatial velocity and (α, a_O) its acceleration at q̈ = 0, a
+/// body-fixed point p has ṗ = v_O + ω × p and p̈ = a_O + α × p + ω × ṗ, a
+/// body-fixed direction u has u̇ = ω × u and ü = α × u + ω × u̇ (module docs).
+#[derive(Clone, Copy)]
+pub struct MotionDual2<'a> {
+    /// f64 body poses at q.
+    pub poses: &'a [Pose<f64>],
+    /// Body spatial velocities along a.
+    pub vel: &'a [Motion],
+    /// Body spatial accelerations at q̈ = 0 along a.
+    pub acc: &'a [Motion],
+}
+
+/// (x, ẋ, ẍ) as second-order duals.
+#[inline]
+fn dual2_vec(x: &Vec3<f64>, xd: &Vec3<f64>, xdd: &Vec3<f64>) -> Vec3<Dual2_64> {
+    std::array::from_fn(|r| Dual2_64::new(x[r], xd[r], xdd[r]))
+}
+
+impl BodyGeometry<Dual2_64> for MotionDual2<'_> {
+    #[inline]
+    fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<Dual2_64> {
+        let (v, a) = (&self.vel[body], &self.acc[body]);
+        let p = self.poses[body].point(local);
+        let pd = v.point_velocity(&p);
+        let pdd = add3(&a.point_velocity(&p), &cross(&v.w, &pd));
+        dual2_vec(&p, &pd, &pdd)
+    }
+    #[inline]
+    fn rotate(&self, body: usize, x: &Vec3<f64>) -> Vec3<Dual2_64> {
+        let (v, a) = (&self.vel[body], &self.acc[body]);
+        let u = mat_vec(&self.poses[body].rot, x);
+        let ud = cross(&v.w, &u);
+        let udd = add3(&cross(&a.w, &u), &cross(&v.w, &ud));
+        dual2_vec(&u, &ud, &udd)
     }
 }

@@ -10,7 +10,7 @@ use crate::kinematics::maps::{
 use crate::math::jet::Jet;
 use crate::math::spatial::Motion;
 use crate::math::*;
-use crate::model::columns::{dual2_pose, jet_pose, joint_columns, velocities_and_bias};
+use crate::model::columns::{joint_columns, velocities_and_bias, ColumnJets, MotionDual2};
 use crate::model::sparsity::Sparsity;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -164,8 +164,9 @@ fn eps<const N: usize>(x: &Jet<N>, i: usize) -> f64 {
 /// differentiate in one chunk of this width instead of [`CHUNK`].
 const NARROW: usize = 4;
 
-/// Jet scratch of one width: the seeded coordinates, the body poses the rows read
-/// and the rows [Φ; r; s].
+/// Jet scratch of one width: the seeded coordinates, the jet body poses of the
+/// chunks propagated through the tree (empty for the narrow width, which serves
+/// column chunks only) and the rows [Φ; r; s].
 #[derive(Debug, Clone)]
 struct Jets<const N: usize> {
     q: Vec<Jet<N>>,
@@ -182,21 +183,25 @@ impl<const N: usize> Jets<N> {
         }
     }
 
-    /// The rows of the column chunk `start..end` (at most N coordinates): the jet
-    /// poses of the bodies the rows read, built from the joint `cols` at `posesf`;
-    /// `q` must hold the chunk's coordinates seeded and the others constant.
+    /// The rows of the column chunk `start..end` (at most N coordinates), reading
+    /// the jets of their points straight from the joint `cols` at `posesf`
+    /// ([`ColumnJets`]); `q` must hold the chunk's coordinates seeded and the
+    /// others constant.
     fn rows_from_columns(
         &mut self,
         model: &Model,
         sp: &Sparsity,
-        (posesf, cols): (&[Pose<f64>], &[Motion]),
-        (start, end): (usize, usize),
+        (poses, cols): (&[Pose<f64>], &[Motion]),
+        chunk: (usize, usize),
     ) {
-        for &b in &sp.direct {
-            let pose = &mut self.poses[b];
-            jet_pose(&posesf[b], &sp.body_coords[b], (start, end), cols, pose);
-        }
-        stacked_rows(model, &self.q, &self.poses, &mut self.out);
+        let body_coords = &sp.body_coords[..];
+        let geometry = ColumnJets {
+            poses,
+            cols,
+            body_coords,
+            chunk,
+        };
+        stacked_rows(model, &self.q, &geometry, &mut self.out);
     }
 
     /// [`Jets::rows_from_columns`], then their derivatives into `jac`
@@ -382,7 +387,7 @@ impl Data {
             body_terms_current: true,
             wide: Jets::new(k, nb, tot),
             narrow: if k <= NARROW {
-                Jets::new(k, nb, tot)
+                Jets::new(k, 0, tot)
             } else {
                 Jets::new(0, 0, 0)
             },
@@ -416,7 +421,7 @@ impl Data {
 
     /// Φ, r, s by an f64 pass of the rows at the poses of [`Data::update_poses`].
     fn rows_at_poses(&mut self, model: &Model, q: &[f64]) {
-        stacked_rows(model, q, &self.posesf, &mut self.outf);
+        stacked_rows(model, q, &self.posesf[..], &mut self.outf);
         let values = self.outf.iter().copied();
         scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
     }
@@ -449,8 +454,8 @@ impl Data {
 
     /// The chunked forward-mode passes. Values come from one f64 pass, then the
     /// joint columns at q ([`crate::model::columns`]). Per chunk of [`CHUNK`]
-    /// coordinates that some row depends on, the jet pose of each body a row reads
-    /// is built directly from the columns (no jets through the tree), the chunk's
+    /// coordinates that some row depends on, the jets of the points the rows read
+    /// come straight from the columns ([`ColumnJets`]; no jets through the tree), the chunk's
     /// coordinates are seeded for the rows that read them directly, and the rows
     /// are evaluated in jets; only the entries in each row's dependency set are
     /// written, the others are structurally zero and stay zero from [`Data::new`].
@@ -589,7 +594,12 @@ impl Data {
             active,
             &mut self.wide.poses,
         );
-        stacked_rows(model, &self.wide.q, &self.wide.poses, &mut self.wide.out);
+        stacked_rows(
+            model,
+            &self.wide.q,
+            &self.wide.poses[..],
+            &mut self.wide.out,
+        );
         self.write_row_derivatives(model, start, end);
         if !bodies {
             return;
@@ -691,9 +701,9 @@ impl Data {
     ///
     /// Without spherical joints: one f64 pass of the poses and the joint columns,
     /// the body velocities and accelerations at q̈ = 0 along `a` (the RNEA forward
-    /// sweep, [`crate::model::columns`]), which give the per-body terms directly; the
-    /// second-order dual poses of the bodies the rows read are built from them and
-    /// only the rows are evaluated in duals. With a spherical joint, the dense pass
+    /// sweep, [`crate::model::columns`]), which give the per-body terms directly and
+    /// the second-order duals of the points the rows read ([`MotionDual2`]); only
+    /// the rows are evaluated in duals. With a spherical joint, the dense pass
     /// ([`Data::update_second_order_dense`]).
     pub fn update_second_order(&mut self, model: &Model, q: &[f64], a: &[f64]) {
         self.bias_valid = false;
@@ -713,14 +723,12 @@ impl Data {
         self.bias_valid = true;
         self.bias_a.copy_from_slice(a);
         self.second_order_body_terms(model);
-        for &b in &self.sparsity.direct {
-            let (pose, vel, acc) = (&self.posesf[b], &self.vel[b], &self.acc[b]);
-            dual2_pose(pose, vel, acc, &mut self.poses2[b]);
-        }
         for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
             *d = Dual2_64::new(qi, ai, 0.0);
         }
-        stacked_rows(model, &self.q2, &self.poses2, &mut self.out2);
+        let (poses, vel, acc) = (&self.posesf[..], &self.vel[..], &self.acc[..]);
+        let geometry = MotionDual2 { poses, vel, acc };
+        stacked_rows(model, &self.q2, &geometry, &mut self.out2);
         self.copy_second_order_rows(model);
     }
 
