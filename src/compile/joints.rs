@@ -102,6 +102,7 @@ impl Compiler<'_> {
                 child,
                 origin,
                 coords: Vec::new(),
+                shape: JointShape::of(&kind, &origin),
             },
             pos(&j.name),
         ));

@@ -27,19 +27,6 @@ fn fmat_mul<D: Real>(a: &Mat3<f64>, b: &Mat3<D>) -> Mat3<D> {
     out
 }
 
-/// `Some((axis index, ±1))` for a revolute joint about ±x, ±y or ±z.
-#[inline]
-fn coordinate_axis(kind: &JointKind) -> Option<(usize, f64)> {
-    if let JointKind::Revolute { axis } = kind {
-        for k in 0..3 {
-            if axis[k].abs() == 1.0 && axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0 {
-                return Some((k, axis[k]));
-            }
-        }
-    }
-    None
-}
-
 /// Pose of every body in world coordinates (index = [`BodyId`]); `poses[0]` is the
 /// ground. `poses.len()` must be `model.bodies.len()`.
 pub fn body_poses<D: Real>(model: &Model, q: &[D], poses: &mut [Pose<D>]) {
@@ -88,10 +75,10 @@ fn joint_child_pose<D: Real>(j: &Joint, q: &[D], poses: &mut [Pose<D>]) {
     {
         let o = &j.origin;
         // Joint motion in the joint frame.
-        let o_ident = o.rot == Pose::<f64>::IDENTITY.rot;
+        let o_ident = j.shape.origin_identity;
         let ground = j.parent == BodyId::GROUND;
-        if coordinate_axis(&j.kind).is_some() {
-            revolute_elementary(j, q, poses, o_ident, ground);
+        if let Some(axis) = j.shape.coordinate_axis {
+            revolute_elementary(j, axis, q, poses, ground);
             return;
         }
         let (rj, tj): (Option<Mat3<D>>, Option<Vec3<D>>) = match j.kind {
@@ -171,15 +158,13 @@ fn joint_child_pose<D: Real>(j: &Joint, q: &[D], poses: &mut [Pose<D>]) {
 #[inline]
 fn revolute_elementary<D: Real>(
     j: &Joint,
+    (k, sign): (usize, f64),
     q: &[D],
     poses: &mut [Pose<D>],
-    o_ident: bool,
     ground: bool,
 ) {
     let o = &j.origin;
-    let Some((k, sign)) = coordinate_axis(&j.kind) else {
-        return;
-    };
+    let o_ident = j.shape.origin_identity;
     let (s, c) = q[j.coords[0].0].sin_cos();
     let s = if sign < 0.0 { -s } else { s };
     let mut rot: Mat3<D> = if ground {

@@ -48,7 +48,7 @@ pub fn joint_columns(model: &Model, poses: &[Pose<f64>], cols: &mut [Motion]) {
 /// parent body's rotation (URDF joint origins are mostly pure translations: A is
 /// then R_parent, without the product).
 pub fn joint_frame_rotation(parent: &Mat3<f64>, j: &Joint) -> Mat3<f64> {
-    if j.origin.rot == Pose::<f64>::IDENTITY.rot {
+    if j.shape.origin_identity {
         *parent
     } else {
         mat_mul(parent, &j.origin.rot)

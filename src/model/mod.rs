@@ -130,6 +130,38 @@ pub struct Joint {
     /// First coordinate of the joint (its coordinates are consecutive in the joint's
     /// own list, not necessarily in q: see `coords`).
     pub coords: Vec<CoordId>,
+    /// Facts about `kind` and `origin` the per-call kinematic passes branch on,
+    /// derived once at compile time ([`JointShape::of`]; the model is immutable).
+    pub shape: JointShape,
+}
+
+/// What the kinematic passes need to know of a joint's frame and axis, derived
+/// once from its kind and origin instead of being tested on every evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointShape {
+    /// The origin's rotation is exactly the identity (a pure translation, as most
+    /// URDF and YAML joint origins are): the joint frame is the parent's.
+    pub origin_identity: bool,
+    /// For a revolute joint about ±x, ±y or ±z: the axis index and the sign.
+    pub coordinate_axis: Option<(usize, f64)>,
+}
+
+impl JointShape {
+    /// The shape of a joint of kind `kind` with joint frame `origin`.
+    pub fn of(kind: &JointKind, origin: &Pose<f64>) -> JointShape {
+        let coordinate_axis = match kind {
+            JointKind::Revolute { axis } => (0..3).find_map(|k| {
+                let unit = axis[k].abs() == 1.0;
+                (unit && axis[(k + 1) % 3] == 0.0 && axis[(k + 2) % 3] == 0.0)
+                    .then_some((k, axis[k]))
+            }),
+            _ => None,
+        };
+        JointShape {
+            origin_identity: origin.rot == Pose::<f64>::IDENTITY.rot,
+            coordinate_axis,
+        }
+    }
 }
 
 /// What a coordinate is.
@@ -400,5 +432,44 @@ impl Model {
     /// Total mass of the moving bodies.
     pub fn total_mass(&self) -> f64 {
         self.bodies.iter().map(|b| b.mass).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The compile-time shape of a joint: coordinate axes with their sign, other
+    /// axes and kinds without, and an origin rotation that is the identity only
+    /// when it is exactly the identity.
+    #[test]
+    fn joint_shape_of_axes_and_origins() {
+        let shifted = Pose {
+            rot: Pose::<f64>::IDENTITY.rot,
+            trans: [0.3, -1.0, 2.0],
+        };
+        let revolute = |axis| JointKind::Revolute { axis };
+        for (axis, want) in [
+            ([0.0, 0.0, 1.0], Some((2, 1.0))),
+            ([0.0, 0.0, -1.0], Some((2, -1.0))),
+            ([-1.0, 0.0, 0.0], Some((0, -1.0))),
+            ([0.0, 1.0, 0.0], Some((1, 1.0))),
+            ([0.0, 0.6, 0.8], None),
+            ([1e-17, 0.0, 1.0], None),
+        ] {
+            let s = JointShape::of(&revolute(axis), &shifted);
+            assert_eq!(s.coordinate_axis, want, "{axis:?}");
+            assert!(s.origin_identity);
+        }
+        let prismatic = JointKind::Prismatic {
+            axis: [0.0, 0.0, 1.0],
+        };
+        assert_eq!(JointShape::of(&prismatic, &shifted).coordinate_axis, None);
+        let (s, c) = 1e-9f64.sin_cos();
+        let turned = Pose {
+            rot: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+            trans: [0.0; 3],
+        };
+        assert!(!JointShape::of(&JointKind::Fixed, &turned).origin_identity);
     }
 }
