@@ -31,12 +31,12 @@ pub fn composite_rigid_body(
     let k = m.nrows();
     let ms = m.as_mut_slice();
     ms.fill(0.0);
-    qa.fill(0.0);
+    qa.as_mut_slice().fill(0.0);
     composite.copy_from_slice(&tree.inertia);
     let cols = &tree.columns[..k];
     for j in model.joints.iter().rev() {
         let b = j.child.0;
-        let ic = composite[b];
+        let ic = &composite[b];
         let weight = ic.weight(&model.gravity);
         for &cj in &j.coords {
             let cj = cj.0;
@@ -55,9 +55,22 @@ pub fn composite_rigid_body(
         }
         let p = j.parent.0;
         if p != 0 {
-            composite[p].accumulate(&ic);
+            accumulate_into_parent(composite, b, p);
         }
     }
+}
+
+/// Iᶜ_parent += Iᶜ_child in place (no copy of the child's inertia).
+#[inline]
+fn accumulate_into_parent(composite: &mut [Inertia], child: usize, parent: usize) {
+    let (child, parent) = if child > parent {
+        let (lo, hi) = composite.split_at_mut(child);
+        (&hi[0], &mut lo[parent])
+    } else {
+        let (lo, hi) = composite.split_at_mut(parent);
+        (&lo[child], &mut hi[0])
+    };
+    parent.accumulate(child);
 }
 
 /// Q^A(q) alone, from the composite inertias in O(N) (no M fill): Q^A_i =
@@ -70,11 +83,11 @@ pub fn gravity_force(
     composite: &mut [Inertia],
     qa: &mut DVector<f64>,
 ) {
-    qa.fill(0.0);
+    qa.as_mut_slice().fill(0.0);
     composite.copy_from_slice(&tree.inertia);
     for j in model.joints.iter().rev() {
         let b = j.child.0;
-        let ic = composite[b];
+        let ic = &composite[b];
         if !j.coords.is_empty() {
             let w = ic.weight(&model.gravity);
             for &c in &j.coords {
@@ -83,7 +96,7 @@ pub fn gravity_force(
         }
         let p = j.parent.0;
         if p != 0 {
-            composite[p].accumulate(&ic);
+            accumulate_into_parent(composite, b, p);
         }
     }
 }

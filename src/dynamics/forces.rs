@@ -161,7 +161,8 @@ impl Forces {
         dynamics: &Dynamics,
         out: &mut DVector<f64>,
     ) -> Result<(), ForceError> {
-        out.fill(0.0);
+        // slices, not nalgebra's strided iterators: this runs on every step
+        out.as_mut_slice().fill(0.0);
         let k = model.nq();
         for (index, e) in self.elements.iter().enumerate() {
             match e {
@@ -206,7 +207,7 @@ impl Forces {
                 }
             }
         }
-        if let Some(i) = out.iter().position(|x| !x.is_finite()) {
+        if let Some(i) = out.as_slice().iter().position(|x| !x.is_finite()) {
             // Find the element responsible by re-evaluating the elements one at a time.
             let index = self.elements.iter().position(|e| match e {
                 ForceElement::Limits(springs) => {

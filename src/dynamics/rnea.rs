@@ -46,7 +46,7 @@ pub fn velocity_product_force_from_bias(
     force: &mut [Force],
     s: &mut DVector<f64>,
 ) {
-    s.fill(0.0);
+    s.as_mut_slice().fill(0.0);
     force.fill(Force::ZERO);
     // One inward sweep: when body b is reached its children have added their forces
     // into force[b], so b's own I a + v ×* I v completes it there.

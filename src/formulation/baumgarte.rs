@@ -102,7 +102,7 @@ impl<'a> BaumgarteSystem<'a> {
 
     /// q̈ at (t, q, q̇) into `qdd`.
     pub fn acceleration(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) -> Result<()> {
-        let (k, nc) = (self.model.nq(), self.model.nc());
+        let nc = self.model.nc();
         let model = self.model;
         // The recursive dynamics needs no body Jacobians; only proximity forces do.
         // Without constraints, controller or force elements (an open tree under
@@ -142,13 +142,15 @@ impl<'a> BaumgarteSystem<'a> {
             )?;
             self.p += &self.control;
         }
-        for i in 0..k {
-            self.rhs[i] = self.dynamics.velocity_product[i] + self.dynamics.qa[i] + self.p[i];
+        let (s, qa, p) = (&self.dynamics.velocity_product, &self.dynamics.qa, &self.p);
+        for (i, f) in self.rhs.as_mut_slice().iter_mut().enumerate() {
+            *f = s[i] + qa[i] + p[i];
         }
-        for r in 0..nc {
-            self.rhs_c[r] = -(self.data.phi_dd[r]
-                + self.alpha * self.data.phi[r]
-                + self.beta * self.data.phi_d[r]);
+        let d = &self.data;
+        let (phi, phi_d, phi_dd) = (d.phi.as_slice(), d.phi_d.as_slice(), d.phi_dd.as_slice());
+        let (alpha, beta) = (self.alpha, self.beta);
+        for (r, g) in self.rhs_c.as_mut_slice().iter_mut().enumerate() {
+            *g = -(phi_dd[r] + alpha * phi[r] + beta * phi_d[r]);
         }
         if let Some(msg) = non_finite_force(model, &self.dynamics, &self.p, &self.rhs_c) {
             return Err(Error::numerical(
@@ -193,9 +195,11 @@ fn non_finite_force(
     let bad = |v: f64| !v.is_finite() || v.abs() > ENORMOUS;
     // One branch-free scan first (NaN fails `<=`); the diagnosis only on a hit.
     let terms = [&dynamics.velocity_product, &dynamics.qa, p, rhs_c];
-    let all_fine = terms
-        .iter()
-        .all(|t| t.iter().fold(true, |ok, v| ok & (v.abs() <= ENORMOUS)));
+    let all_fine = terms.iter().all(|t| {
+        t.as_slice()
+            .iter()
+            .fold(true, |ok, v| ok & (v.abs() <= ENORMOUS))
+    });
     if all_fine {
         return None;
     }
