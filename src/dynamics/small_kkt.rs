@@ -20,9 +20,22 @@
 //! A pivot of the wrong sign or near zero sends the system to the pivoted kernel.
 //! The flat kernel of the larger sizes is the pivoted one only.
 //!
+//! The matrix is symmetric, and the natural-order phases interchange no rows: they
+//! are the LDLᵀ factorisation (symmetric quasi-definite when every coordinate has
+//! inertia: Vanderbei, "Symmetric quasidefinite matrices", SIAM J. Optim. 5(1),
+//! 1995; Golub & Van Loan §4.1–4.2), so only the upper triangle of the trailing
+//! matrix is updated (half the multiply-adds of the LU), row by row with a
+//! compile-time start per row; the upper triangle then holds U = D Lᵀ for the
+//! same back substitution. With massless coordinates the trailing block (those
+//! and the constraints) is copied into full storage before its pivoted
+//! elimination. M must therefore be symmetric: on these phases the strictly
+//! upper triangle of M (the lower one of the augmented matrix) is not read, so an
+//! asymmetric M is not detected, and the answer is that of a symmetric matrix
+//! made of parts of it.
+//!
 //! The size n = k + nc is dispatched once per call to a const-generic kernel
-//! ([`eliminate`]), so every loop has a compile-time trip count and no index is
-//! bounds-checked; sizes above [`MAX_FIXED`] use the same elimination on a flat
+//! ([`eliminate`]), so the loops along a row have compile-time trip counts and no
+//! index is bounds-checked; sizes above [`MAX_FIXED`] use the same elimination on a flat
 //! heap buffer allocated at construction.
 
 use crate::math::linalg::{LinalgError, DEFAULT_PIVOT_TOLERANCE};
@@ -189,10 +202,19 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
 /// Optimization*, 2nd ed., §16.2), else the trailing block of the massless
 /// coordinates and the constraints with partial pivoting.
 ///
+/// The natural-order columns are the LDLᵀ factorisation of the symmetric matrix
+/// (symmetric quasi-definite when every coordinate has inertia: Vanderbei,
+/// SIAM J. Optim. 5(1), 1995; Golub & Van Loan, 4th ed., §4.1–4.2), computed on
+/// the upper triangle only ([`Pivots::row`]), half the operations of the LU; the
+/// upper triangle is then U = D Lᵀ, which the back substitution reads as it reads
+/// the U of the LU. The trailing block is copied into full storage first
+/// ([`mirror_upper`]). `a` must be symmetric: its strictly lower triangle is not
+/// read (except in the trailing block after the copy, and by the fallback).
+///
 /// Returns false, with `a` and `b` overwritten, as soon as a pivot is not of the
-/// expected sign or is within [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij| of zero
-/// (or NaN); the caller then refills and eliminates with row interchanges
-/// throughout ([`eliminate`]).
+/// expected sign or is within [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij| (over the
+/// upper triangle, [`max_abs_upper`]) of zero (or NaN); the caller then refills
+/// and eliminates with row interchanges throughout ([`eliminate`]).
 #[inline(always)]
 fn eliminate_structured<const N: usize>(
     a: &mut [[f64; N]; N],
@@ -200,27 +222,114 @@ fn eliminate_structured<const N: usize>(
     massive: usize,
     k: usize,
 ) -> bool {
-    let threshold = DEFAULT_PIVOT_TOLERANCE * max_abs(a);
+    let threshold = DEFAULT_PIVOT_TOLERANCE * max_abs_upper(a);
     let natural = if massive == k { N } else { massive };
     let mut inv_pivot = [0.0; N];
-    for c in 0..N {
-        let p = if c < natural { c } else { pivot_row(a, c) };
-        let pivot = a[p][c];
-        // M's pivots positive, the Schur complement's negative (NaN fails both)
-        let ok = if c < massive {
-            pivot > threshold
-        } else if c < natural {
-            -pivot > threshold
-        } else {
-            pivot.abs() > threshold
-        };
-        if !ok {
-            return false;
+    // the rows in order, each with a compile-time start of its upper part (one
+    // call per row of the largest kernel)
+    const _: () = assert!(MAX_FIXED == 12);
+    let sym = Pivots {
+        natural,
+        massive,
+        threshold,
+    };
+    let ok = sym.row::<N, 0>(a, b, &mut inv_pivot)
+        && sym.row::<N, 1>(a, b, &mut inv_pivot)
+        && sym.row::<N, 2>(a, b, &mut inv_pivot)
+        && sym.row::<N, 3>(a, b, &mut inv_pivot)
+        && sym.row::<N, 4>(a, b, &mut inv_pivot)
+        && sym.row::<N, 5>(a, b, &mut inv_pivot)
+        && sym.row::<N, 6>(a, b, &mut inv_pivot)
+        && sym.row::<N, 7>(a, b, &mut inv_pivot)
+        && sym.row::<N, 8>(a, b, &mut inv_pivot)
+        && sym.row::<N, 9>(a, b, &mut inv_pivot)
+        && sym.row::<N, 10>(a, b, &mut inv_pivot)
+        && sym.row::<N, 11>(a, b, &mut inv_pivot);
+    if !ok {
+        return false;
+    }
+    if natural < N {
+        mirror_upper(a, natural);
+        for c in natural..N {
+            let p = pivot_row(a, c);
+            let pivot = a[p][c];
+            // NaN declines
+            if pivot.is_nan() || pivot.abs() <= threshold {
+                return false;
+            }
+            inv_pivot[c] = eliminate_column(a, b, c, p);
         }
-        inv_pivot[c] = eliminate_column(a, b, c, p);
     }
     back_substitute(a, b, &inv_pivot);
     true
+}
+
+/// The pivots of the symmetric phase of [`eliminate_structured`]: the first
+/// `natural` columns, the first `massive` of them positive, the others negative.
+struct Pivots {
+    natural: usize,
+    massive: usize,
+    threshold: f64,
+}
+
+impl Pivots {
+    /// Row I (nothing when I ≥ N) of the symmetric (LDLᵀ) elimination on the
+    /// upper triangle: the earlier pivot rows c < min(I, natural), final, applied
+    /// to its upper part (with l = a_cI / d_c, a_Ij −= l a_cj for j ≥ I and
+    /// b_I −= l b_c), then, when I < natural, its pivot d_I = a_II checked and
+    /// 1 / d_I into `inv_pivot`. False when the pivot declines. The strictly
+    /// lower triangle is neither read nor written.
+    #[inline(always)]
+    fn row<const N: usize, const I: usize>(
+        &self,
+        a: &mut [[f64; N]; N],
+        b: &mut [f64; N],
+        inv_pivot: &mut [f64; N],
+    ) -> bool {
+        if I >= N {
+            return true;
+        }
+        let (top, rest) = a.split_at_mut(I);
+        let row = &mut rest[0];
+        let (b_top, b_rest) = b.split_at_mut(I);
+        let mut bi = b_rest[0];
+        for c in 0..I.min(self.natural) {
+            let u = &top[c];
+            let l = u[I] * inv_pivot[c];
+            if l != 0.0 {
+                for j in I..N {
+                    row[j] -= l * u[j];
+                }
+                bi -= l * b_top[c];
+            }
+        }
+        b_rest[0] = bi;
+        if I < self.natural {
+            let pivot = row[I];
+            // M's pivots positive, the Schur complement's negative (NaN fails both)
+            let ok = if I < self.massive {
+                pivot > self.threshold
+            } else {
+                -pivot > self.threshold
+            };
+            if !ok {
+                return false;
+            }
+            inv_pivot[I] = 1.0 / pivot;
+        }
+        true
+    }
+}
+
+/// The trailing block from `start` on into full storage: its strictly lower
+/// triangle from its upper one (a_ji = a_ij, start ≤ i < j).
+#[inline(always)]
+fn mirror_upper<const N: usize>(a: &mut [[f64; N]; N], start: usize) {
+    for i in start..N {
+        for j in (i + 1)..N {
+            a[j][i] = a[i][j];
+        }
+    }
 }
 
 /// max |a_ij| (`>` skips NaN as `f64::max` does, and compiles to a plain maximum).
@@ -229,6 +338,21 @@ fn max_abs<const N: usize>(a: &[[f64; N]; N]) -> f64 {
     let mut amax = 0.0_f64;
     for row in a.iter() {
         for v in row {
+            let v = v.abs();
+            if v > amax {
+                amax = v;
+            }
+        }
+    }
+    amax
+}
+
+/// max |a_ij| over the upper triangle j ≥ i, as [`max_abs`].
+#[inline(always)]
+fn max_abs_upper<const N: usize>(a: &[[f64; N]; N]) -> f64 {
+    let mut amax = 0.0_f64;
+    for (i, row) in a.iter().enumerate() {
+        for v in &row[i..] {
             let v = v.abs();
             if v > amax {
                 amax = v;
@@ -359,7 +483,10 @@ impl SmallKkt {
     /// x and λ (M symmetric): elimination in the natural order when M's diagonal is
     /// positive, else (or when that declines) with row interchanges, then back
     /// substitution. Fails, as the dense LU does, when a pivot is below the
-    /// relative threshold [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij|.
+    /// relative threshold [`DEFAULT_PIVOT_TOLERANCE`] × max |a_ij|. M must be
+    /// symmetric: the natural-order (LDLᵀ) phases read one triangle of it only
+    /// (its lower one when no coordinate is massless), an asymmetric M is not
+    /// detected.
     pub(crate) fn solve(
         &mut self,
         m: &DMatrix<f64>,
@@ -619,5 +746,91 @@ mod tests {
             assert!(r.abs() < 1e-12, "row {i}: {r:e}");
         }
         assert!((x.iter().sum::<f64>() - g[0]).abs() < 1e-12, "{x:?}");
+    }
+
+    /// The symmetric (LDLᵀ) phases read the upper triangle only: garbage in the
+    /// strictly lower triangle of a symmetric KKT matrix (definite, or with
+    /// massless coordinates moved behind) leaves the structured result unchanged
+    /// to the last bit, while the pivoted LU, which reads it, gives another answer
+    /// (so the test would fail for a full-matrix kernel); the result equals the
+    /// pivoted elimination of the symmetric matrix to 1e-12 relative.
+    #[test]
+    fn symmetric_phases_read_the_upper_triangle_only() {
+        fn check<const N: usize>(k: usize, massless: &[usize]) {
+            for seed in 1..8u64 {
+                let (mut a0, b0) = kkt::<N>(k, 0.5, seed * 6_151 + N as u64);
+                for &i in massless {
+                    for j in 0..k {
+                        a0[i][j] = 0.0;
+                        a0[j][i] = 0.0;
+                    }
+                }
+                let (mut b0, diag) = (b0, std::array::from_fn::<f64, N, _>(|i| a0[i][i]));
+                let (_, moved) = move_massless_behind(&mut a0, &mut b0, k, |i| diag[i]);
+                assert_eq!(moved, massless.len());
+                let mut garbage = a0;
+                for i in 0..N {
+                    for j in 0..i {
+                        garbage[i][j] = 3.0 + (i * N + j) as f64 * (seed as f64 + 0.5);
+                    }
+                }
+                let (mut a, mut b) = (a0, b0);
+                assert!(eliminate_structured::<N>(&mut a, &mut b, k - moved, k));
+                let (mut ag, mut bg) = (garbage, b0);
+                assert!(eliminate_structured::<N>(&mut ag, &mut bg, k - moved, k));
+                assert_eq!(b, bg, "n = {N}, {massless:?}");
+                let (mut ap, mut bp) = (a0, b0);
+                eliminate::<N>(&mut ap, &mut bp).expect("regular");
+                let scale = bp.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for i in 0..N {
+                    assert!((b[i] - bp[i]).abs() <= 1e-12 * scale, "{b:?} vs {bp:?}");
+                }
+                let (mut al, mut bl) = (garbage, b0);
+                if eliminate::<N>(&mut al, &mut bl).is_ok() {
+                    let d = (0..N).fold(0.0f64, |m, i| m.max((bl[i] - bp[i]).abs()));
+                    assert!(
+                        d > 1e-6 * scale,
+                        "n = {N}: the LU ignored the lower triangle"
+                    );
+                }
+            }
+        }
+        check::<3>(2, &[]);
+        check::<5>(3, &[]);
+        check::<9>(7, &[]);
+        check::<12>(8, &[]);
+        check::<5>(3, &[0]);
+        check::<9>(7, &[2]);
+        check::<12>(9, &[0, 4, 8]);
+    }
+
+    /// Through `SmallKkt::solve` with every coordinate massive: an M whose
+    /// strictly upper triangle is garbage gives, to the last bit, the solution of
+    /// the symmetric M with its lower triangle (the documented contract: M must be
+    /// symmetric, one triangle is read), and that solves the symmetric system to
+    /// 1e-12.
+    #[test]
+    fn small_kkt_reads_the_lower_triangle_of_m() {
+        const N: usize = 9;
+        let k = 7;
+        let (a0, b0) = kkt::<N>(k, 0.5, 4_242);
+        let m = DMatrix::from_fn(k, k, |i, j| a0[i][j]);
+        let m_upper_garbage = DMatrix::from_fn(k, k, |i, j| if i < j { -7.0 } else { a0[i][j] });
+        let phi_q = DMatrix::from_fn(N - k, k, |r, j| a0[k + r][j]);
+        let f = DVector::from_fn(k, |i, _| b0[i]);
+        let g = DVector::from_fn(N - k, |r, _| b0[k + r]);
+        let mut kkt_solve = SmallKkt::new(k, N - k);
+        let solve = |s: &mut SmallKkt, m: &DMatrix<f64>| {
+            let (mut x, mut lambda) = (vec![0.0; k], vec![0.0; N - k]);
+            s.solve(m, &phi_q, &f, &g, &mut x, &mut lambda)
+                .expect("regular");
+            x.into_iter().chain(lambda).collect::<Vec<f64>>()
+        };
+        let sym = solve(&mut kkt_solve, &m);
+        assert_eq!(solve(&mut kkt_solve, &m_upper_garbage), sym);
+        for i in 0..N {
+            let r: f64 = (0..N).map(|j| a0[i][j] * sym[j]).sum::<f64>() - b0[i];
+            assert!(r.abs() < 1e-12, "row {i}: residual {r:e}");
+        }
     }
 }
