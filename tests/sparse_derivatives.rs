@@ -375,3 +375,35 @@ fn column_path_is_taken_where_it_applies() {
     let d = Data::new(&m);
     assert_eq!(d.sparsity.column_chunk, vec![true, false]);
 }
+
+/// A Jacobian pass reuses the poses of a value pass at the same q (the chart's
+/// Newton iteration ends so) and never those of another q: after values at q1, a
+/// second-order pass at q2 (which rewrites the poses) and then a Jacobian pass at
+/// q1, every value and derivative equals that of a fresh `Data` at q1, exactly;
+/// the same after values at q1 and the Jacobian pass at q1 directly.
+#[test]
+fn jacobian_pass_reuses_poses_of_the_same_q_only() {
+    let mut rng = Lcg(0xC0FFEE);
+    for (name, model) in models() {
+        let (q1, q2) = (random_q(&model, &mut rng), random_q(&model, &mut rng));
+        let a: Vec<f64> = (0..model.nq()).map(|_| rng.range(-1.0, 1.0)).collect();
+        let mut fresh = Data::new(&model);
+        fresh.update_jacobians(&model, &q1);
+        for detour in [false, true] {
+            let mut d = Data::new(&model);
+            d.update_values(&model, &q1);
+            if detour {
+                d.update_second_order(&model, &q2, &a);
+            }
+            d.update_jacobians(&model, &q1);
+            let what = format!("{name} (detour through q2: {detour})");
+            assert_eq!(d.phi, fresh.phi, "{what}: Φ");
+            assert_eq!(d.s, fresh.s, "{what}: s");
+            assert_eq!(d.phi_q, fresh.phi_q, "{what}: Φ_q");
+            assert_eq!(d.s_q, fresh.s_q, "{what}: s_q");
+            assert_eq!(d.jv, fresh.jv, "{what}: J_v");
+            assert_eq!(d.jw, fresh.jw, "{what}: J_ω");
+            assert_eq!(d.com, fresh.com, "{what}: centres of mass");
+        }
+    }
+}

@@ -77,6 +77,10 @@ pub struct Data {
     pub sparsity: Sparsity,
     every_body: Vec<bool>,
     path: DerivativePath,
+    /// Whether `posesf`, `rot`, `origin` and `com` hold the values of
+    /// [`Data::update_poses`] at `q` (a Jacobian pass after a value pass at the
+    /// same q, as the chart's Newton iteration makes, reuses them).
+    poses_at_q: bool,
     /// Whether `posesf` and `cols` hold the poses and joint columns at `columns_q`.
     columns_at_q: bool,
     columns_q: Vec<f64>,
@@ -379,6 +383,7 @@ impl Data {
             sparsity: Sparsity::new(model),
             every_body: vec![true; nb],
             path: DerivativePath::Columns,
+            poses_at_q: false,
             columns_at_q: false,
             columns_q: vec![0.0; k],
             bias_valid: false,
@@ -429,6 +434,7 @@ impl Data {
     /// The body poses (f64), rotations, origins and centres of mass at `q`.
     fn update_poses(&mut self, model: &Model, q: &[f64]) {
         self.q.copy_from_slice(q);
+        self.poses_at_q = true;
         self.columns_at_q = false;
         self.bias_valid = false;
         self.body_terms_wanted = true;
@@ -464,7 +470,13 @@ impl Data {
     /// tree instead (only through the bodies that depend on it and that the rows
     /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
-        self.update_poses(model, q);
+        if self.poses_at_q && self.q.as_slice() == q {
+            // the poses of a value pass at this q: only what depends on more than q
+            self.columns_at_q = false;
+            self.bias_valid = false;
+        } else {
+            self.update_poses(model, q);
+        }
         self.body_terms_wanted = bodies;
         joint_columns(model, &self.posesf, &mut self.cols);
         self.columns_at_q = true;
@@ -639,6 +651,7 @@ impl Data {
         let k = model.nq();
         let (nc, n) = (model.nc(), model.ny());
         self.q.copy_from_slice(q);
+        self.poses_at_q = false;
         let nb = model.bodies.len();
         let mut start = 0;
         // One pass at least (the values), then one per chunk of CHUNK directions.
@@ -714,6 +727,7 @@ impl Data {
         // The poses and columns of the Jacobian pass at the same q are reused.
         if !(self.columns_at_q && self.columns_q == q) {
             self.body_terms_wanted = true;
+            self.poses_at_q = false;
             body_poses(model, q, &mut self.posesf);
             joint_columns(model, &self.posesf, &mut self.cols);
             self.columns_at_q = true;
