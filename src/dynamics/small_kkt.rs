@@ -175,7 +175,22 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
     // 1 / pivot per column: the back substitution multiplies (a division's latency
     // would chain it)
     let mut inv_pivot = [0.0; N];
-    for c in 0..N {
+    eliminate_pivoted(a, b, 0, threshold, &mut inv_pivot)?;
+    back_substitute(a, b, &inv_pivot);
+    Ok(())
+}
+
+/// Columns `start..N` with partial pivoting, 1 / pivot of each into `inv_pivot`;
+/// fails at the first pivot that is NaN or within `threshold` of zero.
+#[inline(always)]
+fn eliminate_pivoted<const N: usize>(
+    a: &mut [[f64; N]; N],
+    b: &mut [f64; N],
+    start: usize,
+    threshold: f64,
+    inv_pivot: &mut [f64; N],
+) -> Result<(), LinalgError> {
+    for c in start..N {
         let p = pivot_row(a, c);
         let pivot = a[p][c];
         if pivot.is_nan() || pivot.abs() <= threshold {
@@ -187,7 +202,6 @@ fn eliminate<const N: usize>(a: &mut [[f64; N]; N], b: &mut [f64; N]) -> Result<
         }
         inv_pivot[c] = eliminate_column(a, b, c, p);
     }
-    back_substitute(a, b, &inv_pivot);
     Ok(())
 }
 
@@ -250,14 +264,8 @@ fn eliminate_structured<const N: usize>(
     }
     if natural < N {
         mirror_upper(a, natural);
-        for c in natural..N {
-            let p = pivot_row(a, c);
-            let pivot = a[p][c];
-            // NaN declines
-            if pivot.is_nan() || pivot.abs() <= threshold {
-                return false;
-            }
-            inv_pivot[c] = eliminate_column(a, b, c, p);
+        if eliminate_pivoted(a, b, natural, threshold, &mut inv_pivot).is_err() {
+            return false;
         }
     }
     back_substitute(a, b, &inv_pivot);
