@@ -77,10 +77,10 @@ pub struct Data {
     pub sparsity: Sparsity,
     every_body: Vec<bool>,
     path: DerivativePath,
-    /// Whether `posesf`, `rot`, `origin` and `com` hold the values of
-    /// [`Data::update_poses`] at `q` (a Jacobian pass after a value pass at the
-    /// same q, as the chart's Newton iteration makes, reuses them).
-    poses_at_q: bool,
+    /// Whether the last pass was [`Data::update_values`], at `q`: the Jacobian pass
+    /// that follows at the same q (the end of the chart's Newton iteration) takes
+    /// its poses. Only that pair: a pass repeated at the same q recomputes them.
+    values_at_q: bool,
     /// Whether `posesf` and `cols` hold the poses and joint columns at `columns_q`.
     columns_at_q: bool,
     columns_q: Vec<f64>,
@@ -188,14 +188,15 @@ impl<const N: usize> Jets<N> {
     }
 
     /// The rows of the column chunk `start..end` (at most N coordinates), reading
-    /// the jets of their points straight from the joint `cols` at `posesf`
-    /// ([`ColumnJets`]); `q` must hold the chunk's coordinates seeded and the
-    /// others constant.
-    fn rows_from_columns(
+    /// the jets of their points straight from the joint `cols` at `poses`
+    /// ([`ColumnJets`]), then their derivatives into `jac` ([`Jets::write_rows`]);
+    /// `q` must hold the chunk's coordinates seeded and the others constant.
+    fn rows_and_derivatives_from_columns(
         &mut self,
         model: &Model,
         sp: &Sparsity,
         (poses, cols): (&[Pose<f64>], &[Motion]),
+        jac: JacobianRows<'_>,
         chunk: (usize, usize),
     ) {
         let body_coords = &sp.body_coords[..];
@@ -206,19 +207,6 @@ impl<const N: usize> Jets<N> {
             chunk,
         };
         stacked_rows(model, &self.q, &geometry, &mut self.out);
-    }
-
-    /// [`Jets::rows_from_columns`], then their derivatives into `jac`
-    /// ([`Jets::write_rows`]).
-    fn rows_and_derivatives_from_columns(
-        &mut self,
-        model: &Model,
-        sp: &Sparsity,
-        geometry: (&[Pose<f64>], &[Motion]),
-        jac: JacobianRows<'_>,
-        chunk: (usize, usize),
-    ) {
-        self.rows_from_columns(model, sp, geometry, chunk);
         self.write_rows(sp, jac, chunk);
     }
 
@@ -383,7 +371,7 @@ impl Data {
             sparsity: Sparsity::new(model),
             every_body: vec![true; nb],
             path: DerivativePath::Columns,
-            poses_at_q: false,
+            values_at_q: false,
             columns_at_q: false,
             columns_q: vec![0.0; k],
             bias_valid: false,
@@ -422,6 +410,7 @@ impl Data {
     pub fn update_values(&mut self, model: &Model, q: &[f64]) {
         self.update_poses(model, q);
         self.rows_at_poses(model, q);
+        self.values_at_q = true;
     }
 
     /// Φ, r, s by an f64 pass of the rows at the poses of [`Data::update_poses`].
@@ -431,13 +420,18 @@ impl Data {
         scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
     }
 
-    /// The body poses (f64), rotations, origins and centres of mass at `q`.
+    /// The body poses (f64), rotations, origins and centres of mass at `q`, kept
+    /// when the last pass was [`Data::update_values`] at this q; what depends on
+    /// more than q is marked stale either way.
     fn update_poses(&mut self, model: &Model, q: &[f64]) {
-        self.q.copy_from_slice(q);
-        self.poses_at_q = true;
         self.columns_at_q = false;
         self.bias_valid = false;
         self.body_terms_wanted = true;
+        let kept = std::mem::take(&mut self.values_at_q) && self.q.as_slice() == q;
+        if kept {
+            return;
+        }
+        self.q.copy_from_slice(q);
         body_poses(model, q, &mut self.posesf);
         for b in 0..model.bodies.len() {
             self.rot[b] = self.posesf[b].rot;
@@ -470,13 +464,7 @@ impl Data {
     /// tree instead (only through the bodies that depend on it and that the rows
     /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
-        if self.poses_at_q && self.q.as_slice() == q {
-            // the poses of a value pass at this q: only what depends on more than q
-            self.columns_at_q = false;
-            self.bias_valid = false;
-        } else {
-            self.update_poses(model, q);
-        }
+        self.update_poses(model, q);
         self.body_terms_wanted = bodies;
         joint_columns(model, &self.posesf, &mut self.cols);
         self.columns_at_q = true;
@@ -651,7 +639,7 @@ impl Data {
         let k = model.nq();
         let (nc, n) = (model.nc(), model.ny());
         self.q.copy_from_slice(q);
-        self.poses_at_q = false;
+        self.values_at_q = false;
         let nb = model.bodies.len();
         let mut start = 0;
         // One pass at least (the values), then one per chunk of CHUNK directions.
@@ -727,7 +715,7 @@ impl Data {
         // The poses and columns of the Jacobian pass at the same q are reused.
         if !(self.columns_at_q && self.columns_q == q) {
             self.body_terms_wanted = true;
-            self.poses_at_q = false;
+            self.values_at_q = false;
             body_poses(model, q, &mut self.posesf);
             joint_columns(model, &self.posesf, &mut self.cols);
             self.columns_at_q = true;
