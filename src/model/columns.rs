@@ -26,8 +26,7 @@
 
 use crate::kinematics::maps::BodyGeometry;
 use crate::math::jet::Jet;
-use crate::math::spatial::add3;
-use crate::math::spatial::Motion;
+use crate::math::spatial::{add3, Motion};
 use crate::math::{cross, mat_mul, mat_vec, Mat3, Pose, Vec3};
 use crate::model::{Joint, JointKind, Model};
 use num_dual::Dual2_64;
@@ -94,7 +93,7 @@ pub fn velocities_and_bias(
 /// has ∂p/∂q_j = v_Oj + ω_j × p and a body-fixed direction u has ∂u/∂q_j = ω_j × u,
 /// for the body's ancestor coordinates j in the chunk (module docs). Direction
 /// i of a jet is coordinate `start + i`; the others of the body are not in the chunk.
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 pub struct ColumnJets<'a> {
     /// f64 body poses at q.
     pub poses: &'a [Pose<f64>],
@@ -148,7 +147,7 @@ impl<const N: usize> BodyGeometry<Jet<N>> for ColumnJets<'_> {
 /// the body's spatial velocity and (α, a_O) its acceleration at q̈ = 0, a
 /// body-fixed point p has ṗ = v_O + ω × p and p̈ = a_O + α × p + ω × ṗ, a
 /// body-fixed direction u has u̇ = ω × u and ü = α × u + ω × u̇ (module docs).
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 pub struct MotionDual2<'a> {
     /// f64 body poses at q.
     pub poses: &'a [Pose<f64>],
