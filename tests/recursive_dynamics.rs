@@ -338,3 +338,119 @@ fn spatial_inertia_from_body_and_weight_equal_dense_forms() {
         }
     }
 }
+
+/// Which models are planar ([`Model::planar`]): the x–y machines and chains are, a
+/// machine with a joint about a horizontal axis, a spatial loop or a spherical
+/// joint is not, and neither is a planar-looking model whose joint frame is tilted.
+#[test]
+fn planar_models_are_detected_exactly() {
+    let planar = |n: &str| load(n).planar;
+    for n in [
+        "material_loader.yaml",
+        "material_loader.urdf",
+        "four_bar.yaml",
+    ] {
+        assert!(planar(n), "{n} moves in the x–y plane");
+    }
+    for n in ["chain16_closed.urdf", "chain64_open.urdf", "fourbar.urdf"] {
+        assert!(bench_model(n).planar, "{n} moves in the x–y plane");
+    }
+    for n in [
+        "excavator.yaml",
+        "forestry_crane.urdf",
+        "spatial_loop.yaml",
+        "arm7.urdf",
+    ] {
+        assert!(!planar(n), "{n} is spatial");
+    }
+    let every = compound::compile_str(EVERY_JOINT, "every_joint.yaml").unwrap();
+    assert!(!every.planar);
+    let src = std::fs::read_to_string(model_path("four_bar.yaml")).unwrap();
+    assert!(compound::compile_str(&src, "four_bar.yaml").unwrap().planar);
+    // the same machine with one joint frame turned by 1e-9 rad about x
+    let tilted = planar_with_tilted_joint(&src);
+    assert!(
+        !compound::compile_str(&tilted, "tilted.yaml")
+            .unwrap()
+            .planar
+    );
+    // and with its first pivot about −z (still planar)
+    let flipped = src.replacen("axis: [0, 0, 1]", "axis: [0, 0, -1]", 1);
+    assert!(
+        compound::compile_str(&flipped, "flipped.yaml")
+            .unwrap()
+            .planar
+    );
+}
+
+/// `src` (the shipped four-bar) with the crank pivot's frame turned slightly about x.
+fn planar_with_tilted_joint(src: &str) -> String {
+    let pivot = "{name: crank_pivot, type: revolute,";
+    assert!(src.contains(pivot), "the four-bar's crank pivot");
+    src.replace(pivot, &format!("{pivot} origin: {{rpy: [1e-9, 0, 0]}},"))
+}
+
+/// The planar forms of the tree passes give the general forms' M, S and Q^A to the
+/// last bit on every planar model (shipped and benchmark chains), at random states,
+/// and the Baumgarte accelerations of both are bit-identical as well.
+#[test]
+fn planar_tree_passes_equal_the_general_ones_to_the_bit() {
+    let mut rng = Lcg(0x9A1A);
+    let mut planar: Vec<(String, Model)> = shipped_models_loaded()
+        .into_iter()
+        .filter(|(_, m)| m.planar)
+        .collect();
+    for n in ["chain16_closed.urdf", "chain8_open.urdf", "fourbar.urdf"] {
+        planar.push((n.into(), bench_model(n)));
+    }
+    assert!(
+        planar.len() >= 6,
+        "{:?}",
+        planar.iter().map(|p| &p.0).collect::<Vec<_>>()
+    );
+    for (name, model) in planar {
+        let mut general = model.clone();
+        general.planar = false;
+        let (mut dp, mut dg) = (Dynamics::new(&model), Dynamics::new(&general));
+        let (mut data_p, mut data_g) = (Data::new(&model), Data::new(&general));
+        for trial in 0..8 {
+            let (q, qd) = random_state(&model, &mut rng);
+            dp.assemble_at(&model, &q, &qd);
+            dg.assemble_at(&general, &q, &qd);
+            let bits = |a: &[f64], b: &[f64], what: &str| {
+                let same = a
+                    .iter()
+                    .zip(b)
+                    .all(|(x, y)| x.to_bits() == y.to_bits() || x == y);
+                assert!(
+                    same,
+                    "{name} #{trial} {what}: planar {a:?} vs general {b:?}"
+                );
+            };
+            bits(dp.m.as_slice(), dg.m.as_slice(), "M (fresh)");
+            bits(
+                dp.velocity_product.as_slice(),
+                dg.velocity_product.as_slice(),
+                "S",
+            );
+            bits(dp.qa.as_slice(), dg.qa.as_slice(), "Q^A");
+            // through Data (joint columns, velocities and accelerations of Data)
+            for (data, m) in [(&mut data_p, &model), (&mut data_g, &general)] {
+                data.update_kinematic_jacobians(m, &q);
+                data.update_second_order(m, &q, &qd);
+            }
+            dp.assemble(&model, &data_p, &qd);
+            dg.assemble(&general, &data_g, &qd);
+            bits(dp.m.as_slice(), dg.m.as_slice(), "M (from Data)");
+            bits(
+                dp.velocity_product.as_slice(),
+                dg.velocity_product.as_slice(),
+                "S (Data)",
+            );
+            assert!(
+                max_abs(&dp.m) > 1e-3 && max_abs_v(&dp.velocity_product) > 1e-9,
+                "{name}"
+            );
+        }
+    }
+}

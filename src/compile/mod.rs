@@ -613,6 +613,7 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     c.initial()?;
     c.proximity()?;
 
+    let planar = c.joints.iter().all(|j| j.shape.in_xy_plane);
     let mut model = Model {
         name: spec.name.clone().unwrap_or_else(|| {
             Path::new(&src.name)
@@ -634,6 +635,7 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         proximity: c.proximity,
         hydraulics: Vec::new(),
         n_constraints: c.n_constraints,
+        planar,
     };
     validation::check_dimensions(&model, &c.ctx, spec)?;
     model.hydraulics = crate::hydraulics::compile::compile_hydraulics(&c.ctx, spec, &model)?;

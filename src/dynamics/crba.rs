@@ -28,6 +28,22 @@ pub fn composite_rigid_body(
     m: &mut DMatrix<f64>,
     qa: &mut DVector<f64>,
 ) {
+    if model.planar {
+        crba_in::<true>(model, tree, composite, m, qa)
+    } else {
+        crba_in::<false>(model, tree, composite, m, qa)
+    }
+}
+
+/// [`composite_rigid_body`] in the general (`PLANAR` false) or the planar forms of
+/// the spatial algebra ([`crate::math::planar`]).
+fn crba_in<const PLANAR: bool>(
+    model: &Model,
+    tree: &SpatialTree,
+    composite: &mut [Inertia],
+    m: &mut DMatrix<f64>,
+    qa: &mut DVector<f64>,
+) {
     let k = m.nrows();
     let ms = m.as_mut_slice();
     ms.fill(0.0);
@@ -37,32 +53,36 @@ pub fn composite_rigid_body(
     for j in model.joints.iter().rev() {
         let b = j.child.0;
         let ic = &composite[b];
-        let weight = ic.weight(&model.gravity);
+        let weight = ic.weight_in::<PLANAR>(&model.gravity);
         for &cj in &j.coords {
             let cj = cj.0;
-            let f = ic.apply(&cols[cj]);
-            qa[cj] = cols[cj].dot_force(&weight);
+            let f = ic.apply_in::<PLANAR>(&cols[cj]);
+            qa[cj] = cols[cj].dot_force_in::<PLANAR>(&weight);
             let (own, up) = tree.ancestors_of(cj).split_at(j.coords.len());
             let column = &mut ms[cj * k..(cj + 1) * k];
             for &ci in own {
-                column[ci] = cols[ci].dot_force(&f);
+                column[ci] = cols[ci].dot_force_in::<PLANAR>(&f);
             }
             for &ci in up {
-                let v = cols[ci].dot_force(&f);
+                let v = cols[ci].dot_force_in::<PLANAR>(&f);
                 ms[cj * k + ci] = v;
                 ms[ci * k + cj] = v;
             }
         }
         let p = j.parent.0;
         if p != 0 {
-            accumulate_into_parent(composite, b, p);
+            accumulate_into_parent::<PLANAR>(composite, b, p);
         }
     }
 }
 
 /// Iᶜ_parent += Iᶜ_child in place (no copy of the child's inertia).
 #[inline]
-fn accumulate_into_parent(composite: &mut [Inertia], child: usize, parent: usize) {
+fn accumulate_into_parent<const PLANAR: bool>(
+    composite: &mut [Inertia],
+    child: usize,
+    parent: usize,
+) {
     let (child, parent) = if child > parent {
         let (lo, hi) = composite.split_at_mut(child);
         (&hi[0], &mut lo[parent])
@@ -70,7 +90,7 @@ fn accumulate_into_parent(composite: &mut [Inertia], child: usize, parent: usize
         let (lo, hi) = composite.split_at_mut(parent);
         (&lo[child], &mut hi[0])
     };
-    parent.accumulate(child);
+    parent.accumulate_in::<PLANAR>(child);
 }
 
 /// Q^A(q) alone, from the composite inertias in O(N) (no M fill): Q^A_i =
@@ -83,20 +103,34 @@ pub fn gravity_force(
     composite: &mut [Inertia],
     qa: &mut DVector<f64>,
 ) {
+    if model.planar {
+        gravity_force_in::<true>(model, tree, composite, qa)
+    } else {
+        gravity_force_in::<false>(model, tree, composite, qa)
+    }
+}
+
+/// [`gravity_force`] in the general or the planar forms.
+fn gravity_force_in<const PLANAR: bool>(
+    model: &Model,
+    tree: &SpatialTree,
+    composite: &mut [Inertia],
+    qa: &mut DVector<f64>,
+) {
     qa.as_mut_slice().fill(0.0);
     composite.copy_from_slice(&tree.inertia);
     for j in model.joints.iter().rev() {
         let b = j.child.0;
         let ic = &composite[b];
         if !j.coords.is_empty() {
-            let w = ic.weight(&model.gravity);
+            let w = ic.weight_in::<PLANAR>(&model.gravity);
             for &c in &j.coords {
-                qa[c.0] = tree.columns[c.0].dot_force(&w);
+                qa[c.0] = tree.columns[c.0].dot_force_in::<PLANAR>(&w);
             }
         }
         let p = j.parent.0;
         if p != 0 {
-            accumulate_into_parent(composite, b, p);
+            accumulate_into_parent::<PLANAR>(composite, b, p);
         }
     }
 }

@@ -23,16 +23,33 @@ pub fn velocity_product_force(
     force: &mut [Force],
     s: &mut DVector<f64>,
 ) {
+    if model.planar {
+        rnea_in::<true>(model, tree, qdot, acc, force, s)
+    } else {
+        rnea_in::<false>(model, tree, qdot, acc, force, s)
+    }
+}
+
+/// [`velocity_product_force`] in the general or the planar forms of the spatial
+/// algebra ([`crate::math::planar`]).
+fn rnea_in<const PLANAR: bool>(
+    model: &Model,
+    tree: &SpatialTree,
+    qdot: &[f64],
+    acc: &mut [Motion],
+    force: &mut [Force],
+    s: &mut DVector<f64>,
+) {
     acc[0] = Motion::ZERO;
     for j in &model.joints {
         let (p, b) = (j.parent.0, j.child.0);
         let mut rel = Motion::ZERO;
         for &c in &j.coords {
-            rel = rel.add_scaled(&tree.columns[c.0], qdot[c.0]);
+            rel = rel.add_scaled_in::<PLANAR>(&tree.columns[c.0], qdot[c.0]);
         }
-        acc[b] = acc[p] + tree.velocity[p].cross_motion(&rel);
+        acc[b] = acc[p].plus_in::<PLANAR>(&tree.velocity[p].cross_motion_in::<PLANAR>(&rel));
     }
-    velocity_product_force_from_bias(model, tree, acc, force, s);
+    inward_in::<PLANAR>(model, tree, acc, force, s);
 }
 
 /// The RNEA with the outward acceleration sweep already done: `acc` holds every
@@ -40,6 +57,22 @@ pub fn velocity_product_force(
 /// [`crate::model::columns::velocities_and_bias`] computes it), `tree` is up to
 /// date at (q, q̇); S into `s`, `force` is scratch of one entry per body.
 pub fn velocity_product_force_from_bias(
+    model: &Model,
+    tree: &SpatialTree,
+    acc: &[Motion],
+    force: &mut [Force],
+    s: &mut DVector<f64>,
+) {
+    if model.planar {
+        inward_in::<true>(model, tree, acc, force, s)
+    } else {
+        inward_in::<false>(model, tree, acc, force, s)
+    }
+}
+
+/// The inward sweep of [`velocity_product_force_from_bias`] in the general or the
+/// planar forms.
+fn inward_in<const PLANAR: bool>(
     model: &Model,
     tree: &SpatialTree,
     acc: &[Motion],
@@ -54,12 +87,14 @@ pub fn velocity_product_force_from_bias(
         let (p, b) = (j.parent.0, j.child.0);
         let v = &tree.velocity[b];
         let i = &tree.inertia[b];
-        let f = force[b] + i.apply(&acc[b]) + v.cross_force(&i.apply(v));
+        let f = force[b]
+            .plus_in::<PLANAR>(&i.apply_in::<PLANAR>(&acc[b]))
+            .plus_in::<PLANAR>(&v.cross_force_in::<PLANAR>(&i.apply_in::<PLANAR>(v)));
         for &c in &j.coords {
-            s[c.0] = -tree.columns[c.0].dot_force(&f);
+            s[c.0] = -tree.columns[c.0].dot_force_in::<PLANAR>(&f);
         }
         if p != 0 {
-            force[p] = force[p] + f;
+            force[p] = force[p].plus_in::<PLANAR>(&f);
         }
     }
 }

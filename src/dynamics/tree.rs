@@ -14,7 +14,8 @@
 //! Coordinates that are not joint coordinates (actuator lengths) get no column.
 
 use crate::kinematics::maps::body_poses;
-use crate::math::spatial::{rotate_symmetric, Inertia, Motion};
+use crate::math::planar::rotate_symmetric_in;
+use crate::math::spatial::{Inertia, Motion};
 use crate::math::{mat_vec, Pose, Vec3};
 use crate::model::columns::{joint_frame_rotation, single_column};
 use crate::model::{Joint, JointKind, Model};
@@ -112,11 +113,24 @@ impl SpatialTree {
                 self.velocity.copy_from_slice(vel);
                 self.spherical_columns(model, q);
             }
-            None => self.columns_and_velocities(model, q, qdot, cols.is_none()),
+            None if model.planar => {
+                self.columns_and_velocities::<true>(model, q, qdot, cols.is_none())
+            }
+            None => self.columns_and_velocities::<false>(model, q, qdot, cols.is_none()),
         }
+        if model.planar {
+            self.body_inertias::<true>(model);
+        } else {
+            self.body_inertias::<false>(model);
+        }
+    }
+
+    /// The body inertias in ground coordinates from the poses; with `PLANAR`, every
+    /// body rotation is about z ([`rotate_symmetric_in`]).
+    fn body_inertias<const PLANAR: bool>(&mut self, model: &Model) {
         for (b, body) in model.bodies.iter().enumerate().skip(1) {
             let pose = &self.poses[b];
-            let ic = rotate_symmetric(&pose.rot, &body.inertia);
+            let ic = rotate_symmetric_in::<PLANAR>(&pose.rot, &body.inertia);
             self.inertia[b] = Inertia::from_body(body.mass, &pose.point(&body.com), &ic);
         }
     }
@@ -144,7 +158,14 @@ impl SpatialTree {
 
     /// The body velocities outward, and the joint columns (the revolute and
     /// prismatic ones only if `single`, the spherical ones always).
-    fn columns_and_velocities(&mut self, model: &Model, q: &[f64], qdot: &[f64], single: bool) {
+    /// With `PLANAR`, in the planar forms ([`crate::math::planar`]).
+    fn columns_and_velocities<const PLANAR: bool>(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qdot: &[f64],
+        single: bool,
+    ) {
         for j in &model.joints {
             let (p, b) = (j.parent.0, j.child.0);
             let mut v = self.velocity[p];
@@ -157,7 +178,7 @@ impl SpatialTree {
                             self.columns[c] = s;
                         }
                     }
-                    v = v.add_scaled(&self.columns[c], qdot[c]);
+                    v = v.add_scaled_in::<PLANAR>(&self.columns[c], qdot[c]);
                 }
                 JointKind::Fixed => {}
                 JointKind::Spherical => {

@@ -3,6 +3,7 @@
 
 pub mod jet;
 pub mod linalg;
+pub mod planar;
 pub mod spatial;
 
 use num_dual::DualNum;

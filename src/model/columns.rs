@@ -75,16 +75,32 @@ pub fn velocities_and_bias(
     vel: &mut [Motion],
     acc: &mut [Motion],
 ) {
+    if model.planar {
+        velocities_and_bias_in::<true>(model, cols, a, vel, acc)
+    } else {
+        velocities_and_bias_in::<false>(model, cols, a, vel, acc)
+    }
+}
+
+/// [`velocities_and_bias`] in the general or the planar forms of the spatial
+/// algebra ([`crate::math::planar`]; exact for planar motions).
+fn velocities_and_bias_in<const PLANAR: bool>(
+    model: &Model,
+    cols: &[Motion],
+    a: &[f64],
+    vel: &mut [Motion],
+    acc: &mut [Motion],
+) {
     vel[0] = Motion::ZERO;
     acc[0] = Motion::ZERO;
     for j in &model.joints {
         let (p, c) = (j.parent.0, j.child.0);
         let mut sa = Motion::ZERO;
         for coord in &j.coords {
-            sa = sa.add_scaled(&cols[coord.0], a[coord.0]);
+            sa = sa.add_scaled_in::<PLANAR>(&cols[coord.0], a[coord.0]);
         }
-        vel[c] = vel[p] + sa;
-        acc[c] = acc[p] + vel[p].cross_motion(&sa);
+        vel[c] = vel[p].plus_in::<PLANAR>(&sa);
+        acc[c] = acc[p].plus_in::<PLANAR>(&vel[p].cross_motion_in::<PLANAR>(&sa));
     }
 }
 

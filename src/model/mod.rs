@@ -144,6 +144,11 @@ pub struct JointShape {
     pub origin_identity: bool,
     /// For a revolute joint about ±x, ±y or ±z: the axis index and the sign.
     pub coordinate_axis: Option<(usize, f64)>,
+    /// The joint keeps its child in the parent's x–y plane: its origin turns about
+    /// z only (exactly), and it is fixed, revolute about ±z or prismatic along an
+    /// axis with no z component. A model all of whose joints are is planar
+    /// ([`Model::planar`]).
+    pub in_xy_plane: bool,
 }
 
 impl JointShape {
@@ -157,9 +162,18 @@ impl JointShape {
             }),
             _ => None,
         };
+        let r = &origin.rot;
+        let origin_about_z = r[0][2] == 0.0 && r[1][2] == 0.0 && r[2] == [0.0, 0.0, 1.0];
+        let motion_in_plane = match kind {
+            JointKind::Revolute { axis } => axis[0] == 0.0 && axis[1] == 0.0,
+            JointKind::Prismatic { axis } => axis[2] == 0.0,
+            JointKind::Fixed => true,
+            JointKind::Spherical => false,
+        };
         JointShape {
             origin_identity: origin.rot == Pose::<f64>::IDENTITY.rot,
             coordinate_axis,
+            in_xy_plane: origin_about_z && motion_in_plane,
         }
     }
 }
@@ -369,6 +383,12 @@ pub struct Model {
     pub hydraulics: Vec<crate::hydraulics::Hydraulic>,
     /// Number of rows of Φ.
     pub n_constraints: usize,
+    /// Every body moves in the world x–y plane: every joint keeps its child in its
+    /// parent's x–y plane ([`JointShape::in_xy_plane`]; the ground's frame is the
+    /// world's). The tree passes (CRBA, RNEA, body velocities) then use the planar
+    /// forms of the spatial algebra ([`crate::math::planar`]), the same M, S and Q^A
+    /// to rounding. Derived at compile time; false forces the general 3-D forms.
+    pub planar: bool,
 }
 
 impl Model {
