@@ -392,7 +392,8 @@ fn planar_with_tilted_joint(src: &str) -> String {
 
 /// The planar forms of the tree passes give the general forms' M, S and Q^A to the
 /// last bit on every planar model (shipped and benchmark chains), at random states,
-/// and the Baumgarte accelerations of both are bit-identical as well.
+/// fresh and from `Data`, and `Data`'s Φ_q, s_q, Φ''[q̇, q̇] and s''[q̇, q̇] (the
+/// column jets and second-order duals in planar forms) are bit-identical as well.
 #[test]
 fn planar_tree_passes_equal_the_general_ones_to_the_bit() {
     let mut rng = Lcg(0x9A1A);
@@ -439,6 +440,10 @@ fn planar_tree_passes_equal_the_general_ones_to_the_bit() {
                 data.update_kinematic_jacobians(m, &q);
                 data.update_second_order(m, &q, &qd);
             }
+            bits(data_p.phi_q.as_slice(), data_g.phi_q.as_slice(), "Φ_q");
+            bits(data_p.s_q.as_slice(), data_g.s_q.as_slice(), "s_q");
+            bits(data_p.phi_dd.as_slice(), data_g.phi_dd.as_slice(), "Φ''[q̇, q̇]");
+            bits(data_p.s_dd.as_slice(), data_g.s_dd.as_slice(), "s''[q̇, q̇]");
             dp.assemble(&model, &data_p, &qd);
             dg.assemble(&general, &data_g, &qd);
             bits(dp.m.as_slice(), dg.m.as_slice(), "M (from Data)");

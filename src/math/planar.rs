@@ -22,7 +22,7 @@
 //! and Q^A by either form.
 
 use super::spatial::{rotate_symmetric, Force, Inertia, Motion};
-use super::{Mat3, Vec3};
+use super::{cross, Mat3, Vec3};
 
 impl Motion {
     /// `self + s · other`; with `PLANAR`, of the in-plane components only.
@@ -83,6 +83,30 @@ impl Motion {
             return self.dot_force(f);
         }
         self.w[2] * f.n[2] + (self.v[0] * f.f[0] + self.v[1] * f.f[1])
+    }
+}
+
+impl Motion {
+    /// The velocity v_O + ω × p of the body point at `p` ([`Motion::point_velocity`]);
+    /// with `PLANAR`, of a planar motion: (v_x − ω_z p_y, v_y + ω_z p_x, 0).
+    #[inline(always)]
+    pub fn point_velocity_in<const PLANAR: bool>(&self, p: &Vec3<f64>) -> Vec3<f64> {
+        if !PLANAR {
+            return self.point_velocity(p);
+        }
+        let w = self.w[2];
+        [self.v[0] - w * p[1], self.v[1] + w * p[0], 0.0]
+    }
+
+    /// ω × u, the rate of a body-fixed direction `u`; with `PLANAR`, of a planar
+    /// motion: (−ω_z u_y, ω_z u_x, 0).
+    #[inline(always)]
+    pub fn turn_in<const PLANAR: bool>(&self, u: &Vec3<f64>) -> Vec3<f64> {
+        if !PLANAR {
+            return cross(&self.w, u);
+        }
+        let w = self.w[2];
+        [-w * u[1], w * u[0], 0.0]
     }
 }
 
@@ -238,6 +262,13 @@ mod tests {
             );
             in_plane(&f.plus_in::<true>(&f), &(f + f), "f + f");
             close(a.dot_force_in::<true>(&f), a.dot_force(&f), "power");
+            let p = [x[27], x[28], x[29]];
+            let (u, w) = (a.point_velocity_in::<true>(&p), a.point_velocity(&p));
+            let (t, c) = (a.turn_in::<true>(&p), cross(&a.w, &p));
+            for r in 0..3 {
+                close(u[r], w[r], "v + ω × p");
+                close(t[r], c[r], "ω × u");
+            }
             let s = a.add_scaled_in::<true>(&b, x[25]);
             let t = a.add_scaled(&b, x[25]);
             for r in 0..3 {

@@ -119,6 +119,9 @@ pub struct ColumnJets<'a> {
     pub body_coords: &'a [Vec<usize>],
     /// The chunk's coordinates `start..end` (at most N of them).
     pub chunk: (usize, usize),
+    /// The model is planar ([`Model::planar`]): the derivatives along the columns in
+    /// the planar forms ([`crate::math::planar`], the same numbers).
+    pub planar: bool,
 }
 
 impl ColumnJets<'_> {
@@ -149,12 +152,20 @@ impl<const N: usize> BodyGeometry<Jet<N>> for ColumnJets<'_> {
     #[inline]
     fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<Jet<N>> {
         let p = self.poses[body].point(local);
-        self.jet(body, p, |s, p| s.point_velocity(p))
+        if self.planar {
+            self.jet(body, p, |s, p| s.point_velocity_in::<true>(p))
+        } else {
+            self.jet(body, p, |s, p| s.point_velocity(p))
+        }
     }
     #[inline]
     fn rotate(&self, body: usize, v: &Vec3<f64>) -> Vec3<Jet<N>> {
         let u = mat_vec(&self.poses[body].rot, v);
-        self.jet(body, u, |s, u| cross(&s.w, u))
+        if self.planar {
+            self.jet(body, u, |s, u| s.turn_in::<true>(u))
+        } else {
+            self.jet(body, u, |s, u| cross(&s.w, u))
+        }
     }
 }
 
@@ -171,6 +182,9 @@ pub struct MotionDual2<'a> {
     pub vel: &'a [Motion],
     /// Body spatial accelerations at q̈ = 0 along a.
     pub acc: &'a [Motion],
+    /// The model is planar ([`Model::planar`]): the point and direction rates in the
+    /// planar forms ([`crate::math::planar`], the same numbers).
+    pub planar: bool,
 }
 
 /// (x, ẋ, ẍ) as second-order duals.
@@ -179,21 +193,46 @@ fn dual2_vec(x: &Vec3<f64>, xd: &Vec3<f64>, xdd: &Vec3<f64>) -> Vec3<Dual2_64> {
     std::array::from_fn(|r| Dual2_64::new(x[r], xd[r], xdd[r]))
 }
 
+impl MotionDual2<'_> {
+    /// (p, ṗ, p̈) of the body-fixed point `local`, in the general or planar forms.
+    #[inline(always)]
+    fn point_in<const PLANAR: bool>(&self, body: usize, local: &Vec3<f64>) -> Vec3<Dual2_64> {
+        let (v, a) = (&self.vel[body], &self.acc[body]);
+        let p = self.poses[body].point(local);
+        let pd = v.point_velocity_in::<PLANAR>(&p);
+        let pdd = add3(
+            &a.point_velocity_in::<PLANAR>(&p),
+            &v.turn_in::<PLANAR>(&pd),
+        );
+        dual2_vec(&p, &pd, &pdd)
+    }
+
+    /// (u, u̇, ü) of the body-fixed direction `x`, in the general or planar forms.
+    #[inline(always)]
+    fn rotate_in<const PLANAR: bool>(&self, body: usize, x: &Vec3<f64>) -> Vec3<Dual2_64> {
+        let (v, a) = (&self.vel[body], &self.acc[body]);
+        let u = mat_vec(&self.poses[body].rot, x);
+        let ud = v.turn_in::<PLANAR>(&u);
+        let udd = add3(&a.turn_in::<PLANAR>(&u), &v.turn_in::<PLANAR>(&ud));
+        dual2_vec(&u, &ud, &udd)
+    }
+}
+
 impl BodyGeometry<Dual2_64> for MotionDual2<'_> {
     #[inline]
     fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<Dual2_64> {
-        let (v, a) = (&self.vel[body], &self.acc[body]);
-        let p = self.poses[body].point(local);
-        let pd = v.point_velocity(&p);
-        let pdd = add3(&a.point_velocity(&p), &cross(&v.w, &pd));
-        dual2_vec(&p, &pd, &pdd)
+        if self.planar {
+            self.point_in::<true>(body, local)
+        } else {
+            self.point_in::<false>(body, local)
+        }
     }
     #[inline]
     fn rotate(&self, body: usize, x: &Vec3<f64>) -> Vec3<Dual2_64> {
-        let (v, a) = (&self.vel[body], &self.acc[body]);
-        let u = mat_vec(&self.poses[body].rot, x);
-        let ud = cross(&v.w, &u);
-        let udd = add3(&cross(&a.w, &u), &cross(&v.w, &ud));
-        dual2_vec(&u, &ud, &udd)
+        if self.planar {
+            self.rotate_in::<true>(body, x)
+        } else {
+            self.rotate_in::<false>(body, x)
+        }
     }
 }

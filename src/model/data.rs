@@ -205,6 +205,7 @@ impl<const N: usize> Jets<N> {
             cols,
             body_coords,
             chunk,
+            planar: model.planar,
         };
         stacked_rows(model, &self.q, &geometry, &mut self.out);
         self.write_rows(sp, jac, chunk);
@@ -729,7 +730,12 @@ impl Data {
             *d = Dual2_64::new(qi, ai, 0.0);
         }
         let (poses, vel, acc) = (&self.posesf[..], &self.vel[..], &self.acc[..]);
-        let geometry = MotionDual2 { poses, vel, acc };
+        let geometry = MotionDual2 {
+            poses,
+            vel,
+            acc,
+            planar: model.planar,
+        };
         stacked_rows(model, &self.q2, &geometry, &mut self.out2);
         self.copy_second_order_rows(model);
     }
