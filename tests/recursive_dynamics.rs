@@ -442,7 +442,11 @@ fn planar_tree_passes_equal_the_general_ones_to_the_bit() {
             }
             bits(data_p.phi_q.as_slice(), data_g.phi_q.as_slice(), "Φ_q");
             bits(data_p.s_q.as_slice(), data_g.s_q.as_slice(), "s_q");
-            bits(data_p.phi_dd.as_slice(), data_g.phi_dd.as_slice(), "Φ''[q̇, q̇]");
+            bits(
+                data_p.phi_dd.as_slice(),
+                data_g.phi_dd.as_slice(),
+                "Φ''[q̇, q̇]",
+            );
             bits(data_p.s_dd.as_slice(), data_g.s_dd.as_slice(), "s''[q̇, q̇]");
             dp.assemble(&model, &data_p, &qd);
             dg.assemble(&general, &data_g, &qd);

@@ -4,7 +4,8 @@
 //! At q0 (or at the state of a JSON file `{"q": {name: value}, "qdot": {name: value}}`,
 //! names not given keep q0 and q̇ = 0) it times the dynamics terms M, S, Q^A, the
 //! forward dynamics (Baumgarte accelerations and multipliers), the right-hand sides of
-//! the three formulations and one chart evaluation (solve on the chart, H and E),
+//! the three formulations and one chart evaluation (a solve on the chart warm-started
+//! from a neighbouring state, as in an integrator step, then H and E),
 //! each as the median and minimum per call over repeated batches, and prints a table
 //! or one JSON object. Timing is wall-clock on whatever else the machine is doing:
 //! compare numbers from the same run only.
@@ -193,19 +194,55 @@ fn time_operational_space(
     time_per_call(b, || os.rhs(0.0, black_box(&x), &mut dx))
 }
 
-/// One chart evaluation: solve on the chart at the state's (z, v), then H and E.
+/// One chart evaluation: solve on the chart, then H and E, alternately at the
+/// state's (z, v) and at a neighbouring (z, v) one integration step away (each
+/// coordinate moved by [`CHART_STEP`] × max(1, |value|)), so every solve starts from
+/// the other state's solution as an integrator's does. At one fixed state the warm
+/// start would already be the solution and Newton's method would do no iteration. If
+/// the neighbouring state cannot be solved (the state on a chart boundary), the
+/// error says so.
 fn time_chart(m: &Model, f: &Forces, q: &[f64], qd: &[f64], b: usize) -> Result<Timing> {
     let mut tr = ChartTracker::new(m, q)?;
     let (nz, n) = (m.nz(), m.ny());
     let x = OperationalSpaceSystem::new(m, f, q)?.initial_state(q, qd);
     let (w, wd) = x.split_at(n);
+    let near: Vec<f64> = w
+        .iter()
+        .map(|v| v + CHART_STEP * v.abs().max(1.0))
+        .collect();
+    let states = [w, &near[..]];
+    for s in states.iter().rev() {
+        tr.eval
+            .solve(m, &tr.chart, &s[..nz], &s[nz..])
+            .map_err(|e| {
+                compound::Error::numerical(
+                    "chart timing",
+                    format!(
+                        "the state one step of {CHART_STEP:e} (relative) away from the given \
+                     one does not solve on the chart of the given one: {e}"
+                    ),
+                    m.coordinate_names()
+                        .into_iter()
+                        .zip(q.iter().copied())
+                        .collect(),
+                    Some("time the chart at a state farther from the chart's boundary".into()),
+                )
+            })?;
+    }
+    let mut i = 0;
     time_per_call(b, || {
-        tr.eval.solve(m, &tr.chart, black_box(&w[..nz]), &w[nz..])?;
+        let s = states[i & 1];
+        i += 1;
+        tr.eval.solve(m, &tr.chart, black_box(&s[..nz]), &s[nz..])?;
         tr.eval.compute_h(m, &tr.chart);
         tr.eval.compute_e(m, wd);
         Ok(())
     })
 }
+
+/// The relative distance between the two states the chart timing alternates: 1e-4,
+/// one 1-ms step at 0.1 (m or rad) per second on a metre-scale machine.
+const CHART_STEP: f64 = 1e-4;
 
 fn timing_json(t: &Measured) -> Value {
     match t {
@@ -245,7 +282,7 @@ pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
             "operational-space ODE right-hand side",
             &r.operational,
         ),
-        ("chart_us", "chart evaluation (solve, H, E)", &r.chart),
+        ("chart_us", "chart evaluation (warm solve, H, E)", &r.chart),
     ];
     if a.json {
         let mut obj = serde_json::Map::new();
