@@ -339,21 +339,96 @@ fn spatial_inertia_from_body_and_weight_equal_dense_forms() {
     }
 }
 
-/// Which models are planar ([`Model::planar`]): the x–y machines and chains are, a
+/// A machine moving in the coordinate plane normal to axis `n`, written in plane
+/// coordinates (u, v, w = the normal) and mapped to the world by (i, j) = (n + 1,
+/// n + 2) mod 3: a revolute joint about +e_n behind a frame turned about e_n, a
+/// prismatic one along an oblique in-plane axis, a fixed joint turned about e_n, a
+/// revolute one about −e_n, a second branch and a distance loop between the
+/// branches; general 3-D body inertias and points off the plane. `tilt` turns the
+/// fixed joint's frame by that angle about an in-plane axis as well.
+fn machine_in_plane(n: usize, tilt: f64) -> String {
+    let (i, j) = ((n + 1) % 3, (n + 2) % 3);
+    let v = |u: f64, v: f64, w: f64| {
+        let mut x = [0.0; 3];
+        (x[i], x[j], x[n]) = (u, v, w);
+        format!("[{}, {}, {}]", x[0], x[1], x[2])
+    };
+    let turn = |a: f64| {
+        let mut r = [0.0; 3];
+        r[n] = a;
+        r[i] += tilt;
+        format!("[{}, {}, {}]", r[0], r[1], r[2])
+    };
+    let no_tilt = |a: f64| {
+        let mut r = [0.0; 3];
+        r[n] = a;
+        format!("[{}, {}, {}]", r[0], r[1], r[2])
+    };
+    format!(
+        r#"
+name: plane_{n}
+gravity: {g}
+bodies:
+  - {{name: a, mass: 2.0, com: {c1}, points: {{P: {p1}}},
+     inertia: {{matrix: [[0.05, 0.004, -0.002], [0.004, 0.06, 0.003], [-0.002, 0.003, 0.03]]}}}}
+  - {{name: b, mass: 1.5, com: {c2}, inertia: {{principal: [0.01, 0.02, 0.015]}}}}
+  - {{name: c, mass: 0.7, com: {c3}, inertia: {{principal: [0.003, 0.002, 0.004]}}}}
+  - {{name: d, mass: 1.1, com: {c4}, points: {{T: {p4}}},
+     inertia: {{matrix: [[0.02, -0.001, 0.002], [-0.001, 0.01, 0.001], [0.002, 0.001, 0.02]]}}}}
+  - {{name: e, mass: 0.9, com: {c5}, points: {{E: {p5}}}, inertia: {{principal: [0.01, 0.01, 0.02]}}}}
+joints:
+  - {{name: j1, type: revolute, parent: ground, child: a,
+     origin: {{xyz: {o1}, rpy: {r1}}}, axis: {en}, coordinate: q1}}
+  - {{name: j2, type: prismatic, parent: a, child: b,
+     origin: {{xyz: {o2}, rpy: {r2}}}, axis: {ax2}, coordinate: q2}}
+  - {{name: j3, type: fixed, parent: b, child: c, origin: {{xyz: {o3}, rpy: {r3}}}}}
+  - {{name: j4, type: revolute, parent: c, child: d, origin: {{xyz: {o4}}}, axis: {men}, coordinate: q3}}
+  - {{name: j5, type: revolute, parent: ground, child: e, origin: {{xyz: {o5}}}, axis: {en}, coordinate: q4}}
+constraints:
+  - {{name: link, type: distance, a: {{body: d, point: T}}, b: {{body: e, point: E}}, length: 0.9}}
+inputs: [q1, q2, q3]
+outputs:
+  - {{name: tip_u, point: {{body: d, point: T}}, component: {comp}}}
+"#,
+        g = v(0.3, -9.81, 0.0),
+        c1 = v(0.3, 0.05, 0.1),
+        p1 = v(0.6, 0.0, 0.2),
+        c2 = v(0.02, -0.03, 0.1),
+        c3 = v(0.0, 0.1, -0.05),
+        c4 = v(0.2, 0.0, 0.0),
+        p4 = v(0.5, 0.1, 0.05),
+        c5 = v(0.0, 0.3, 0.0),
+        p5 = v(0.0, 0.6, 0.0),
+        o1 = v(0.1, -0.2, 0.3),
+        r1 = no_tilt(0.8),
+        o2 = v(0.6, 0.1, 0.0),
+        r2 = no_tilt(-0.4),
+        ax2 = v(0.6, 0.8, 0.0),
+        o3 = v(0.0, 0.3, 0.1),
+        r3 = turn(0.5),
+        o4 = v(0.1, 0.2, 0.0),
+        o5 = v(1.2, 0.0, 0.0),
+        en = v(0.0, 0.0, 1.0),
+        men = v(0.0, 0.0, -1.0),
+        comp = ["x", "y", "z"][i],
+    )
+}
+
+/// Which models are planar ([`Model::plane`]): the x–y machines and chains are, a
 /// machine with a joint about a horizontal axis, a spatial loop or a spherical
-/// joint is not, and neither is a planar-looking model whose joint frame is tilted.
+/// joint is not, the generated machines of [`machine_in_plane`] are in their plane,
+/// and not when one joint frame is tilted by 1e-9 rad out of it.
 #[test]
 fn planar_models_are_detected_exactly() {
-    let planar = |n: &str| load(n).planar;
     for n in [
         "material_loader.yaml",
         "material_loader.urdf",
         "four_bar.yaml",
     ] {
-        assert!(planar(n), "{n} moves in the x–y plane");
+        assert_eq!(load(n).plane, Some(2), "{n} moves in the x–y plane");
     }
     for n in ["chain16_closed.urdf", "chain64_open.urdf", "fourbar.urdf"] {
-        assert!(bench_model(n).planar, "{n} moves in the x–y plane");
+        assert_eq!(bench_model(n).plane, Some(2), "{n} moves in the x–y plane");
     }
     for n in [
         "excavator.yaml",
@@ -361,57 +436,51 @@ fn planar_models_are_detected_exactly() {
         "spatial_loop.yaml",
         "arm7.urdf",
     ] {
-        assert!(!planar(n), "{n} is spatial");
+        assert_eq!(load(n).plane, None, "{n} is spatial");
     }
     let every = compound::compile_str(EVERY_JOINT, "every_joint.yaml").unwrap();
-    assert!(!every.planar);
+    assert_eq!(every.plane, None);
+    for n in 0..3 {
+        let m = compound::compile_str(&machine_in_plane(n, 0.0), "plane.yaml").unwrap();
+        assert_eq!(m.plane, Some(n), "plane {n}");
+        let t = compound::compile_str(&machine_in_plane(n, 1e-9), "tilted.yaml").unwrap();
+        assert_eq!(t.plane, None, "plane {n}, tilted");
+    }
     let src = std::fs::read_to_string(model_path("four_bar.yaml")).unwrap();
-    assert!(compound::compile_str(&src, "four_bar.yaml").unwrap().planar);
-    // the same machine with one joint frame turned by 1e-9 rad about x
-    let tilted = planar_with_tilted_joint(&src);
-    assert!(
-        !compound::compile_str(&tilted, "tilted.yaml")
-            .unwrap()
-            .planar
-    );
-    // and with its first pivot about −z (still planar)
+    // the four-bar with its first pivot about −z is still planar
     let flipped = src.replacen("axis: [0, 0, 1]", "axis: [0, 0, -1]", 1);
-    assert!(
-        compound::compile_str(&flipped, "flipped.yaml")
-            .unwrap()
-            .planar
-    );
+    let flipped = compound::compile_str(&flipped, "flipped.yaml").unwrap();
+    assert_eq!(flipped.plane, Some(2));
 }
 
-/// `src` (the shipped four-bar) with the crank pivot's frame turned slightly about x.
-fn planar_with_tilted_joint(src: &str) -> String {
-    let pivot = "{name: crank_pivot, type: revolute,";
-    assert!(src.contains(pivot), "the four-bar's crank pivot");
-    src.replace(pivot, &format!("{pivot} origin: {{rpy: [1e-9, 0, 0]}},"))
-}
-
-/// The planar forms of the tree passes give the general forms' M, S and Q^A to the
-/// last bit on every planar model (shipped and benchmark chains), at random states,
-/// fresh and from `Data`, and `Data`'s Φ_q, s_q, Φ''[q̇, q̇] and s''[q̇, q̇] (the
-/// column jets and second-order duals in planar forms) are bit-identical as well.
+/// The planar forms of the tree and derivative passes give the general forms'
+/// numbers to the last bit on every planar model (the shipped ones, benchmark chains
+/// and the machines of [`machine_in_plane`] in all three planes), at random states:
+/// M, S and Q^A fresh and from `Data`, and `Data`'s Φ_q, s_q, Φ''[q̇, q̇] and
+/// s''[q̇, q̇] (the column jets and second-order duals in planar forms).
 #[test]
 fn planar_tree_passes_equal_the_general_ones_to_the_bit() {
     let mut rng = Lcg(0x9A1A);
     let mut planar: Vec<(String, Model)> = shipped_models_loaded()
         .into_iter()
-        .filter(|(_, m)| m.planar)
+        .filter(|(_, m)| m.plane.is_some())
         .collect();
     for n in ["chain16_closed.urdf", "chain8_open.urdf", "fourbar.urdf"] {
         planar.push((n.into(), bench_model(n)));
     }
+    for n in 0..3 {
+        let m = compound::compile_str(&machine_in_plane(n, 0.0), "plane.yaml").unwrap();
+        planar.push((format!("plane {n}"), m));
+    }
     assert!(
-        planar.len() >= 6,
+        planar.len() >= 9,
         "{:?}",
         planar.iter().map(|p| &p.0).collect::<Vec<_>>()
     );
     for (name, model) in planar {
+        assert!(model.plane.is_some(), "{name}");
         let mut general = model.clone();
-        general.planar = false;
+        general.plane = None;
         let (mut dp, mut dg) = (Dynamics::new(&model), Dynamics::new(&general));
         let (mut data_p, mut data_g) = (Data::new(&model), Data::new(&general));
         for trial in 0..8 {

@@ -613,7 +613,7 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
     c.initial()?;
     c.proximity()?;
 
-    let planar = c.joints.iter().all(|j| j.shape.in_xy_plane);
+    let plane = Model::plane_of(&c.joints);
     let mut model = Model {
         name: spec.name.clone().unwrap_or_else(|| {
             Path::new(&src.name)
@@ -635,7 +635,7 @@ pub fn compile(spec: &ModelSpec, src: &Source) -> Result<Model> {
         proximity: c.proximity,
         hydraulics: Vec::new(),
         n_constraints: c.n_constraints,
-        planar,
+        plane,
     };
     validation::check_dimensions(&model, &c.ctx, spec)?;
     model.hydraulics = crate::hydraulics::compile::compile_hydraulics(&c.ctx, spec, &model)?;

@@ -9,6 +9,9 @@
 //! Q^A_i = S_iᵀ Iᶜ_b (0, g) (the subtree's weight as a wrench about the origin).
 
 use super::tree::SpatialTree;
+use crate::math::planar::in_plane;
+#[cfg(doc)]
+use crate::math::planar::SPATIAL;
 use crate::math::spatial::Inertia;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -28,16 +31,12 @@ pub fn composite_rigid_body(
     m: &mut DMatrix<f64>,
     qa: &mut DVector<f64>,
 ) {
-    if model.planar {
-        crba_in::<true>(model, tree, composite, m, qa)
-    } else {
-        crba_in::<false>(model, tree, composite, m, qa)
-    }
+    in_plane!(model.plane, P => crba_in::<P>(model, tree, composite, m, qa))
 }
 
-/// [`composite_rigid_body`] in the general (`PLANAR` false) or the planar forms of
-/// the spatial algebra ([`crate::math::planar`]).
-fn crba_in<const PLANAR: bool>(
+/// [`composite_rigid_body`] in the general (`PLANE` = [`SPATIAL`]) or a planar form
+/// of the spatial algebra ([`crate::math::planar`]).
+fn crba_in<const PLANE: usize>(
     model: &Model,
     tree: &SpatialTree,
     composite: &mut [Inertia],
@@ -53,32 +52,32 @@ fn crba_in<const PLANAR: bool>(
     for j in model.joints.iter().rev() {
         let b = j.child.0;
         let ic = &composite[b];
-        let weight = ic.weight_in::<PLANAR>(&model.gravity);
+        let weight = ic.weight_in::<PLANE>(&model.gravity);
         for &cj in &j.coords {
             let cj = cj.0;
-            let f = ic.apply_in::<PLANAR>(&cols[cj]);
-            qa[cj] = cols[cj].dot_force_in::<PLANAR>(&weight);
+            let f = ic.apply_in::<PLANE>(&cols[cj]);
+            qa[cj] = cols[cj].dot_force_in::<PLANE>(&weight);
             let (own, up) = tree.ancestors_of(cj).split_at(j.coords.len());
             let column = &mut ms[cj * k..(cj + 1) * k];
             for &ci in own {
-                column[ci] = cols[ci].dot_force_in::<PLANAR>(&f);
+                column[ci] = cols[ci].dot_force_in::<PLANE>(&f);
             }
             for &ci in up {
-                let v = cols[ci].dot_force_in::<PLANAR>(&f);
+                let v = cols[ci].dot_force_in::<PLANE>(&f);
                 ms[cj * k + ci] = v;
                 ms[ci * k + cj] = v;
             }
         }
         let p = j.parent.0;
         if p != 0 {
-            accumulate_into_parent::<PLANAR>(composite, b, p);
+            accumulate_into_parent::<PLANE>(composite, b, p);
         }
     }
 }
 
 /// Iᶜ_parent += Iᶜ_child in place (no copy of the child's inertia).
 #[inline]
-fn accumulate_into_parent<const PLANAR: bool>(
+fn accumulate_into_parent<const PLANE: usize>(
     composite: &mut [Inertia],
     child: usize,
     parent: usize,
@@ -90,7 +89,7 @@ fn accumulate_into_parent<const PLANAR: bool>(
         let (lo, hi) = composite.split_at_mut(parent);
         (&lo[child], &mut hi[0])
     };
-    parent.accumulate_in::<PLANAR>(child);
+    parent.accumulate_in::<PLANE>(child);
 }
 
 /// Q^A(q) alone, from the composite inertias in O(N) (no M fill): Q^A_i =
@@ -103,15 +102,11 @@ pub fn gravity_force(
     composite: &mut [Inertia],
     qa: &mut DVector<f64>,
 ) {
-    if model.planar {
-        gravity_force_in::<true>(model, tree, composite, qa)
-    } else {
-        gravity_force_in::<false>(model, tree, composite, qa)
-    }
+    in_plane!(model.plane, P => gravity_force_in::<P>(model, tree, composite, qa))
 }
 
-/// [`gravity_force`] in the general or the planar forms.
-fn gravity_force_in<const PLANAR: bool>(
+/// [`gravity_force`] in the general or a planar form.
+fn gravity_force_in<const PLANE: usize>(
     model: &Model,
     tree: &SpatialTree,
     composite: &mut [Inertia],
@@ -123,14 +118,14 @@ fn gravity_force_in<const PLANAR: bool>(
         let b = j.child.0;
         let ic = &composite[b];
         if !j.coords.is_empty() {
-            let w = ic.weight_in::<PLANAR>(&model.gravity);
+            let w = ic.weight_in::<PLANE>(&model.gravity);
             for &c in &j.coords {
-                qa[c.0] = tree.columns[c.0].dot_force_in::<PLANAR>(&w);
+                qa[c.0] = tree.columns[c.0].dot_force_in::<PLANE>(&w);
             }
         }
         let p = j.parent.0;
         if p != 0 {
-            accumulate_into_parent::<PLANAR>(composite, b, p);
+            accumulate_into_parent::<PLANE>(composite, b, p);
         }
     }
 }

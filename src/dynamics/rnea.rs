@@ -9,6 +9,7 @@
 //! Inward: τ_i = S_iᵀ f_b for the columns of b's joint, f_parent += f_b.
 
 use super::tree::SpatialTree;
+use crate::math::planar::in_plane;
 use crate::math::spatial::{Force, Motion};
 use crate::model::Model;
 use nalgebra::DVector;
@@ -23,16 +24,12 @@ pub fn velocity_product_force(
     force: &mut [Force],
     s: &mut DVector<f64>,
 ) {
-    if model.planar {
-        rnea_in::<true>(model, tree, qdot, acc, force, s)
-    } else {
-        rnea_in::<false>(model, tree, qdot, acc, force, s)
-    }
+    in_plane!(model.plane, P => rnea_in::<P>(model, tree, qdot, acc, force, s))
 }
 
-/// [`velocity_product_force`] in the general or the planar forms of the spatial
+/// [`velocity_product_force`] in the general or a planar form of the spatial
 /// algebra ([`crate::math::planar`]).
-fn rnea_in<const PLANAR: bool>(
+fn rnea_in<const PLANE: usize>(
     model: &Model,
     tree: &SpatialTree,
     qdot: &[f64],
@@ -45,11 +42,11 @@ fn rnea_in<const PLANAR: bool>(
         let (p, b) = (j.parent.0, j.child.0);
         let mut rel = Motion::ZERO;
         for &c in &j.coords {
-            rel = rel.add_scaled_in::<PLANAR>(&tree.columns[c.0], qdot[c.0]);
+            rel = rel.add_scaled_in::<PLANE>(&tree.columns[c.0], qdot[c.0]);
         }
-        acc[b] = acc[p].plus_in::<PLANAR>(&tree.velocity[p].cross_motion_in::<PLANAR>(&rel));
+        acc[b] = acc[p].plus_in::<PLANE>(&tree.velocity[p].cross_motion_in::<PLANE>(&rel));
     }
-    inward_in::<PLANAR>(model, tree, acc, force, s);
+    inward_in::<PLANE>(model, tree, acc, force, s);
 }
 
 /// The RNEA with the outward acceleration sweep already done: `acc` holds every
@@ -63,16 +60,12 @@ pub fn velocity_product_force_from_bias(
     force: &mut [Force],
     s: &mut DVector<f64>,
 ) {
-    if model.planar {
-        inward_in::<true>(model, tree, acc, force, s)
-    } else {
-        inward_in::<false>(model, tree, acc, force, s)
-    }
+    in_plane!(model.plane, P => inward_in::<P>(model, tree, acc, force, s))
 }
 
 /// The inward sweep of [`velocity_product_force_from_bias`] in the general or the
-/// planar forms.
-fn inward_in<const PLANAR: bool>(
+/// a planar form.
+fn inward_in<const PLANE: usize>(
     model: &Model,
     tree: &SpatialTree,
     acc: &[Motion],
@@ -88,13 +81,13 @@ fn inward_in<const PLANAR: bool>(
         let v = &tree.velocity[b];
         let i = &tree.inertia[b];
         let f = force[b]
-            .plus_in::<PLANAR>(&i.apply_in::<PLANAR>(&acc[b]))
-            .plus_in::<PLANAR>(&v.cross_force_in::<PLANAR>(&i.apply_in::<PLANAR>(v)));
+            .plus_in::<PLANE>(&i.apply_in::<PLANE>(&acc[b]))
+            .plus_in::<PLANE>(&v.cross_force_in::<PLANE>(&i.apply_in::<PLANE>(v)));
         for &c in &j.coords {
-            s[c.0] = -tree.columns[c.0].dot_force_in::<PLANAR>(&f);
+            s[c.0] = -tree.columns[c.0].dot_force_in::<PLANE>(&f);
         }
         if p != 0 {
-            force[p] = force[p].plus_in::<PLANAR>(&f);
+            force[p] = force[p].plus_in::<PLANE>(&f);
         }
     }
 }

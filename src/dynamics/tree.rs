@@ -14,7 +14,7 @@
 //! Coordinates that are not joint coordinates (actuator lengths) get no column.
 
 use crate::kinematics::maps::body_poses;
-use crate::math::planar::rotate_symmetric_in;
+use crate::math::planar::{in_plane, rotate_symmetric_in};
 use crate::math::spatial::{Inertia, Motion};
 use crate::math::{mat_vec, Pose, Vec3};
 use crate::model::columns::{joint_frame_rotation, single_column};
@@ -113,24 +113,19 @@ impl SpatialTree {
                 self.velocity.copy_from_slice(vel);
                 self.spherical_columns(model, q);
             }
-            None if model.planar => {
-                self.columns_and_velocities::<true>(model, q, qdot, cols.is_none())
-            }
-            None => self.columns_and_velocities::<false>(model, q, qdot, cols.is_none()),
+            None => in_plane!(model.plane, P => {
+                self.columns_and_velocities::<P>(model, q, qdot, cols.is_none())
+            }),
         }
-        if model.planar {
-            self.body_inertias::<true>(model);
-        } else {
-            self.body_inertias::<false>(model);
-        }
+        in_plane!(model.plane, P => self.body_inertias::<P>(model));
     }
 
-    /// The body inertias in ground coordinates from the poses; with `PLANAR`, every
-    /// body rotation is about z ([`rotate_symmetric_in`]).
-    fn body_inertias<const PLANAR: bool>(&mut self, model: &Model) {
+    /// The body inertias in ground coordinates from the poses; in a plane, every
+    /// body rotation is about its normal ([`rotate_symmetric_in`]).
+    fn body_inertias<const PLANE: usize>(&mut self, model: &Model) {
         for (b, body) in model.bodies.iter().enumerate().skip(1) {
             let pose = &self.poses[b];
-            let ic = rotate_symmetric_in::<PLANAR>(&pose.rot, &body.inertia);
+            let ic = rotate_symmetric_in::<PLANE>(&pose.rot, &body.inertia);
             self.inertia[b] = Inertia::from_body(body.mass, &pose.point(&body.com), &ic);
         }
     }
@@ -158,8 +153,8 @@ impl SpatialTree {
 
     /// The body velocities outward, and the joint columns (the revolute and
     /// prismatic ones only if `single`, the spherical ones always).
-    /// With `PLANAR`, in the planar forms ([`crate::math::planar`]).
-    fn columns_and_velocities<const PLANAR: bool>(
+    /// In the general or a planar form ([`crate::math::planar`]).
+    fn columns_and_velocities<const PLANE: usize>(
         &mut self,
         model: &Model,
         q: &[f64],
@@ -178,7 +173,7 @@ impl SpatialTree {
                             self.columns[c] = s;
                         }
                     }
-                    v = v.add_scaled_in::<PLANAR>(&self.columns[c], qdot[c]);
+                    v = v.add_scaled_in::<PLANE>(&self.columns[c], qdot[c]);
                 }
                 JointKind::Fixed => {}
                 JointKind::Spherical => {

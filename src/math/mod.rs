@@ -122,7 +122,17 @@ impl From<&nalgebra::Isometry3<f64>> for Pose<f64> {
 impl Pose<f64> {
     /// The pose of a translation `xyz` and URDF fixed-axis roll-pitch-yaw angles,
     /// R = Rz(yaw) Ry(pitch) Rx(roll) (nalgebra's `UnitQuaternion::from_euler_angles`).
+    /// A turn about one axis alone (the other two angles zero, as most joint origins
+    /// have it) is the elementary rotation, with its exact zeros and one: so a frame
+    /// turned about z keeps a planar model planar ([`crate::model::Model::plane`]).
     pub fn from_xyz_rpy(xyz: &Vec3<f64>, rpy: &Vec3<f64>) -> Self {
+        let single = (0..3).find(|&k| (0..3).all(|m| m == k || rpy[m] == 0.0));
+        if let Some(k) = single {
+            return Pose {
+                rot: elementary_rotation(k, rpy[k]),
+                trans: *xyz,
+            };
+        }
         let tf = nalgebra::Isometry3::from_parts(
             nalgebra::Translation3::new(xyz[0], xyz[1], xyz[2]),
             nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
@@ -217,6 +227,20 @@ pub fn mat_vec<D: Real>(a: &Mat3<D>, v: &Vec3<D>) -> Vec3<D> {
     ]
 }
 
+/// The rotation by `angle` about coordinate axis `k` (0, 1, 2: x, y, z), with exact
+/// zeros off its plane and an exact one on the axis.
+pub fn elementary_rotation(k: usize, angle: f64) -> Mat3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let mut r = [[0.0; 3]; 3];
+    r[k][k] = 1.0;
+    r[i][i] = c;
+    r[i][j] = -s;
+    r[j][i] = s;
+    r[j][j] = c;
+    r
+}
+
 /// Rotation by angle θ about the unit axis a (Rodrigues):
 /// `R = I + sin θ [a]× + (1 − cos θ) [a]×²`.
 #[inline]
@@ -309,6 +333,37 @@ pub fn sym_eigenvalues(a: &Mat3<f64>) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A roll, pitch or yaw alone gives the elementary rotation: the quaternion
+    /// path's matrix to 1e-15, with exact zeros off the plane and an exact one on the
+    /// axis; mixed angles keep the quaternion path.
+    #[test]
+    fn single_axis_rpy_is_the_exact_elementary_rotation() {
+        for k in 0..3 {
+            for angle in [0.0, 0.3, -std::f64::consts::FRAC_PI_2, 2.9] {
+                let mut rpy = [0.0; 3];
+                rpy[k] = angle;
+                let p = Pose::from_xyz_rpy(&[0.1, 0.2, 0.3], &rpy);
+                let q = nalgebra::UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+                let m = q.to_rotation_matrix();
+                for a in 0..3 {
+                    for b in 0..3 {
+                        let d = (p.rot[a][b] - m[(a, b)]).abs();
+                        assert!(
+                            d < 1e-15,
+                            "axis {k}, angle {angle}: [{a}][{b}] off by {d:e}"
+                        );
+                    }
+                    let unit = if a == k { 1.0 } else { 0.0 };
+                    assert_eq!((p.rot[k][a], p.rot[a][k]), (unit, unit), "axis {k}");
+                }
+                assert_eq!(p.trans, [0.1, 0.2, 0.3]);
+            }
+        }
+        let mixed = Pose::from_xyz_rpy(&[0.0; 3], &[0.2, 0.0, 0.4]);
+        let q = nalgebra::UnitQuaternion::from_euler_angles(0.2, 0.0, 0.4);
+        assert_eq!(mixed.rot[0][0], q.to_rotation_matrix()[(0, 0)]);
+    }
 
     #[test]
     fn rotations_are_orthonormal() {

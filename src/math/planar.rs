@@ -1,200 +1,268 @@
-//! Spatial algebra restricted to motion in the world x–y plane, selected at compile
-//! time by a `const PLANAR: bool` parameter next to the general forms of
+//! Spatial algebra restricted to motion in a coordinate plane of the world, selected
+//! at compile time by a `const PLANE: usize` parameter next to the general forms of
 //! [`super::spatial`], so the recursive algorithms are written once for both.
+//! `PLANE` is the index n of the plane's normal axis (0, 1 or 2: the y–z, z–x or
+//! x–y plane), or [`SPATIAL`] for the general 3-D forms; (i, j) = (n + 1, n + 2)
+//! mod 3 are the in-plane axes, in the cyclic order that keeps ×'s signs.
 //!
-//! A planar motion vector has ω = (0, 0, ω_z) and v_O = (v_x, v_y, 0): it is what a
-//! revolute joint about z or a prismatic joint along an axis in the plane produces
-//! when every joint frame is turned about z only ([`crate::model::Model::planar`]).
-//! Sums and motion cross products of planar motions are planar, so velocities and
-//! accelerations come out exact. Forces are read only through their power on a
-//! planar motion (S_iᵀ f = ω_z n_z + v_x f_x + v_y f_y), which sees their in-plane
-//! part (n_z, f_x, f_y) alone. The in-plane part of I a, of v ×* f and of a weight
-//! depends on the in-plane part of its operands only. So the planar forms compute
-//! just that part and leave the out-of-plane components (n_x, n_y, f_z) zero: a
-//! force they return is the in-plane part of the wrench, enough for M, S and Q^A,
-//! not for out-of-plane reaction moments. (The same sparsity of the motion subspace
-//! that Featherstone 2008, §4.5, exploits for joints about a coordinate axis.)
+//! A planar motion vector has ω = ω_n e_n and v_O in the plane (v_n = 0): it is what
+//! a revolute joint about ±e_n or a prismatic joint along an axis in the plane
+//! produces when every joint frame is turned about e_n only
+//! ([`crate::model::Model::plane`]). Sums and motion cross products of planar
+//! motions are planar, so velocities and accelerations come out exact. Forces are
+//! read only through their power on a planar motion (S_iᵀ f = ω_n n_n + v_i f_i +
+//! v_j f_j), which sees their in-plane part (n_n, f_i, f_j) alone. The in-plane part
+//! of I a, of v ×* f and of a weight depends on the in-plane part of its operands
+//! only. So the planar forms compute just that part and leave the out-of-plane
+//! components (n_i, n_j, f_n) zero: a force they return is the in-plane part of the
+//! wrench, enough for M, S and Q^A, not for out-of-plane reaction moments. (The same
+//! sparsity of the motion subspace that Featherstone 2008, §4.5, exploits for joints
+//! about a coordinate axis.)
 //!
-//! Every planar form does the general form's arithmetic on the in-plane components
-//! in the same order, without the products with exact zeros: on planar operands the
-//! results are the same to the last bit (the test below checks it on random planar
-//! vectors and general inertias and forces), so a planar model gets the same M, S
-//! and Q^A by either form.
+//! Every planar form does the general form's arithmetic on the in-plane components,
+//! without the products with exact zeros: each of its sums has the general sum's
+//! nonzero terms, at most two of them or in the same order, so on planar operands
+//! the results are the same to the last bit (the test below checks it in all three
+//! planes on random planar vectors and general inertias and forces), and a planar
+//! model gets the same M, S and Q^A by either form.
 
 use super::spatial::{rotate_symmetric, Force, Inertia, Motion};
 use super::{cross, Mat3, Vec3};
 
-impl Motion {
-    /// `self + s · other`; with `PLANAR`, of the in-plane components only.
-    #[inline(always)]
-    pub fn add_scaled_in<const PLANAR: bool>(&self, other: &Motion, s: f64) -> Motion {
-        if !PLANAR {
-            return self.add_scaled(other, s);
-        }
-        Motion {
-            w: [0.0, 0.0, self.w[2] + other.w[2] * s],
-            v: [self.v[0] + other.v[0] * s, self.v[1] + other.v[1] * s, 0.0],
-        }
-    }
+/// The `PLANE` of the general 3-D forms.
+pub const SPATIAL: usize = 3;
 
-    /// `self + other`; with `PLANAR`, of the in-plane components only.
-    #[inline(always)]
-    pub fn plus_in<const PLANAR: bool>(&self, other: &Motion) -> Motion {
-        self.add_scaled_in::<PLANAR>(other, 1.0)
-    }
-
-    /// The motion cross product `self ×ₘ m` (Featherstone 2008, Eq. 2.31); with
-    /// `PLANAR`, of two planar motions (a planar motion, ω × ω = 0).
-    #[inline(always)]
-    pub fn cross_motion_in<const PLANAR: bool>(&self, m: &Motion) -> Motion {
-        if !PLANAR {
-            return self.cross_motion(m);
-        }
-        let (w, mw) = (self.w[2], m.w[2]);
-        Motion {
-            w: [0.0; 3],
-            v: [
-                self.v[1] * mw - w * m.v[1],
-                w * m.v[0] - self.v[0] * mw,
-                0.0,
-            ],
-        }
-    }
-
-    /// The force cross product `self ×* f` (Featherstone 2008, Eq. 2.32); with
-    /// `PLANAR`, the in-plane part for a planar `self`: (v_x f_y − v_y f_x,
-    /// −ω_z f_y, ω_z f_x).
-    #[inline(always)]
-    pub fn cross_force_in<const PLANAR: bool>(&self, f: &Force) -> Force {
-        if !PLANAR {
-            return self.cross_force(f);
-        }
-        let w = self.w[2];
-        Force {
-            n: [0.0, 0.0, self.v[0] * f.f[1] - self.v[1] * f.f[0]],
-            f: [-w * f.f[1], w * f.f[0], 0.0],
-        }
-    }
-
-    /// The power `selfᵀ f`; with `PLANAR`, for a planar `self` (three products).
-    #[inline(always)]
-    pub fn dot_force_in<const PLANAR: bool>(&self, f: &Force) -> f64 {
-        if !PLANAR {
-            return self.dot_force(f);
-        }
-        self.w[2] * f.n[2] + (self.v[0] * f.f[0] + self.v[1] * f.f[1])
-    }
+/// (i, j, n) of plane `PLANE` (< 3): the in-plane axes in cyclic order and the normal.
+#[inline(always)]
+const fn axes<const PLANE: usize>() -> (usize, usize, usize) {
+    ((PLANE + 1) % 3, (PLANE + 2) % 3, PLANE)
 }
 
-impl Motion {
-    /// The velocity v_O + ω × p of the body point at `p` ([`Motion::point_velocity`]);
-    /// with `PLANAR`, of a planar motion: (v_x − ω_z p_y, v_y + ω_z p_x, 0).
-    #[inline(always)]
-    pub fn point_velocity_in<const PLANAR: bool>(&self, p: &Vec3<f64>) -> Vec3<f64> {
-        if !PLANAR {
-            return self.point_velocity(p);
+/// Evaluate `$body` with the const `$P` bound to the plane normal of `$plane` (an
+/// `Option<usize>`, [`crate::model::Model::plane`]) or to [`SPATIAL`]: one
+/// monomorphised copy of the body per plane.
+macro_rules! in_plane {
+    ($plane:expr, $P:ident => $body:expr) => {
+        match $plane {
+            Some(0) => {
+                const $P: usize = 0;
+                $body
+            }
+            Some(1) => {
+                const $P: usize = 1;
+                $body
+            }
+            Some(2) => {
+                const $P: usize = 2;
+                $body
+            }
+            _ => {
+                const $P: usize = $crate::math::planar::SPATIAL;
+                $body
+            }
         }
-        let w = self.w[2];
-        [self.v[0] - w * p[1], self.v[1] + w * p[0], 0.0]
+    };
+}
+pub(crate) use in_plane;
+
+impl Motion {
+    /// `self + s · other`; in a plane, of the in-plane components only.
+    #[inline(always)]
+    pub fn add_scaled_in<const PLANE: usize>(&self, other: &Motion, s: f64) -> Motion {
+        if PLANE >= SPATIAL {
+            return self.add_scaled(other, s);
+        }
+        let (i, j, n) = axes::<PLANE>();
+        let mut out = Motion::ZERO;
+        out.w[n] = self.w[n] + other.w[n] * s;
+        out.v[i] = self.v[i] + other.v[i] * s;
+        out.v[j] = self.v[j] + other.v[j] * s;
+        out
     }
 
-    /// ω × u, the rate of a body-fixed direction `u`; with `PLANAR`, of a planar
-    /// motion: (−ω_z u_y, ω_z u_x, 0).
+    /// `self + other`; in a plane, of the in-plane components only.
     #[inline(always)]
-    pub fn turn_in<const PLANAR: bool>(&self, u: &Vec3<f64>) -> Vec3<f64> {
-        if !PLANAR {
+    pub fn plus_in<const PLANE: usize>(&self, other: &Motion) -> Motion {
+        self.add_scaled_in::<PLANE>(other, 1.0)
+    }
+
+    /// The motion cross product `self ×ₘ m` (Featherstone 2008, Eq. 2.31); in a
+    /// plane, of two planar motions (a planar motion, ω × ω = 0).
+    #[inline(always)]
+    pub fn cross_motion_in<const PLANE: usize>(&self, m: &Motion) -> Motion {
+        if PLANE >= SPATIAL {
+            return self.cross_motion(m);
+        }
+        let (i, j, n) = axes::<PLANE>();
+        let (w, mw) = (self.w[n], m.w[n]);
+        let mut out = Motion::ZERO;
+        out.v[i] = self.v[j] * mw - w * m.v[j];
+        out.v[j] = w * m.v[i] - self.v[i] * mw;
+        out
+    }
+
+    /// The force cross product `self ×* f` (Featherstone 2008, Eq. 2.32); in a
+    /// plane, the in-plane part for a planar `self`: (v_i f_j − v_j f_i, −ω_n f_j,
+    /// ω_n f_i).
+    #[inline(always)]
+    pub fn cross_force_in<const PLANE: usize>(&self, f: &Force) -> Force {
+        if PLANE >= SPATIAL {
+            return self.cross_force(f);
+        }
+        let (i, j, n) = axes::<PLANE>();
+        let w = self.w[n];
+        let mut out = Force::ZERO;
+        out.n[n] = self.v[i] * f.f[j] - self.v[j] * f.f[i];
+        out.f[i] = -w * f.f[j];
+        out.f[j] = w * f.f[i];
+        out
+    }
+
+    /// The power `selfᵀ f`; in a plane, for a planar `self` (three products).
+    #[inline(always)]
+    pub fn dot_force_in<const PLANE: usize>(&self, f: &Force) -> f64 {
+        if PLANE >= SPATIAL {
+            return self.dot_force(f);
+        }
+        let (i, j, n) = axes::<PLANE>();
+        self.w[n] * f.n[n] + (self.v[i] * f.f[i] + self.v[j] * f.f[j])
+    }
+
+    /// The velocity v_O + ω × p of the body point at `p` ([`Motion::point_velocity`]);
+    /// in a plane, of a planar motion: (v_i − ω_n p_j, v_j + ω_n p_i, 0).
+    #[inline(always)]
+    pub fn point_velocity_in<const PLANE: usize>(&self, p: &Vec3<f64>) -> Vec3<f64> {
+        if PLANE >= SPATIAL {
+            return self.point_velocity(p);
+        }
+        let (i, j, n) = axes::<PLANE>();
+        let w = self.w[n];
+        let mut out = [0.0; 3];
+        out[i] = self.v[i] - w * p[j];
+        out[j] = self.v[j] + w * p[i];
+        out
+    }
+
+    /// ω × u, the rate of a body-fixed direction `u`; in a plane, of a planar
+    /// motion: (−ω_n u_j, ω_n u_i, 0).
+    #[inline(always)]
+    pub fn turn_in<const PLANE: usize>(&self, u: &Vec3<f64>) -> Vec3<f64> {
+        if PLANE >= SPATIAL {
             return cross(&self.w, u);
         }
-        let w = self.w[2];
-        [-w * u[1], w * u[0], 0.0]
+        let (i, j, n) = axes::<PLANE>();
+        let w = self.w[n];
+        let mut out = [0.0; 3];
+        out[i] = -w * u[j];
+        out[j] = w * u[i];
+        out
     }
 }
 
 impl Force {
-    /// `self + other`; with `PLANAR`, of the in-plane parts only.
+    /// `self + other`; in a plane, of the in-plane parts only.
     #[inline(always)]
-    pub fn plus_in<const PLANAR: bool>(&self, other: &Force) -> Force {
-        if !PLANAR {
+    pub fn plus_in<const PLANE: usize>(&self, other: &Force) -> Force {
+        if PLANE >= SPATIAL {
             return *self + *other;
         }
-        Force {
-            n: [0.0, 0.0, self.n[2] + other.n[2]],
-            f: [self.f[0] + other.f[0], self.f[1] + other.f[1], 0.0],
-        }
+        let (i, j, n) = axes::<PLANE>();
+        let mut out = Force::ZERO;
+        out.n[n] = self.n[n] + other.n[n];
+        out.f[i] = self.f[i] + other.f[i];
+        out.f[j] = self.f[j] + other.f[j];
+        out
     }
 }
 
 impl Inertia {
-    /// The momentum `I a` (Featherstone 2008, Eq. 2.63); with `PLANAR`, its in-plane
-    /// part for a planar `a`: (Ī_zz ω_z + h_x v_y − h_y v_x, m v_x − h_y ω_z,
-    /// m v_y + h_x ω_z).
+    /// The momentum `I a` (Featherstone 2008, Eq. 2.63); in a plane, its in-plane
+    /// part for a planar `a`: (Ī_nn ω_n + h_i v_j − h_j v_i, m v_i − h_j ω_n,
+    /// m v_j + h_i ω_n).
     #[inline(always)]
-    pub fn apply_in<const PLANAR: bool>(&self, a: &Motion) -> Force {
-        if !PLANAR {
+    pub fn apply_in<const PLANE: usize>(&self, a: &Motion) -> Force {
+        if PLANE >= SPATIAL {
             return self.apply(a);
         }
-        let (h, w) = (&self.h, a.w[2]);
-        Force {
-            n: [
-                0.0,
-                0.0,
-                self.ibar[2][2] * w + (h[0] * a.v[1] - h[1] * a.v[0]),
-            ],
-            f: [self.m * a.v[0] - h[1] * w, self.m * a.v[1] + h[0] * w, 0.0],
-        }
+        let (i, j, n) = axes::<PLANE>();
+        let (h, w) = (&self.h, a.w[n]);
+        let mut out = Force::ZERO;
+        out.n[n] = self.ibar[n][n] * w + (h[i] * a.v[j] - h[j] * a.v[i]);
+        out.f[i] = self.m * a.v[i] - h[j] * w;
+        out.f[j] = self.m * a.v[j] + h[i] * w;
+        out
     }
 
-    /// The weight wrench `(h × g, m g)`; with `PLANAR`, its in-plane part (a
-    /// component of g along z does no work on planar motions).
+    /// The weight wrench `(h × g, m g)`; in a plane, its in-plane part (a component
+    /// of g along the normal does no work on planar motions).
     #[inline(always)]
-    pub fn weight_in<const PLANAR: bool>(&self, g: &Vec3<f64>) -> Force {
-        if !PLANAR {
+    pub fn weight_in<const PLANE: usize>(&self, g: &Vec3<f64>) -> Force {
+        if PLANE >= SPATIAL {
             return self.weight(g);
         }
-        Force {
-            n: [0.0, 0.0, self.h[0] * g[1] - self.h[1] * g[0]],
-            f: [self.m * g[0], self.m * g[1], 0.0],
-        }
+        let (i, j, n) = axes::<PLANE>();
+        let mut out = Force::ZERO;
+        out.n[n] = self.h[i] * g[j] - self.h[j] * g[i];
+        out.f[i] = self.m * g[i];
+        out.f[j] = self.m * g[j];
+        out
     }
 
-    /// `self += other`; with `PLANAR`, of the parameters planar motions read only
-    /// (m, h_x, h_y, Ī_zz), for composite inertias that are scratch.
+    /// `self += other`; in a plane, of the parameters planar motions read only
+    /// (m, h_i, h_j, Ī_nn), for composite inertias that are scratch.
     #[inline(always)]
-    pub fn accumulate_in<const PLANAR: bool>(&mut self, other: &Inertia) {
-        if !PLANAR {
+    pub fn accumulate_in<const PLANE: usize>(&mut self, other: &Inertia) {
+        if PLANE >= SPATIAL {
             return self.accumulate(other);
         }
+        let (i, j, n) = axes::<PLANE>();
         self.m += other.m;
-        self.h[0] += other.h[0];
-        self.h[1] += other.h[1];
-        self.ibar[2][2] += other.ibar[2][2];
+        self.h[i] += other.h[i];
+        self.h[j] += other.h[j];
+        self.ibar[n][n] += other.ibar[n][n];
     }
 }
 
-/// R I Rᵀ for a symmetric I ([`rotate_symmetric`]); with `PLANAR`, for a rotation
-/// about z (the entries r_02, r_12, r_20, r_21 zero and r_22 one, as every body
-/// rotation of a planar model has them exactly): the whole tensor, in a quarter of
-/// the products.
+/// R I Rᵀ for a symmetric I ([`rotate_symmetric`]); in a plane, for a rotation about
+/// the normal (r_nn one, the other entries of row and column n zero, as every body
+/// rotation of a planar model has them exactly): the whole tensor, in a third of the
+/// products. Each entry is the general form's dot product of a row of R I with a row
+/// of R (the lower-indexed row of R I for an off-diagonal entry, as there).
 #[inline(always)]
-pub fn rotate_symmetric_in<const PLANAR: bool>(r: &Mat3<f64>, i: &Mat3<f64>) -> Mat3<f64> {
-    if !PLANAR {
-        return rotate_symmetric(r, i);
+pub fn rotate_symmetric_in<const PLANE: usize>(r: &Mat3<f64>, i3: &Mat3<f64>) -> Mat3<f64> {
+    if PLANE >= SPATIAL {
+        return rotate_symmetric(r, i3);
     }
-    let ([r00, r01, _], [r10, r11, _]) = (r[0], r[1]);
-    let (a, b, d) = (i[0][0], i[1][1], i[0][1]);
-    let (e, f) = (i[0][2], i[1][2]);
-    // the first two rows of R I, then their products with the rows of R
-    let (t00, t01, t02) = (r00 * a + r01 * d, r00 * d + r01 * b, r00 * e + r01 * f);
-    let (t10, t11, t12) = (r10 * a + r11 * d, r10 * d + r11 * b, r10 * e + r11 * f);
-    let xx = t00 * r00 + t01 * r01;
-    let yy = t10 * r10 + t11 * r11;
-    let xy = t00 * r10 + t01 * r11;
-    [[xx, xy, t02], [xy, yy, t12], [t02, t12, i[2][2]]]
+    let (i, j, n) = axes::<PLANE>();
+    // I read from its upper triangle, as the general form does
+    let at = |a: usize, b: usize| i3[a.min(b)][a.max(b)];
+    // rows i and j of R I: (R I)_pk = r_pi I_ik + r_pj I_jk
+    let ri = |p: usize, k: usize| r[p][i] * at(i, k) + r[p][j] * at(j, k);
+    let (ti, tj) = (
+        [ri(i, 0), ri(i, 1), ri(i, 2)],
+        [ri(j, 0), ri(j, 1), ri(j, 2)],
+    );
+    // (R I Rᵀ)_pq = (R I)_p · r_q over the in-plane k
+    let dot = |t: &Vec3<f64>, q: usize| t[i] * r[q][i] + t[j] * r[q][j];
+    let (lo, hi) = (i.min(j), i.max(j));
+    let t_lo = if lo == i { &ti } else { &tj };
+    let mut out = [[0.0; 3]; 3];
+    out[i][i] = dot(&ti, i);
+    out[j][j] = dot(&tj, j);
+    out[lo][hi] = dot(t_lo, hi);
+    out[hi][lo] = out[lo][hi];
+    out[i][n] = ti[n];
+    out[n][i] = ti[n];
+    out[j][n] = tj[n];
+    out[n][j] = tj[n];
+    out[n][n] = i3[n][n];
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::axis_angle;
 
     /// Deterministic values in [−1, 1).
     fn values(seed: u64, n: usize) -> Vec<f64> {
@@ -211,11 +279,14 @@ mod tests {
             .collect()
     }
 
-    fn planar_motion(v: &[f64]) -> Motion {
-        Motion {
-            w: [0.0, 0.0, v[0]],
-            v: [v[1], v[2], 0.0],
-        }
+    /// A planar motion in plane `n` from three values (ω_n, v_i, v_j).
+    fn planar_motion(n: usize, v: &[f64]) -> Motion {
+        let (i, j) = ((n + 1) % 3, (n + 2) % 3);
+        let mut m = Motion::ZERO;
+        m.w[n] = v[0];
+        m.v[i] = v[1];
+        m.v[j] = v[2];
+        m
     }
 
     /// The same number to the last bit (either sign of zero).
@@ -223,14 +294,18 @@ mod tests {
         assert!(a == b, "{what}: {a:e} vs {b:e}");
     }
 
-    /// The in-plane parts of the planar forms equal the general forms on planar
-    /// motions to the last bit, for general (3-D) inertias and forces, and the
-    /// out-of-plane parts of the planar results are zero.
-    #[test]
-    fn planar_forms_equal_the_general_ones_in_the_plane() {
+    fn close3(a: &Vec3<f64>, b: &Vec3<f64>, what: &str) {
+        for r in 0..3 {
+            close(a[r], b[r], what);
+        }
+    }
+
+    /// The planar forms of plane `P` against the general ones on random operands.
+    fn check_plane<const P: usize>() {
+        let (i, j, n) = axes::<P>();
         for seed in 0..50 {
-            let x = values(seed, 32);
-            let (a, b) = (planar_motion(&x[0..3]), planar_motion(&x[3..6]));
+            let x = values(seed + 100 * P as u64, 32);
+            let (a, b) = (planar_motion(n, &x[0..3]), planar_motion(n, &x[3..6]));
             let f = Force {
                 n: [x[6], x[7], x[8]],
                 f: [x[9], x[10], x[11]],
@@ -243,53 +318,57 @@ mod tests {
             let inertia = Inertia::from_body(1.5 + x[18], &[x[19], x[20], x[21]], &ic);
             let g = [x[22], x[23], x[24]];
             let in_plane = |p: &Force, q: &Force, what: &str| {
-                close(p.n[2], q.n[2], what);
-                close(p.f[0], q.f[0], what);
-                close(p.f[1], q.f[1], what);
-                assert_eq!([p.n[0], p.n[1], p.f[2]], [0.0; 3], "{what}");
+                close(p.n[n], q.n[n], what);
+                close(p.f[i], q.f[i], what);
+                close(p.f[j], q.f[j], what);
+                assert_eq!([p.n[i], p.n[j], p.f[n]], [0.0; 3], "{what}");
             };
-            let (m, n) = (a.cross_motion_in::<true>(&b), a.cross_motion(&b));
-            for r in 0..3 {
-                close(m.w[r], n.w[r], "×ₘ");
-                close(m.v[r], n.v[r], "×ₘ");
-            }
-            in_plane(&a.cross_force_in::<true>(&f), &a.cross_force(&f), "×*");
-            in_plane(&inertia.apply_in::<true>(&a), &inertia.apply(&a), "I a");
-            in_plane(
-                &inertia.weight_in::<true>(&g),
-                &inertia.weight(&g),
-                "weight",
-            );
-            in_plane(&f.plus_in::<true>(&f), &(f + f), "f + f");
-            close(a.dot_force_in::<true>(&f), a.dot_force(&f), "power");
+            let (m, c) = (a.cross_motion_in::<P>(&b), a.cross_motion(&b));
+            close3(&m.w, &c.w, "×ₘ");
+            close3(&m.v, &c.v, "×ₘ");
+            in_plane(&a.cross_force_in::<P>(&f), &a.cross_force(&f), "×*");
+            in_plane(&inertia.apply_in::<P>(&a), &inertia.apply(&a), "I a");
+            in_plane(&inertia.weight_in::<P>(&g), &inertia.weight(&g), "weight");
+            in_plane(&f.plus_in::<P>(&f), &(f + f), "f + f");
+            close(a.dot_force_in::<P>(&f), a.dot_force(&f), "power");
             let p = [x[27], x[28], x[29]];
-            let (u, w) = (a.point_velocity_in::<true>(&p), a.point_velocity(&p));
-            let (t, c) = (a.turn_in::<true>(&p), cross(&a.w, &p));
-            for r in 0..3 {
-                close(u[r], w[r], "v + ω × p");
-                close(t[r], c[r], "ω × u");
-            }
-            let s = a.add_scaled_in::<true>(&b, x[25]);
-            let t = a.add_scaled(&b, x[25]);
-            for r in 0..3 {
-                close(s.w[r], t.w[r], "a + s b");
-                close(s.v[r], t.v[r], "a + s b");
-            }
-            let mut acc = inertia;
-            acc.accumulate_in::<true>(&inertia);
-            close(acc.ibar[2][2], 2.0 * inertia.ibar[2][2], "accumulate");
-            close(acc.h[1], 2.0 * inertia.h[1], "accumulate");
-            let (sn, cs) = (3.0 * x[26]).sin_cos();
-            let r = [[cs, -sn, 0.0], [sn, cs, 0.0], [0.0, 0.0, 1.0]];
-            let (p, q) = (
-                rotate_symmetric_in::<true>(&r, &ic),
-                rotate_symmetric(&r, &ic),
+            close3(
+                &a.point_velocity_in::<P>(&p),
+                &a.point_velocity(&p),
+                "v + ω × p",
             );
-            for i in 0..3 {
-                for j in 0..3 {
-                    close(p[i][j], q[i][j], "R I Rᵀ");
-                }
+            close3(&a.turn_in::<P>(&p), &cross(&a.w, &p), "ω × u");
+            let (s, t) = (a.add_scaled_in::<P>(&b, x[25]), a.add_scaled(&b, x[25]));
+            close3(&s.w, &t.w, "a + s b");
+            close3(&s.v, &t.v, "a + s b");
+            let mut acc = inertia;
+            acc.accumulate_in::<P>(&inertia);
+            close(acc.ibar[n][n], 2.0 * inertia.ibar[n][n], "accumulate");
+            close(acc.h[j], 2.0 * inertia.h[j], "accumulate");
+            // a rotation about e_n with exact zeros off the plane
+            let mut axis = [0.0; 3];
+            axis[n] = if seed % 2 == 0 { 1.0 } else { -1.0 };
+            let mut r = axis_angle(&axis, 3.0 * x[26]);
+            for k in [i, j] {
+                r[n][k] = 0.0;
+                r[k][n] = 0.0;
+            }
+            r[n][n] = 1.0;
+            let (p, q) = (rotate_symmetric_in::<P>(&r, &ic), rotate_symmetric(&r, &ic));
+            for row in 0..3 {
+                close3(&p[row], &q[row], "R I Rᵀ");
             }
         }
+    }
+
+    /// The in-plane parts of the planar forms equal the general forms on planar
+    /// motions to the last bit, in each of the three coordinate planes, for general
+    /// (3-D) inertias and forces, and the out-of-plane parts of the planar results
+    /// are zero.
+    #[test]
+    fn planar_forms_equal_the_general_ones_in_the_plane() {
+        check_plane::<0>();
+        check_plane::<1>();
+        check_plane::<2>();
     }
 }

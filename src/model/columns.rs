@@ -26,8 +26,9 @@
 
 use crate::kinematics::maps::BodyGeometry;
 use crate::math::jet::Jet;
+use crate::math::planar::in_plane;
 use crate::math::spatial::{add3, Motion};
-use crate::math::{cross, mat_mul, mat_vec, Mat3, Pose, Vec3};
+use crate::math::{mat_mul, mat_vec, Mat3, Pose, Vec3};
 use crate::model::{Joint, JointKind, Model};
 use num_dual::Dual2_64;
 
@@ -75,16 +76,12 @@ pub fn velocities_and_bias(
     vel: &mut [Motion],
     acc: &mut [Motion],
 ) {
-    if model.planar {
-        velocities_and_bias_in::<true>(model, cols, a, vel, acc)
-    } else {
-        velocities_and_bias_in::<false>(model, cols, a, vel, acc)
-    }
+    in_plane!(model.plane, P => velocities_and_bias_in::<P>(model, cols, a, vel, acc))
 }
 
-/// [`velocities_and_bias`] in the general or the planar forms of the spatial
+/// [`velocities_and_bias`] in the general or a planar form of the spatial
 /// algebra ([`crate::math::planar`]; exact for planar motions).
-fn velocities_and_bias_in<const PLANAR: bool>(
+fn velocities_and_bias_in<const PLANE: usize>(
     model: &Model,
     cols: &[Motion],
     a: &[f64],
@@ -97,10 +94,10 @@ fn velocities_and_bias_in<const PLANAR: bool>(
         let (p, c) = (j.parent.0, j.child.0);
         let mut sa = Motion::ZERO;
         for coord in &j.coords {
-            sa = sa.add_scaled_in::<PLANAR>(&cols[coord.0], a[coord.0]);
+            sa = sa.add_scaled_in::<PLANE>(&cols[coord.0], a[coord.0]);
         }
-        vel[c] = vel[p].plus_in::<PLANAR>(&sa);
-        acc[c] = acc[p].plus_in::<PLANAR>(&vel[p].cross_motion_in::<PLANAR>(&sa));
+        vel[c] = vel[p].plus_in::<PLANE>(&sa);
+        acc[c] = acc[p].plus_in::<PLANE>(&vel[p].cross_motion_in::<PLANE>(&sa));
     }
 }
 
@@ -119,9 +116,9 @@ pub struct ColumnJets<'a> {
     pub body_coords: &'a [Vec<usize>],
     /// The chunk's coordinates `start..end` (at most N of them).
     pub chunk: (usize, usize),
-    /// The model is planar ([`Model::planar`]): the derivatives along the columns in
-    /// the planar forms ([`crate::math::planar`], the same numbers).
-    pub planar: bool,
+    /// The plane the model moves in ([`Model::plane`]): the derivatives along the
+    /// columns in its planar forms ([`crate::math::planar`], the same numbers).
+    pub plane: Option<usize>,
 }
 
 impl ColumnJets<'_> {
@@ -152,20 +149,12 @@ impl<const N: usize> BodyGeometry<Jet<N>> for ColumnJets<'_> {
     #[inline]
     fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<Jet<N>> {
         let p = self.poses[body].point(local);
-        if self.planar {
-            self.jet(body, p, |s, p| s.point_velocity_in::<true>(p))
-        } else {
-            self.jet(body, p, |s, p| s.point_velocity(p))
-        }
+        in_plane!(self.plane, P => self.jet(body, p, |s, p| s.point_velocity_in::<P>(p)))
     }
     #[inline]
     fn rotate(&self, body: usize, v: &Vec3<f64>) -> Vec3<Jet<N>> {
         let u = mat_vec(&self.poses[body].rot, v);
-        if self.planar {
-            self.jet(body, u, |s, u| s.turn_in::<true>(u))
-        } else {
-            self.jet(body, u, |s, u| cross(&s.w, u))
-        }
+        in_plane!(self.plane, P => self.jet(body, u, |s, u| s.turn_in::<P>(u)))
     }
 }
 
@@ -182,9 +171,9 @@ pub struct MotionDual2<'a> {
     pub vel: &'a [Motion],
     /// Body spatial accelerations at q̈ = 0 along a.
     pub acc: &'a [Motion],
-    /// The model is planar ([`Model::planar`]): the point and direction rates in the
-    /// planar forms ([`crate::math::planar`], the same numbers).
-    pub planar: bool,
+    /// The plane the model moves in ([`Model::plane`]): the point and direction rates
+    /// in its planar forms ([`crate::math::planar`], the same numbers).
+    pub plane: Option<usize>,
 }
 
 /// (x, ẋ, ẍ) as second-order duals.
@@ -194,26 +183,23 @@ fn dual2_vec(x: &Vec3<f64>, xd: &Vec3<f64>, xdd: &Vec3<f64>) -> Vec3<Dual2_64> {
 }
 
 impl MotionDual2<'_> {
-    /// (p, ṗ, p̈) of the body-fixed point `local`, in the general or planar forms.
+    /// (p, ṗ, p̈) of the body-fixed point `local`, in the general or a planar form.
     #[inline(always)]
-    fn point_in<const PLANAR: bool>(&self, body: usize, local: &Vec3<f64>) -> Vec3<Dual2_64> {
+    fn point_in<const PLANE: usize>(&self, body: usize, local: &Vec3<f64>) -> Vec3<Dual2_64> {
         let (v, a) = (&self.vel[body], &self.acc[body]);
         let p = self.poses[body].point(local);
-        let pd = v.point_velocity_in::<PLANAR>(&p);
-        let pdd = add3(
-            &a.point_velocity_in::<PLANAR>(&p),
-            &v.turn_in::<PLANAR>(&pd),
-        );
+        let pd = v.point_velocity_in::<PLANE>(&p);
+        let pdd = add3(&a.point_velocity_in::<PLANE>(&p), &v.turn_in::<PLANE>(&pd));
         dual2_vec(&p, &pd, &pdd)
     }
 
-    /// (u, u̇, ü) of the body-fixed direction `x`, in the general or planar forms.
+    /// (u, u̇, ü) of the body-fixed direction `x`, in the general or a planar form.
     #[inline(always)]
-    fn rotate_in<const PLANAR: bool>(&self, body: usize, x: &Vec3<f64>) -> Vec3<Dual2_64> {
+    fn rotate_in<const PLANE: usize>(&self, body: usize, x: &Vec3<f64>) -> Vec3<Dual2_64> {
         let (v, a) = (&self.vel[body], &self.acc[body]);
         let u = mat_vec(&self.poses[body].rot, x);
-        let ud = v.turn_in::<PLANAR>(&u);
-        let udd = add3(&a.turn_in::<PLANAR>(&u), &v.turn_in::<PLANAR>(&ud));
+        let ud = v.turn_in::<PLANE>(&u);
+        let udd = add3(&a.turn_in::<PLANE>(&u), &v.turn_in::<PLANE>(&ud));
         dual2_vec(&u, &ud, &udd)
     }
 }
@@ -221,18 +207,10 @@ impl MotionDual2<'_> {
 impl BodyGeometry<Dual2_64> for MotionDual2<'_> {
     #[inline]
     fn point(&self, body: usize, local: &Vec3<f64>) -> Vec3<Dual2_64> {
-        if self.planar {
-            self.point_in::<true>(body, local)
-        } else {
-            self.point_in::<false>(body, local)
-        }
+        in_plane!(self.plane, P => self.point_in::<P>(body, local))
     }
     #[inline]
     fn rotate(&self, body: usize, x: &Vec3<f64>) -> Vec3<Dual2_64> {
-        if self.planar {
-            self.rotate_in::<true>(body, x)
-        } else {
-            self.rotate_in::<false>(body, x)
-        }
+        in_plane!(self.plane, P => self.rotate_in::<P>(body, x))
     }
 }

@@ -205,7 +205,7 @@ impl<const N: usize> Jets<N> {
             cols,
             body_coords,
             chunk,
-            planar: model.planar,
+            plane: model.plane,
         };
         stacked_rows(model, &self.q, &geometry, &mut self.out);
         self.write_rows(sp, jac, chunk);
@@ -734,7 +734,7 @@ impl Data {
             poses,
             vel,
             acc,
-            planar: model.planar,
+            plane: model.plane,
         };
         stacked_rows(model, &self.q2, &geometry, &mut self.out2);
         self.copy_second_order_rows(model);

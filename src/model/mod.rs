@@ -144,11 +144,12 @@ pub struct JointShape {
     pub origin_identity: bool,
     /// For a revolute joint about ±x, ±y or ±z: the axis index and the sign.
     pub coordinate_axis: Option<(usize, f64)>,
-    /// The joint keeps its child in the parent's x–y plane: its origin turns about
-    /// z only (exactly), and it is fixed, revolute about ±z or prismatic along an
-    /// axis with no z component. A model all of whose joints are is planar
-    /// ([`Model::planar`]).
-    pub in_xy_plane: bool,
+    /// Per coordinate axis n (x, y, z): the joint keeps its child in the parent's
+    /// plane normal to e_n. Its origin turns about e_n only (exactly: row and column
+    /// n of the rotation are e_n), and it is fixed, revolute about ±e_n or prismatic
+    /// along an axis with no e_n component. A model all of whose joints keep one
+    /// plane moves in it ([`Model::plane`]).
+    pub in_plane: [bool; 3],
 }
 
 impl JointShape {
@@ -163,17 +164,21 @@ impl JointShape {
             _ => None,
         };
         let r = &origin.rot;
-        let origin_about_z = r[0][2] == 0.0 && r[1][2] == 0.0 && r[2] == [0.0, 0.0, 1.0];
-        let motion_in_plane = match kind {
-            JointKind::Revolute { axis } => axis[0] == 0.0 && axis[1] == 0.0,
-            JointKind::Prismatic { axis } => axis[2] == 0.0,
-            JointKind::Fixed => true,
-            JointKind::Spherical => false,
-        };
+        let in_plane = std::array::from_fn(|n| {
+            let unit = |k: usize| if k == n { 1.0 } else { 0.0 };
+            let about_normal = (0..3).all(|k| r[n][k] == unit(k) && r[k][n] == unit(k));
+            let motion = match kind {
+                JointKind::Revolute { axis } => (0..3).all(|k| k == n || axis[k] == 0.0),
+                JointKind::Prismatic { axis } => axis[n] == 0.0,
+                JointKind::Fixed => true,
+                JointKind::Spherical => false,
+            };
+            about_normal && motion
+        });
         JointShape {
             origin_identity: origin.rot == Pose::<f64>::IDENTITY.rot,
             coordinate_axis,
-            in_xy_plane: origin_about_z && motion_in_plane,
+            in_plane,
         }
     }
 }
@@ -383,15 +388,26 @@ pub struct Model {
     pub hydraulics: Vec<crate::hydraulics::Hydraulic>,
     /// Number of rows of Φ.
     pub n_constraints: usize,
-    /// Every body moves in the world x–y plane: every joint keeps its child in its
-    /// parent's x–y plane ([`JointShape::in_xy_plane`]; the ground's frame is the
-    /// world's). The tree passes (CRBA, RNEA, body velocities) then use the planar
-    /// forms of the spatial algebra ([`crate::math::planar`]), the same M, S and Q^A
-    /// to rounding. Derived at compile time; false forces the general 3-D forms.
-    pub planar: bool,
+    /// The coordinate plane every body moves in, as the index of its normal axis
+    /// (2: the x–y plane, 1: z–x, 0: y–z): every joint keeps its child in its
+    /// parent's plane normal to that axis ([`JointShape::in_plane`]; the ground's
+    /// frame is the world's). The tree passes (CRBA, RNEA, body velocities) and the
+    /// derivative passes then use the planar forms of the spatial algebra
+    /// ([`crate::math::planar`]), the same numbers to the last bit. Derived at compile
+    /// time by [`Model::plane_of`]; `None` forces the general 3-D forms.
+    pub plane: Option<usize>,
 }
 
 impl Model {
+    /// The plane all of `joints` keep ([`Model::plane`]): z's (the x–y plane) if
+    /// they keep it, else y's, else x's, else none. A model without joints keeps
+    /// every plane.
+    pub fn plane_of(joints: &[Joint]) -> Option<usize> {
+        [2, 1, 0]
+            .into_iter()
+            .find(|&n| joints.iter().all(|j| j.shape.in_plane[n]))
+    }
+
     /// k: number of generalized coordinates.
     pub fn nq(&self) -> usize {
         self.coordinates.len()
