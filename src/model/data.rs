@@ -224,10 +224,23 @@ impl<const N: usize> Jets<N> {
         for &row in &sp.chunk_rows[start / CHUNK] {
             let v = &self.out[row];
             let deps = &sp.row_coords[row];
-            let lo = deps.partition_point(|&c| c < start);
+            // the row's matrix and its row there, once per row (column-major)
+            let (m, r) = if row < nc {
+                (&mut *phi_q, row)
+            } else if row < nc + n {
+                (&mut *r_q, row - nc)
+            } else {
+                (&mut *s_q, row - nc - n)
+            };
+            let stride = m.nrows();
+            let entries = m.as_mut_slice();
+            let lo = if start == 0 {
+                0
+            } else {
+                deps.partition_point(|&c| c < start)
+            };
             for &col in deps[lo..].iter().take_while(|&&c| c < end) {
-                let d = eps(v, col - start);
-                set_row_derivative((phi_q, r_q, s_q), (nc, n), row, col, d);
+                entries[col * stride + r] = eps(v, col - start);
             }
         }
     }
