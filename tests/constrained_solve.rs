@@ -177,3 +177,58 @@ fn enormous_force_is_named_not_blamed_on_the_mass_matrix() {
     );
     assert!(!e.contains("positive definite"), "{e}");
 }
+
+/// The Baumgarte DAE evaluates the input and output rows only when something reads
+/// them (`Data::set_output_rows`): with a task (or input) force of zero, which
+/// reads s_q (r_q), the accelerations are the same to the last bit as without it,
+/// on every model, at random states with limit springs; and without it r and s were
+/// indeed not evaluated (`data.s` keeps its initial zeros).
+#[test]
+fn baumgarte_accelerations_do_not_depend_on_the_output_rows() {
+    use compound::dynamics::forces::{ForceElement, TimeFunction};
+    let mut rng = Lcg(0x0B5);
+    for (name, model) in models() {
+        let k = model.nq();
+        let zero = TimeFunction::Constant(0.0);
+        let reader = if model.nz() > 0 {
+            ForceElement::Task {
+                output: 0,
+                value: zero,
+            }
+        } else if model.ny() > 0 {
+            ForceElement::Input {
+                input: 0,
+                value: zero,
+            }
+        } else {
+            continue;
+        };
+        let limits = Forces::limits_from_model(&model, 100.0, 0.01);
+        let lean_forces = Forces {
+            elements: vec![limits.clone()],
+        };
+        let full_forces = Forces {
+            elements: vec![limits, reader],
+        };
+        let mut lean = BaumgarteSystem::new(&model, &lean_forces);
+        let mut full = BaumgarteSystem::new(&model, &full_forces);
+        let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+        for trial in 0..5 {
+            let q: Vec<f64> = q0.iter().map(|v| v + rng.range(-0.05, 0.05)).collect();
+            let qd = rng.vec(k, 0.8);
+            let (mut a, mut b) = (vec![0.0; k], vec![0.0; k]);
+            lean.acceleration(0.0, &q, &qd, &mut a).unwrap();
+            full.acceleration(0.0, &q, &qd, &mut b).unwrap();
+            assert!(a == b, "{name} #{trial}: {a:?} vs {b:?}");
+            assert!(
+                lean.lambda.iter().zip(&full.lambda).all(|(x, y)| x == y),
+                "{name}: λ"
+            );
+            // (the passes through the tree, for spherical joints, evaluate every row)
+            if model.nz() > 0 && !lean.data.sparsity.spherical {
+                assert!(lean.data.s.iter().all(|&v| v == 0.0), "{name}: s evaluated");
+                assert!(full.data.s.iter().any(|&v| v != 0.0), "{name}: vacuous");
+            }
+        }
+    }
+}

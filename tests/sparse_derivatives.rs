@@ -407,3 +407,90 @@ fn jacobian_pass_reuses_poses_of_the_same_q_only() {
         }
     }
 }
+
+/// With the output rows off (`Data::set_output_rows(false)`), every pass gives Φ,
+/// Φ_q, Φ'' and Φ_q q̇ bit-identical to the passes with all rows, on every model
+/// (the spherical chain's tree chunk included), and leaves r, s and their
+/// derivatives as the last full pass left them; switched back on, the next pass
+/// computes them again, equal to a fresh `Data`.
+#[test]
+fn constraint_rows_alone_equal_the_full_passes_and_keep_the_outputs() {
+    let mut rng = Lcg(0x0C05);
+    for (name, model) in models() {
+        let k = model.nq();
+        let (q1, q2) = (random_q(&model, &mut rng), random_q(&model, &mut rng));
+        let qd = rng.vec(k, 1.0);
+        let mut full = Data::new(&model);
+        let mut lean = Data::new(&model);
+        // a full pass at q1, then constraint rows only at q2
+        for d in [&mut full, &mut lean] {
+            d.update_kinematic_jacobians(&model, &q1);
+            d.update_second_order(&model, &q1, &qd);
+        }
+        let kept = (
+            lean.s.clone(),
+            lean.s_q.clone(),
+            lean.r_q.clone(),
+            lean.s_dd.clone(),
+        );
+        lean.set_output_rows(false);
+        for pass in 0..3 {
+            match pass {
+                0 => {
+                    full.update_values(&model, &q2);
+                    lean.update_values(&model, &q2);
+                }
+                1 => {
+                    full.update_kinematic_jacobians(&model, &q2);
+                    lean.update_kinematic_jacobians(&model, &q2);
+                }
+                _ => {
+                    full.update_jacobians(&model, &q2);
+                    lean.update_jacobians(&model, &q2);
+                    full.update_second_order(&model, &q2, &qd);
+                    lean.update_second_order(&model, &q2, &qd);
+                }
+            }
+            let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x == y);
+            assert!(
+                same(full.phi.as_slice(), lean.phi.as_slice()),
+                "{name} #{pass}: Φ"
+            );
+            if pass > 0 {
+                assert!(
+                    same(full.phi_q.as_slice(), lean.phi_q.as_slice()),
+                    "{name}: Φ_q"
+                );
+            }
+            if pass == 2 {
+                assert!(
+                    same(full.phi_dd.as_slice(), lean.phi_dd.as_slice()),
+                    "{name}: Φ''"
+                );
+                assert!(
+                    same(full.phi_d.as_slice(), lean.phi_d.as_slice()),
+                    "{name}: Φ_q q̇"
+                );
+            }
+        }
+        if !lean.sparsity.spherical {
+            assert_eq!(lean.s, kept.0, "{name}: s is kept");
+            assert_eq!(lean.s_q, kept.1, "{name}: s_q is kept");
+            assert_eq!(lean.r_q, kept.2, "{name}: r_q is kept");
+            assert_eq!(lean.s_dd, kept.3, "{name}: s'' is kept");
+            if model.nz() > 0 && q1 != q2 {
+                assert_ne!(full.s, kept.0, "{name}: vacuous, s did not move");
+            }
+        }
+        lean.set_output_rows(true);
+        lean.update_kinematic_jacobians(&model, &q2);
+        lean.update_second_order(&model, &q2, &qd);
+        let mut fresh = Data::new(&model);
+        fresh.update_kinematic_jacobians(&model, &q2);
+        fresh.update_second_order(&model, &q2, &qd);
+        assert_eq!(lean.s, fresh.s, "{name}: s again");
+        assert_eq!(lean.s_q, fresh.s_q, "{name}: s_q again");
+        assert_eq!(lean.r_q, fresh.r_q, "{name}: r_q again");
+        assert_eq!(lean.s_dd, fresh.s_dd, "{name}: s'' again");
+    }
+}

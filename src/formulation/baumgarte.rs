@@ -2,7 +2,7 @@
 //! (KKT) matrix [M Φ_qᵀ; Φ_q 0].
 
 use super::{force_err, Formulation, FormulationKind};
-use super::{forces_read_mass_matrix, needs_body_jacobians};
+use super::{forces_read_mass_matrix, forces_read_rows, needs_body_jacobians};
 use crate::dynamics::constrained::ConstrainedSolve;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
@@ -23,7 +23,9 @@ pub struct BaumgarteSystem<'a> {
     pub beta: f64,
     /// Project q and q̇ back onto Φ = 0, Φ_q q̇ = 0 after each accepted step.
     pub project: bool,
-    /// Kinematic data of the last evaluation.
+    /// Kinematic data of the last evaluation: Φ and its derivatives always; r, s
+    /// and theirs only when the controller or an input or task force reads them
+    /// (otherwise they are not evaluated, [`Data::set_output_rows`]).
     pub data: Data,
     /// Dynamics terms of the last evaluation. On the articulated-body path its M is
     /// not assembled (all NaN; [`Dynamics::ensure_mass_matrix`] gives it).
@@ -47,6 +49,8 @@ pub struct BaumgarteSystem<'a> {
     body_jacobians: bool,
     /// A controller or force element reads M (so it is assembled before them).
     needs_mass_matrix: bool,
+    /// A force element reads r_q or s_q (so the passes evaluate r and s).
+    forces_read_rows: bool,
 }
 
 impl<'a> BaumgarteSystem<'a> {
@@ -75,6 +79,7 @@ impl<'a> BaumgarteSystem<'a> {
             qbuf: DVector::zeros(k),
             body_jacobians: needs_body_jacobians(forces),
             needs_mass_matrix: forces_read_mass_matrix(forces),
+            forces_read_rows: forces_read_rows(forces),
         }
     }
 
@@ -109,6 +114,10 @@ impl<'a> BaumgarteSystem<'a> {
         // gravity) nothing reads Φ, r, s or their derivatives: M, S and Q^A suffice.
         let controlled = self.controller.is_some();
         let constrained_or_driven = nc > 0 || controlled || !self.forces.elements.is_empty();
+        // Only a controller and input or task forces read r and s; the DAE itself
+        // reads Φ and its derivatives.
+        self.data
+            .set_output_rows(controlled || self.forces_read_rows);
         if self.body_jacobians {
             self.data.update_jacobians(model, q);
         } else if constrained_or_driven {

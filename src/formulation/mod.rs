@@ -122,6 +122,16 @@ fn needs_body_jacobians(forces: &Forces) -> bool {
         .any(|e| matches!(e, crate::dynamics::forces::ForceElement::Proximity))
 }
 
+/// Whether a force element reads the inputs' or outputs' rows of [`Data`] (r_q, s_q:
+/// input and task forces).
+fn forces_read_rows(forces: &Forces) -> bool {
+    use crate::dynamics::forces::ForceElement;
+    forces
+        .elements
+        .iter()
+        .any(|e| matches!(e, ForceElement::Input { .. } | ForceElement::Task { .. }))
+}
+
 /// Whether a force element reads M from [`Dynamics`] (kinetic damping −c M q̇).
 fn forces_read_mass_matrix(forces: &Forces) -> bool {
     forces.elements.iter().any(|e| {

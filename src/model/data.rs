@@ -5,7 +5,8 @@
 //! [`crate::model::columns`]). None of them allocates.
 
 use crate::kinematics::maps::{
-    body_poses, body_poses_sparse, com_position, stacked, stacked_rows, CHUNK, D8,
+    body_poses, body_poses_sparse, com_position, constraints, stacked, stacked_rows, BodyGeometry,
+    CHUNK, D8,
 };
 use crate::math::jet::Jet;
 use crate::math::spatial::Motion;
@@ -81,6 +82,9 @@ pub struct Data {
     /// that follows at the same q (the end of the chart's Newton iteration) takes
     /// its poses. Only that pair: a pass repeated at the same q recomputes them.
     values_at_q: bool,
+    /// Whether the passes evaluate r and s (and their derivatives) as well as Φ
+    /// ([`Data::set_output_rows`]).
+    output_rows: bool,
     /// Whether `posesf` and `cols` hold the poses and joint columns at `columns_q`.
     columns_at_q: bool,
     columns_q: Vec<f64>,
@@ -142,6 +146,23 @@ fn set_row_derivative(
     }
 }
 
+/// The stacked rows [Φ; r; s] of `model` into `out` ([`stacked_rows`]), or only Φ
+/// into its first rows unless `all`.
+#[inline]
+fn evaluate_rows<D: Real, G: BodyGeometry<D> + ?Sized>(
+    model: &Model,
+    q: &[D],
+    geometry: &G,
+    out: &mut [D],
+    all: bool,
+) {
+    if all {
+        stacked_rows(model, q, geometry, out);
+    } else {
+        constraints(model, q, geometry, &mut out[..model.nc()]);
+    }
+}
+
 /// Φ, r, s from the stacked row values [Φ; r; s] of `model`.
 fn scatter_values(
     (phi, r, s): (&mut DVector<f64>, &mut DVector<f64>, &mut DVector<f64>),
@@ -198,6 +219,7 @@ impl<const N: usize> Jets<N> {
         (poses, cols): (&[Pose<f64>], &[Motion]),
         jac: JacobianRows<'_>,
         chunk: (usize, usize),
+        all_rows: bool,
     ) {
         let body_coords = &sp.body_coords[..];
         let geometry = ColumnJets {
@@ -207,13 +229,21 @@ impl<const N: usize> Jets<N> {
             chunk,
             plane: model.plane,
         };
-        stacked_rows(model, &self.q, &geometry, &mut self.out);
-        self.write_rows(sp, jac, chunk);
+        evaluate_rows(model, &self.q, &geometry, &mut self.out, all_rows);
+        let rows = if all_rows { self.out.len() } else { model.nc() };
+        self.write_rows(sp, jac, chunk, rows);
     }
 
     /// Φ_q, r_q, s_q entries of coordinates `start..end` (chunk `start / CHUNK`)
-    /// from the jets in `out`, inside each row's dependency set.
-    fn write_rows(&self, sp: &Sparsity, jac: JacobianRows<'_>, (start, end): (usize, usize)) {
+    /// from the jets in `out`, inside each row's dependency set, for the first
+    /// `rows` stacked rows.
+    fn write_rows(
+        &self,
+        sp: &Sparsity,
+        jac: JacobianRows<'_>,
+        (start, end): (usize, usize),
+        rows: usize,
+    ) {
         let JacobianRows {
             phi_q,
             r_q,
@@ -221,7 +251,10 @@ impl<const N: usize> Jets<N> {
             nc,
             n,
         } = jac;
-        for &row in &sp.chunk_rows[start / CHUNK] {
+        for &row in sp.chunk_rows[start / CHUNK]
+            .iter()
+            .take_while(|&&r| r < rows)
+        {
             let v = &self.out[row];
             let deps = &sp.row_coords[row];
             // the row's matrix and its row there, once per row (column-major)
@@ -386,6 +419,7 @@ impl Data {
             every_body: vec![true; nb],
             path: DerivativePath::Columns,
             values_at_q: false,
+            output_rows: true,
             columns_at_q: false,
             columns_q: vec![0.0; k],
             bias_valid: false,
@@ -409,6 +443,28 @@ impl Data {
         }
     }
 
+    /// Whether the evaluation passes evaluate the inputs r and outputs s with Φ (the
+    /// default, true). With false, the column passes ([`Data::update_values`],
+    /// [`Data::update_kinematic_jacobians`], [`Data::update_jacobians`],
+    /// [`Data::update_second_order`]) compute Φ, Φ_q, Φ'' and Φ_q q̇ only, and r, s,
+    /// r_q, s_q, r'', s'' and s_q q̇ keep the values of the last pass that computed
+    /// them (the passes through the tree, for spherical joints, still compute
+    /// everything). For a caller that reads nothing of r and s: the Baumgarte DAE
+    /// without a controller or input and task forces.
+    pub fn set_output_rows(&mut self, on: bool) {
+        self.output_rows = on;
+    }
+
+    /// The number of stacked rows [Φ; r; s] the column passes evaluate: all of them,
+    /// or Φ's ([`Data::set_output_rows`]).
+    fn evaluated_rows(&self, model: &Model) -> usize {
+        if self.output_rows {
+            model.nc() + model.ny() + model.nz()
+        } else {
+            model.nc()
+        }
+    }
+
     /// Choose how the derivative passes differentiate the body poses (the results
     /// agree to round-off; only the cost differs).
     pub fn set_derivative_path(&mut self, path: DerivativePath) {
@@ -429,8 +485,10 @@ impl Data {
 
     /// Φ, r, s by an f64 pass of the rows at the poses of [`Data::update_poses`].
     fn rows_at_poses(&mut self, model: &Model, q: &[f64]) {
-        stacked_rows(model, q, &self.posesf[..], &mut self.outf);
-        let values = self.outf.iter().copied();
+        let all = self.output_rows;
+        evaluate_rows(model, q, &self.posesf[..], &mut self.outf, all);
+        let rows = self.evaluated_rows(model);
+        let values = self.outf[..rows].iter().copied();
         scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
     }
 
@@ -510,7 +568,8 @@ impl Data {
         let used = self.sparsity.chunk_used[0];
         if used {
             self.narrow_rows_from_columns(model, q);
-            let values = self.narrow.out.iter().map(|v| v.re);
+            let rows = self.evaluated_rows(model);
+            let values = self.narrow.out[..rows].iter().map(|v| v.re);
             scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
         }
         if bodies {
@@ -540,7 +599,8 @@ impl Data {
                 if used {
                     self.chunk_rows_from_columns(model, start, end);
                     if !values_set {
-                        let values = self.wide.out.iter().map(|v| v.re);
+                        let rows = self.evaluated_rows(model);
+                        let values = self.wide.out[..rows].iter().map(|v| v.re);
                         scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
                         values_set = true;
                     }
@@ -563,7 +623,8 @@ impl Data {
         let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
         let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
         let wide = &mut self.wide;
-        wide.rows_and_derivatives_from_columns(model, sp, geometry, jac, (start, end));
+        let all = self.output_rows;
+        wide.rows_and_derivatives_from_columns(model, sp, geometry, jac, (start, end), all);
     }
 
     /// The rows of a model with k ≤ [`NARROW`] coordinates in one narrow chunk.
@@ -575,7 +636,8 @@ impl Data {
         let (sp, geometry) = (&self.sparsity, (&self.posesf[..], &self.cols[..]));
         let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
         let narrow = &mut self.narrow;
-        narrow.rows_and_derivatives_from_columns(model, sp, geometry, jac, (0, k));
+        let all = self.output_rows;
+        narrow.rows_and_derivatives_from_columns(model, sp, geometry, jac, (0, k), all);
     }
 
     /// Body Jacobians of one column chunk: J_ω = ω_j, J_v = v_Oj + ω_j × c_b.
@@ -642,7 +704,9 @@ impl Data {
     /// Φ_q, r_q, s_q entries of coordinates `start..end` from the wide jets.
     fn write_row_derivatives(&mut self, model: &Model, start: usize, end: usize) {
         let jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
-        self.wide.write_rows(&self.sparsity, jac, (start, end));
+        let rows = self.wide.out.len();
+        self.wide
+            .write_rows(&self.sparsity, jac, (start, end), rows);
     }
 
     /// The former dense chunked passes (every body, every chunk, every entry), kept
@@ -749,7 +813,7 @@ impl Data {
             acc,
             plane: model.plane,
         };
-        stacked_rows(model, &self.q2, &geometry, &mut self.out2);
+        evaluate_rows(model, &self.q2, &geometry, &mut self.out2, self.output_rows);
         self.copy_second_order_rows(model);
     }
 
@@ -787,7 +851,8 @@ impl Data {
     /// Φ''[a, a], Φ_q a, r''[a, a], s''[a, a] and s_q a from the duals in `out2`.
     fn copy_second_order_rows(&mut self, model: &Model) {
         let (nc, n) = (model.nc(), model.ny());
-        for (i, v) in self.out2.iter().enumerate() {
+        let rows = self.evaluated_rows(model);
+        for (i, v) in self.out2[..rows].iter().enumerate() {
             if i < nc {
                 self.phi_dd[i] = v.v2;
                 self.phi_d[i] = v.v1;
