@@ -354,12 +354,26 @@ pub fn stacked_rows<D: Real, G: BodyGeometry<D> + ?Sized>(
     poses: &G,
     out: &mut [D],
 ) {
+    leading_rows(model, q, poses, out, true);
+}
+
+/// [`stacked_rows`] if `all`, else Φ(q) alone into the first `model.nc()` entries
+/// of `out` (for a caller that reads nothing of r and s).
+pub fn leading_rows<D: Real, G: BodyGeometry<D> + ?Sized>(
+    model: &Model,
+    q: &[D],
+    poses: &G,
+    out: &mut [D],
+    all: bool,
+) {
     let (nc, n) = (model.nc(), model.ny());
     let (phi, rest) = out.split_at_mut(nc);
-    let (r, s) = rest.split_at_mut(n);
     constraints(model, q, poses, phi);
-    inputs(model, q, r);
-    outputs(model, q, poses, s);
+    if all {
+        let (r, s) = rest.split_at_mut(n);
+        inputs(model, q, r);
+        outputs(model, q, poses, s);
+    }
 }
 
 /// World centre of mass of body `b`.

@@ -5,8 +5,7 @@
 //! [`crate::model::columns`]). None of them allocates.
 
 use crate::kinematics::maps::{
-    body_poses, body_poses_sparse, com_position, constraints, stacked, stacked_rows, BodyGeometry,
-    CHUNK, D8,
+    body_poses, body_poses_sparse, com_position, leading_rows, stacked, stacked_rows, CHUNK, D8,
 };
 use crate::math::jet::Jet;
 use crate::math::spatial::Motion;
@@ -146,23 +145,6 @@ fn set_row_derivative(
     }
 }
 
-/// The stacked rows [Φ; r; s] of `model` into `out` ([`stacked_rows`]), or only Φ
-/// into its first rows unless `all`.
-#[inline]
-fn evaluate_rows<D: Real, G: BodyGeometry<D> + ?Sized>(
-    model: &Model,
-    q: &[D],
-    geometry: &G,
-    out: &mut [D],
-    all: bool,
-) {
-    if all {
-        stacked_rows(model, q, geometry, out);
-    } else {
-        constraints(model, q, geometry, &mut out[..model.nc()]);
-    }
-}
-
 /// Φ, r, s from the stacked row values [Φ; r; s] of `model`.
 fn scatter_values(
     (phi, r, s): (&mut DVector<f64>, &mut DVector<f64>, &mut DVector<f64>),
@@ -229,7 +211,7 @@ impl<const N: usize> Jets<N> {
             chunk,
             plane: model.plane,
         };
-        evaluate_rows(model, &self.q, &geometry, &mut self.out, all_rows);
+        leading_rows(model, &self.q, &geometry, &mut self.out, all_rows);
         let rows = if all_rows { self.out.len() } else { model.nc() };
         self.write_rows(sp, jac, chunk, rows);
     }
@@ -486,7 +468,7 @@ impl Data {
     /// Φ, r, s by an f64 pass of the rows at the poses of [`Data::update_poses`].
     fn rows_at_poses(&mut self, model: &Model, q: &[f64]) {
         let all = self.output_rows;
-        evaluate_rows(model, q, &self.posesf[..], &mut self.outf, all);
+        leading_rows(model, q, &self.posesf[..], &mut self.outf, all);
         let rows = self.evaluated_rows(model);
         let values = self.outf[..rows].iter().copied();
         scatter_values((&mut self.phi, &mut self.r, &mut self.s), model, values);
@@ -813,7 +795,7 @@ impl Data {
             acc,
             plane: model.plane,
         };
-        evaluate_rows(model, &self.q2, &geometry, &mut self.out2, self.output_rows);
+        leading_rows(model, &self.q2, &geometry, &mut self.out2, self.output_rows);
         self.copy_second_order_rows(model);
     }
 
