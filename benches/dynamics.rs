@@ -488,6 +488,31 @@ fn time_per_call(mut f: impl FnMut(), n: usize) -> f64 {
     best
 }
 
+/// Per-call times (ns) of several functions measured interleaved: after a warm-up,
+/// 25 rounds each timing one batch of every function in turn, the minimum over the
+/// rounds per function. The machine's speed drifts by up to 2× within minutes, so
+/// functions compared by a ratio are timed in the same rounds, not one after the
+/// other.
+fn time_interleaved(fs: &mut [&mut dyn FnMut()], n: usize) -> Vec<f64> {
+    for f in fs.iter_mut() {
+        for _ in 0..n / 10 {
+            f();
+        }
+    }
+    let batch = (n / 25).max(1);
+    let mut best = vec![f64::INFINITY; fs.len()];
+    for _ in 0..25 {
+        for (f, b) in fs.iter_mut().zip(best.iter_mut()) {
+            let t = Instant::now();
+            for _ in 0..batch {
+                f();
+            }
+            *b = b.min(t.elapsed().as_secs_f64() * 1e9 / batch as f64);
+        }
+    }
+    best
+}
+
 /// Busy fraction of all cores over `ms` milliseconds while this process sleeps (so it
 /// is the other processes' share), from /proc/stat; None where unavailable.
 fn others_busy(ms: u64) -> Option<f64> {
@@ -538,36 +563,38 @@ fn time_loader_formulations(loader: &Model, forces: &Forces, n: usize) -> Loader
     let mut bs = BaumgarteSystem::new(loader, forces);
     let xb = bs.initial_state(&q0, &qd0);
     let mut db = vec![0.0; xb.len()];
-    let baumgarte = time_per_call(|| bs.rhs(0.0, black_box(&xb), &mut db).expect("rhs"), n);
     let mut is = InputSpaceSystem::new(loader, forces, &q0);
     let xi = is.initial_state(&q0, &qd0);
     let mut di = vec![0.0; xi.len()];
-    let input = time_per_call(|| is.rhs(0.0, black_box(&xi), &mut di).expect("rhs"), n);
     let mut os = OperationalSpaceSystem::new(loader, forces, &q0).expect("chart");
     let xo = os.initial_state(&q0, &qd0);
     let mut dox = vec![0.0; xo.len()];
-    let operational = time_per_call(|| os.rhs(0.0, black_box(&xo), &mut dox).expect("rhs"), n);
     let (mut qa, mut qda) = ([0.0; K], [0.0; K]);
     qa.copy_from_slice(&q0);
     qda.copy_from_slice(&qd0);
     let mut terms = LoaderTerms::default();
     let mut qdd = [0.0; K];
-    let hand = time_per_call(
-        || {
-            black_box(hand_baumgarte_qdd(
-                black_box(&qa),
-                black_box(&qda),
-                &mut terms,
-                &mut qdd,
-            ));
-        },
+    let t = time_interleaved(
+        &mut [
+            &mut || bs.rhs(0.0, black_box(&xb), &mut db).expect("rhs"),
+            &mut || is.rhs(0.0, black_box(&xi), &mut di).expect("rhs"),
+            &mut || os.rhs(0.0, black_box(&xo), &mut dox).expect("rhs"),
+            &mut || {
+                black_box(hand_baumgarte_qdd(
+                    black_box(&qa),
+                    black_box(&qda),
+                    &mut terms,
+                    &mut qdd,
+                ));
+            },
+        ],
         n,
     );
     LoaderTimes {
-        hand,
-        baumgarte,
-        input,
-        operational,
+        baumgarte: t[0],
+        input: t[1],
+        operational: t[2],
+        hand: t[3],
     }
 }
 
@@ -712,7 +739,7 @@ fn report() {
     let n = 100_000;
     let t = time_loader_formulations(&loader, &forces, n);
     eprintln!("== loader dynamics, one right-hand-side evaluation (M, S, Q^A, forces, accelerations), measured in this run");
-    eprintln!("   state: q0, q̇0 = f'(y0)(0.3, 0.5, −0.4, 0.2, 0.1); forces: limits K = 100, δ = 0.01, −10 M q̇; best of 5 batches");
+    eprintln!("   state: q0, q̇0 = f'(y0)(0.3, 0.5, −0.4, 0.2, 0.1); forces: limits K = 100, δ = 0.01, −10 M q̇; interleaved, best of 25 rounds");
     eprintln!(
         "hand-written closed form, Baumgarte KKT      {:8.1} ns",
         t.hand
