@@ -12,7 +12,7 @@
 //!   `BaumgarteSystem::rhs` at random states (panics on disagreement beyond 1e-10).
 //!
 //! Before the criterion groups, the bench prints ns per evaluation, the ratios
-//! generic / hand-written measured in the same run, and the targets: generic
+//! generic / hand-written measured interleaved in the same run, and the targets: generic
 //! operational-space evaluation ≤ 3x the hand-written one, four-bar Baumgarte
 //! evaluation ≤ 2 µs.
 
