@@ -63,8 +63,8 @@ pub fn velocity_product_force_from_bias(
     in_plane!(model.plane, P => inward_in::<P>(model, tree, acc, force, s))
 }
 
-/// The inward sweep of [`velocity_product_force_from_bias`] in the general or the
-/// a planar form.
+/// The inward sweep of [`velocity_product_force_from_bias`] in the general or a
+/// planar form.
 fn inward_in<const PLANE: usize>(
     model: &Model,
     tree: &SpatialTree,

@@ -126,25 +126,6 @@ pub enum DerivativePath {
     TreeJets,
 }
 
-#[inline]
-/// Entry (`row`, `col`) of the stacked Jacobian [Φ_q; r_q; s_q] (`nc`, `n`: the
-/// numbers of constraints and inputs).
-fn set_row_derivative(
-    (phi_q, r_q, s_q): (&mut DMatrix<f64>, &mut DMatrix<f64>, &mut DMatrix<f64>),
-    (nc, n): (usize, usize),
-    row: usize,
-    col: usize,
-    d: f64,
-) {
-    if row < nc {
-        phi_q[(row, col)] = d;
-    } else if row < nc + n {
-        r_q[(row - nc, col)] = d;
-    } else {
-        s_q[(row - nc - n, col)] = d;
-    }
-}
-
 /// Φ, r, s from the stacked row values [Φ; r; s] of `model`.
 fn scatter_values(
     (phi, r, s): (&mut DVector<f64>, &mut DVector<f64>, &mut DVector<f64>),
@@ -212,8 +193,7 @@ impl<const N: usize> Jets<N> {
             plane: model.plane,
         };
         leading_rows(model, &self.q, &geometry, &mut self.out, all_rows);
-        let rows = if all_rows { self.out.len() } else { model.nc() };
-        self.write_rows(sp, jac, chunk, rows);
+        self.write_rows(sp, jac, chunk, stacked_row_count(model, all_rows));
     }
 
     /// Φ_q, r_q, s_q entries of coordinates `start..end` (chunk `start / CHUNK`)
@@ -222,33 +202,18 @@ impl<const N: usize> Jets<N> {
     fn write_rows(
         &self,
         sp: &Sparsity,
-        jac: JacobianRows<'_>,
+        mut jac: JacobianRows<'_>,
         (start, end): (usize, usize),
         rows: usize,
     ) {
-        let JacobianRows {
-            phi_q,
-            r_q,
-            s_q,
-            nc,
-            n,
-        } = jac;
         for &row in sp.chunk_rows[start / CHUNK]
             .iter()
             .take_while(|&&r| r < rows)
         {
             let v = &self.out[row];
             let deps = &sp.row_coords[row];
-            // the row's matrix and its row there, once per row (column-major)
-            let (m, r) = if row < nc {
-                (&mut *phi_q, row)
-            } else if row < nc + n {
-                (&mut *r_q, row - nc)
-            } else {
-                (&mut *s_q, row - nc - n)
-            };
-            let stride = m.nrows();
-            let entries = m.as_mut_slice();
+            // the row's matrix and its row there, once per row
+            let (entries, stride, r) = jac.target(row);
             let lo = if start == 0 {
                 0
             } else {
@@ -288,6 +253,31 @@ impl<'a> JacobianRows<'a> {
             nc,
             n,
         }
+    }
+
+    /// The matrix of stacked row `row` (its column-major entries and their stride)
+    /// and the row's index there: entry (`row`, j) is `entries[j * stride + r]`.
+    #[inline]
+    fn target(&mut self, row: usize) -> (&mut [f64], usize, usize) {
+        let (nc, n) = (self.nc, self.n);
+        let (m, r) = if row < nc {
+            (&mut *self.phi_q, row)
+        } else if row < nc + n {
+            (&mut *self.r_q, row - nc)
+        } else {
+            (&mut *self.s_q, row - nc - n)
+        };
+        let stride = m.nrows();
+        (m.as_mut_slice(), stride, r)
+    }
+}
+
+/// The number of stacked rows [Φ; r; s] a pass evaluates: all, or Φ's alone.
+fn stacked_row_count(model: &Model, all: bool) -> usize {
+    if all {
+        model.nc() + model.ny() + model.nz()
+    } else {
+        model.nc()
     }
 }
 
@@ -440,11 +430,7 @@ impl Data {
     /// The number of stacked rows [Φ; r; s] the column passes evaluate: all of them,
     /// or Φ's ([`Data::set_output_rows`]).
     fn evaluated_rows(&self, model: &Model) -> usize {
-        if self.output_rows {
-            model.nc() + model.ny() + model.nz()
-        } else {
-            model.nc()
-        }
+        stacked_row_count(model, self.output_rows)
     }
 
     /// Choose how the derivative passes differentiate the body poses (the results
@@ -697,7 +683,6 @@ impl Data {
     pub fn update_jacobians_dense(&mut self, model: &Model, q: &[f64]) {
         let bodies = true;
         let k = model.nq();
-        let (nc, n) = (model.nc(), model.ny());
         self.q.copy_from_slice(q);
         self.values_at_q = false;
         let nb = model.bodies.len();
@@ -718,11 +703,11 @@ impl Data {
                 &mut self.wide.poses,
                 &mut self.wide.out,
             );
-            for row in 0..self.wide.out.len() {
+            let mut jac = JacobianRows::new((&mut self.phi_q, &mut self.r_q, &mut self.s_q), model);
+            for (row, v) in self.wide.out.iter().enumerate() {
+                let (entries, stride, r) = jac.target(row);
                 for col in start..end {
-                    let d = eps(&self.wide.out[row], col - start);
-                    let jac = (&mut self.phi_q, &mut self.r_q, &mut self.s_q);
-                    set_row_derivative(jac, (nc, n), row, col, d);
+                    entries[col * stride + r] = eps(v, col - start);
                 }
             }
             for b in 0..if bodies { nb } else { 0 } {
