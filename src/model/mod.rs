@@ -168,7 +168,7 @@ impl JointShape {
             let unit = |k: usize| if k == n { 1.0 } else { 0.0 };
             let about_normal = (0..3).all(|k| r[n][k] == unit(k) && r[k][n] == unit(k));
             let motion = match kind {
-                JointKind::Revolute { axis } => (0..3).all(|k| k == n || axis[k] == 0.0),
+                JointKind::Revolute { .. } => coordinate_axis.map(|(k, _)| k) == Some(n),
                 JointKind::Prismatic { axis } => axis[n] == 0.0,
                 JointKind::Fixed => true,
                 JointKind::Spherical => false,
