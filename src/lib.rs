@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod codegen;
 pub mod compile;
 pub mod control;
 pub mod description;

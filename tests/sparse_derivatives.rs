@@ -409,8 +409,8 @@ fn jacobian_pass_reuses_poses_of_the_same_q_only() {
 }
 
 /// With the output rows off (`Data::set_output_rows(false)`), every pass gives Φ,
-/// Φ_q, Φ'' and Φ_q q̇ bit-identical to the passes with all rows, on every model
-/// (the spherical chain's tree chunk included), and leaves r, s and their
+/// Φ_q, Φ'', Φ_q q̇ and r, r_q, r'' bit-identical to the passes with all rows, on
+/// every model (the spherical chain's tree chunk included), and leaves s and its
 /// derivatives as the last full pass left them; switched back on, the next pass
 /// computes them again, equal to a fresh `Data`.
 #[test]
@@ -427,12 +427,7 @@ fn constraint_rows_alone_equal_the_full_passes_and_keep_the_outputs() {
             d.update_kinematic_jacobians(&model, &q1);
             d.update_second_order(&model, &q1, &qd);
         }
-        let kept = (
-            lean.s.clone(),
-            lean.s_q.clone(),
-            lean.r_q.clone(),
-            lean.s_dd.clone(),
-        );
+        let kept = (lean.s.clone(), lean.s_q.clone(), lean.s_dd.clone());
         lean.set_output_rows(false);
         for pass in 0..3 {
             match pass {
@@ -456,6 +451,9 @@ fn constraint_rows_alone_equal_the_full_passes_and_keep_the_outputs() {
                 same(full.phi.as_slice(), lean.phi.as_slice()),
                 "{name} #{pass}: Φ"
             );
+            assert_eq!(full.r, lean.r, "{name} #{pass}: r");
+            assert_eq!(full.r_q, lean.r_q, "{name} #{pass}: r_q");
+            assert_eq!(full.r_dd, lean.r_dd, "{name} #{pass}: r''");
             if pass > 0 {
                 assert!(
                     same(full.phi_q.as_slice(), lean.phi_q.as_slice()),
@@ -476,8 +474,7 @@ fn constraint_rows_alone_equal_the_full_passes_and_keep_the_outputs() {
         if !lean.sparsity.spherical {
             assert_eq!(lean.s, kept.0, "{name}: s is kept");
             assert_eq!(lean.s_q, kept.1, "{name}: s_q is kept");
-            assert_eq!(lean.r_q, kept.2, "{name}: r_q is kept");
-            assert_eq!(lean.s_dd, kept.3, "{name}: s'' is kept");
+            assert_eq!(lean.s_dd, kept.2, "{name}: s'' is kept");
             if model.nz() > 0 && q1 != q2 {
                 assert_ne!(full.s, kept.0, "{name}: vacuous, s did not move");
             }

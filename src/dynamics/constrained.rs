@@ -391,7 +391,7 @@ impl ConstrainedSolve {
         lambda: &mut DVector<f64>,
     ) -> Result<(), LinalgError> {
         self.used_articulated = false;
-        if !self.reads_mass_matrix() {
+        if !self.reads_mass_matrix() && dynamics.tree_is_current() {
             self.check_shapes(&dynamics.m, phi_q, f, g, x, lambda)?;
             if let Some(mut art) = self.articulated.take() {
                 let done = self.articulated_solve(&mut art, dynamics, phi_q, f, g, x, lambda);

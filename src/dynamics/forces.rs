@@ -193,12 +193,15 @@ impl Forces {
                     }
                 }
                 ForceElement::KineticDamping { c } => {
-                    for i in 0..k {
+                    // row i of M is its column i (M is symmetric to the bit: the
+                    // CRBA writes both triangles), contiguous in column-major storage
+                    let m = dynamics.m.as_slice();
+                    for (o, row) in out.iter_mut().zip(m.chunks_exact(k.max(1))) {
                         let mut v = 0.0;
-                        for j in 0..k {
-                            v += dynamics.m[(i, j)] * qdot[j];
+                        for (mij, qj) in row.iter().zip(qdot) {
+                            v += mij * qj;
                         }
-                        out[i] -= c * v;
+                        *o -= c * v;
                     }
                 }
                 ForceElement::Viscous { coord, c } => out[*coord] -= c * qdot[*coord],

@@ -60,6 +60,9 @@ pub struct Dynamics {
     force: Vec<Force>,
     /// Whether `m` holds M at the q of `tree` (else it is all NaN).
     m_current: bool,
+    /// Whether `tree` is at the q and q̇ of the last evaluation (not after
+    /// compiled terms, [`crate::codegen`]).
+    tree_current: bool,
 }
 
 impl Dynamics {
@@ -76,6 +79,7 @@ impl Dynamics {
             acc: vec![Motion::ZERO; model.bodies.len()],
             force: vec![Force::ZERO; model.bodies.len()],
             m_current: true,
+            tree_current: false,
         }
     }
 
@@ -118,6 +122,17 @@ impl Dynamics {
     /// The assembly reusing `d` where it was computed at (q, q̇); M only if `mass`.
     fn assemble_from(&mut self, model: &Model, d: &Data, qdot: &[f64], mass: bool) {
         let q = d.q.as_slice();
+        if let Some((m, s, qa)) = d.compiled_dynamics_at(q, qdot) {
+            // the generated terms of `d`'s last second-order pass (M with them)
+            self.set_externally(qdot);
+            self.m.as_mut_slice().copy_from_slice(m.as_slice());
+            self.velocity_product
+                .as_mut_slice()
+                .copy_from_slice(s.as_slice());
+            self.qa.as_mut_slice().copy_from_slice(qa.as_slice());
+            return;
+        }
+        self.tree_current = true;
         let Some((poses, cols)) = d.poses_and_columns_at(q) else {
             self.assemble_fresh(model, q, qdot, mass);
             return;
@@ -142,6 +157,7 @@ impl Dynamics {
 
     /// The assembly from the tree recomputed at (q, q̇); M only if `mass`.
     fn assemble_fresh(&mut self, model: &Model, q: &[f64], qdot: &[f64], mass: bool) {
+        self.tree_current = true;
         self.qdot.copy_from_slice(qdot);
         self.tree.update(model, q, qdot);
         self.mass_and_gravity(model, mass);
@@ -179,6 +195,22 @@ impl Dynamics {
             self.m.fill(f64::NAN);
             self.m_current = false;
         }
+    }
+
+    /// Before M, S and Q^A evaluated outside (generated code,
+    /// [`crate::codegen::evaluate_into`]) are written in at velocity `qdot`: M is
+    /// then current, the spatial tree is not (nothing of it is read afterwards: the
+    /// formulations solve with M).
+    pub(crate) fn set_externally(&mut self, qdot: &[f64]) {
+        self.qdot.copy_from_slice(qdot);
+        self.m_current = true;
+        self.tree_current = false;
+    }
+
+    /// Whether [`Dynamics::tree`] belongs to the last evaluation (false after
+    /// compiled terms, which give M, S and Q^A without it).
+    pub fn tree_is_current(&self) -> bool {
+        self.tree_current
     }
 
     /// Whether [`Dynamics::m`] holds M at the last evaluated q (false after

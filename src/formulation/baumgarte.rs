@@ -2,7 +2,8 @@
 //! (KKT) matrix [M Φ_qᵀ; Φ_q 0].
 
 use super::{force_err, Formulation, FormulationKind};
-use super::{forces_read_mass_matrix, forces_read_rows, needs_body_jacobians};
+use super::{forces_read_mass_matrix, forces_read_output_rows, needs_body_jacobians};
+use crate::codegen::CompiledTerms;
 use crate::dynamics::constrained::ConstrainedSolve;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
@@ -12,6 +13,7 @@ use crate::math::linalg::LuWorkspace;
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
+use std::sync::Arc;
 
 /// The Baumgarte-stabilised DAE plant in q (§5.1).
 pub struct BaumgarteSystem<'a> {
@@ -23,8 +25,8 @@ pub struct BaumgarteSystem<'a> {
     pub beta: f64,
     /// Project q and q̇ back onto Φ = 0, Φ_q q̇ = 0 after each accepted step.
     pub project: bool,
-    /// Kinematic data of the last evaluation: Φ and its derivatives always; r, s
-    /// and theirs only when the controller or an input or task force reads them
+    /// Kinematic data of the last evaluation: Φ, r and their derivatives always; s
+    /// and its derivatives only when the controller or a task force reads them
     /// (otherwise they are not evaluated, [`Data::set_output_rows`]).
     pub data: Data,
     /// Dynamics terms of the last evaluation. On the articulated-body path its M is
@@ -49,8 +51,12 @@ pub struct BaumgarteSystem<'a> {
     body_jacobians: bool,
     /// A controller or force element reads M (so it is assembled before them).
     needs_mass_matrix: bool,
-    /// A force element reads r_q or s_q (so the passes evaluate r and s).
-    forces_read_rows: bool,
+    /// A force element reads s_q (so the passes evaluate s).
+    forces_read_output_rows: bool,
+    /// Generated terms of the model ([`BaumgarteSystem::use_compiled_terms`]).
+    compiled: Option<Arc<dyn CompiledTerms>>,
+    /// Whether the last evaluation used them.
+    used_compiled: bool,
 }
 
 impl<'a> BaumgarteSystem<'a> {
@@ -79,8 +85,42 @@ impl<'a> BaumgarteSystem<'a> {
             qbuf: DVector::zeros(k),
             body_jacobians: needs_body_jacobians(forces),
             needs_mass_matrix: forces_read_mass_matrix(forces),
-            forces_read_rows: forces_read_rows(forces),
+            forces_read_output_rows: forces_read_output_rows(forces),
+            compiled: None,
+            used_compiled: false,
         }
+    }
+
+    /// Evaluate Φ, its derivatives, M, S and Q^A (and s with its derivatives) with
+    /// code generated for this model (`compound codegen`, [`crate::codegen`])
+    /// instead of the derivative passes and the recursive dynamics: the same
+    /// numbers to rounding, in one straight-line call. Used on every evaluation
+    /// without a controller (a controller may read more of [`Data`] than the
+    /// generated code gives: with one the generic evaluation runs;
+    /// [`BaumgarteSystem::used_compiled_terms`] says which ran).
+    ///
+    /// # Errors
+    /// Terms generated from another model (fingerprint or dimensions), and forces
+    /// that read the body Jacobians (proximity), which the generated code does not
+    /// give.
+    pub fn use_compiled_terms(&mut self, terms: Arc<dyn CompiledTerms>) -> Result<()> {
+        crate::codegen::check_terms(self.model, &*terms)?;
+        if self.body_jacobians {
+            return Err(Error::numerical(
+                "Baumgarte DAE",
+                "proximity forces read the body Jacobians, which compiled terms do not give",
+                vec![],
+                Some("use the generic evaluation (do not call use_compiled_terms) with proximity forces".into()),
+            ));
+        }
+        self.compiled = Some(terms);
+        Ok(())
+    }
+
+    /// Whether the last [`BaumgarteSystem::acceleration`] evaluated the terms with
+    /// the compiled code ([`BaumgarteSystem::use_compiled_terms`]).
+    pub fn used_compiled_terms(&self) -> bool {
+        self.used_compiled
     }
 
     /// Initial state [q0; q̇0].
@@ -107,6 +147,33 @@ impl<'a> BaumgarteSystem<'a> {
 
     /// q̈ at (t, q, q̇) into `qdd`.
     pub fn acceleration(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) -> Result<()> {
+        let model = self.model;
+        // taken out while the terms are evaluated into `self` (put back below)
+        let compiled = match self.controller {
+            None => self.compiled.take(),
+            Some(_) => None,
+        };
+        self.used_compiled = compiled.is_some();
+        let evaluated = match &compiled {
+            Some(terms) => {
+                let (data, dynamics) = (&mut self.data, &mut self.dynamics);
+                crate::codegen::evaluate_into(model, &**terms, q, qd, data, dynamics)
+            }
+            None => {
+                self.generic_terms(q, qd);
+                Ok(())
+            }
+        };
+        if compiled.is_some() {
+            self.compiled = compiled;
+        }
+        evaluated?;
+        self.forces_and_solve(t, q, qd, qdd)
+    }
+
+    /// Φ, r, s and their derivatives into [`BaumgarteSystem::data`], M, S, Q^A
+    /// into [`BaumgarteSystem::dynamics`], by the passes and recursive algorithms.
+    fn generic_terms(&mut self, q: &[f64], qd: &[f64]) {
         let nc = self.model.nc();
         let model = self.model;
         // The recursive dynamics needs no body Jacobians; only proximity forces do.
@@ -114,10 +181,10 @@ impl<'a> BaumgarteSystem<'a> {
         // gravity) nothing reads Φ, r, s or their derivatives: M, S and Q^A suffice.
         let controlled = self.controller.is_some();
         let constrained_or_driven = nc > 0 || controlled || !self.forces.elements.is_empty();
-        // Only a controller and input or task forces read r and s; the DAE itself
-        // reads Φ and its derivatives.
+        // Only a controller and task forces read s; the DAE itself reads Φ and its
+        // derivatives (and input forces r_q, always current).
         self.data
-            .set_output_rows(controlled || self.forces_read_rows);
+            .set_output_rows(controlled || self.forces_read_output_rows);
         if self.body_jacobians {
             self.data.update_jacobians(model, q);
         } else if constrained_or_driven {
@@ -136,6 +203,12 @@ impl<'a> BaumgarteSystem<'a> {
             (false, true) => self.dynamics.assemble_at(model, q, qd),
             (false, false) => self.dynamics.assemble_terms_at(model, q, qd),
         }
+    }
+
+    /// From the terms: the applied and control forces, then q̈ and λ of the
+    /// augmented system.
+    fn forces_and_solve(&mut self, t: f64, q: &[f64], qd: &[f64], qdd: &mut [f64]) -> Result<()> {
+        let model = self.model;
         self.forces
             .generalized(model, t, q, qd, &self.data, &self.dynamics, &mut self.p)
             .map_err(|e| force_err(e, model, q))?;
@@ -169,15 +242,27 @@ impl<'a> BaumgarteSystem<'a> {
                 Some("a force element or the controller produced it (a limit spring far beyond its limit, a force expression that blows up), or the state itself diverged: reduce the step or check the forces".into()),
             ));
         }
-        let solved = self.solver.solve_tree(
-            model,
-            &mut self.dynamics,
-            &self.data.phi_q,
-            &self.rhs,
-            &self.rhs_c,
-            qdd,
-            &mut self.lambda,
-        );
+        let solved = if self.used_compiled {
+            // M is there, the spatial tree of the articulated-body path is not
+            self.solver.solve(
+                &self.dynamics.m,
+                &self.data.phi_q,
+                &self.rhs,
+                &self.rhs_c,
+                qdd,
+                &mut self.lambda,
+            )
+        } else {
+            self.solver.solve_tree(
+                model,
+                &mut self.dynamics,
+                &self.data.phi_q,
+                &self.rhs,
+                &self.rhs_c,
+                qdd,
+                &mut self.lambda,
+            )
+        };
         if let Err(e) = solved {
             return Err(Error::numerical(
                 "Baumgarte DAE",

@@ -3,6 +3,7 @@
 
 use super::reduced::ReducedEquations;
 use super::{Formulation, FormulationKind};
+use crate::codegen::CompiledTerms;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -10,6 +11,7 @@ use crate::integrate::{OdeSystem, SecondOrderSystem};
 use crate::kinematics::forward_kinematics::ForwardKinematics;
 use crate::model::Model;
 use nalgebra::DVector;
+use std::sync::Arc;
 
 /// The input-space ODE (4.23): f'ᵀMf' ÿ + f'ᵀ(MK − S − Q^A − P) = 0, q = f(y), with
 /// ÿ = r_q q̈ + r''[q̇, q̇] from q̈ of the constrained system (`src/formulation/reduced.rs`).
@@ -17,7 +19,9 @@ use nalgebra::DVector;
 pub struct InputSpaceSystem<'a> {
     model: &'a Model,
     forces: &'a Forces,
-    /// Forward kinematics solver (warm-started).
+    /// Forward kinematics solver (warm-started). Its data holds Φ, r and their
+    /// derivatives at the last evaluation; s and its derivatives only when a task
+    /// force reads them (otherwise they are not evaluated, [`crate::Data::set_output_rows`]).
     pub fk: ForwardKinematics,
     /// Dynamics terms of the last evaluation.
     pub dynamics: Dynamics,
@@ -34,6 +38,9 @@ impl<'a> InputSpaceSystem<'a> {
         let k = model.nq();
         let mut fk = ForwardKinematics::new(model, q0);
         fk.opts.body_jacobians = super::needs_body_jacobians(forces);
+        // the ODE reads Φ, r and their derivatives; s only for task forces
+        fk.data
+            .set_output_rows(super::forces_read_output_rows(forces));
         InputSpaceSystem {
             model,
             forces,
@@ -44,6 +51,19 @@ impl<'a> InputSpaceSystem<'a> {
             kterm: DVector::zeros(k),
             reduced: ReducedEquations::new(model, forces),
         }
+    }
+
+    /// Evaluate the kinematic and dynamics terms with code generated for this
+    /// model (`compound codegen`, [`crate::codegen`], [`crate::Data::use_compiled_terms`])
+    /// instead of the derivative passes and the recursive dynamics: the same
+    /// numbers to rounding.
+    ///
+    /// # Errors
+    /// Terms generated from another model, and forces that read the body
+    /// Jacobians (proximity), which the generated code does not give.
+    pub fn use_compiled_terms(&mut self, terms: Arc<dyn CompiledTerms>) -> Result<()> {
+        super::refuse_compiled_with_body_jacobians(self.forces, "input-space ODE")?;
+        self.fk.data.use_compiled_terms(self.model, terms)
     }
 
     /// Initial state [y0; ẏ0] from (q0, q̇0).
@@ -80,7 +100,7 @@ impl OdeSystem for InputSpaceSystem<'_> {
             &mut self.p,
             ("input-space ODE", "f'ᵀ M f'"),
         )?;
-        self.reduced.map_rows(0, &data.r_q, &data.r_dd);
+        self.reduced.map_inputs(self.model, &data.r_dd);
         dxdt[..n].copy_from_slice(&x[n..]);
         dxdt[n..].copy_from_slice(self.reduced.rhs.as_slice());
         Ok(())

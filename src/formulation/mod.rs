@@ -122,14 +122,30 @@ fn needs_body_jacobians(forces: &Forces) -> bool {
         .any(|e| matches!(e, crate::dynamics::forces::ForceElement::Proximity))
 }
 
-/// Whether a force element reads the inputs' or outputs' rows of [`Data`] (r_q, s_q:
-/// input and task forces).
-fn forces_read_rows(forces: &Forces) -> bool {
+/// The error for compiled terms with forces that read the body Jacobians.
+fn refuse_compiled_with_body_jacobians(forces: &Forces, formulation: &str) -> Result<()> {
+    if needs_body_jacobians(forces) {
+        return Err(Error::numerical(
+            formulation,
+            "proximity forces read the body Jacobians, which compiled terms do not give",
+            vec![],
+            Some(
+                "use the generic evaluation (do not call use_compiled_terms) with proximity forces"
+                    .into(),
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Whether a force element reads the outputs' rows of [`Data`] (s_q: task forces;
+/// the inputs' r_q is always current, [`Data::set_output_rows`]).
+fn forces_read_output_rows(forces: &Forces) -> bool {
     use crate::dynamics::forces::ForceElement;
     forces
         .elements
         .iter()
-        .any(|e| matches!(e, ForceElement::Input { .. } | ForceElement::Task { .. }))
+        .any(|e| matches!(e, ForceElement::Task { .. }))
 }
 
 /// Whether a force element reads M from [`Dynamics`] (kinetic damping −c M q̇).

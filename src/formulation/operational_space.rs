@@ -3,6 +3,7 @@
 
 use super::reduced::ReducedEquations;
 use super::{Formulation, FormulationKind};
+use crate::codegen::CompiledTerms;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
@@ -11,6 +12,7 @@ use crate::kinematics::chart::ChartTracker;
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::DVector;
+use std::sync::Arc;
 
 /// The operational-space ODE (4.35) in w = (z, v):
 /// HᵀMH ẅ + Hᵀ(ME − S − Q^A − P) = 0, on charts with transitions, with
@@ -43,6 +45,19 @@ impl<'a> OperationalSpaceSystem<'a> {
             p: DVector::zeros(k),
             reduced: ReducedEquations::new(model, forces),
         })
+    }
+
+    /// Evaluate the kinematic and dynamics terms with code generated for this
+    /// model (`compound codegen`, [`crate::codegen`], [`crate::Data::use_compiled_terms`])
+    /// instead of the derivative passes and the recursive dynamics: the same
+    /// numbers to rounding.
+    ///
+    /// # Errors
+    /// Terms generated from another model, and forces that read the body
+    /// Jacobians (proximity), which the generated code does not give.
+    pub fn use_compiled_terms(&mut self, terms: Arc<dyn CompiledTerms>) -> Result<()> {
+        super::refuse_compiled_with_body_jacobians(self.forces, "operational-space ODE")?;
+        self.tracker.eval.data.use_compiled_terms(self.model, terms)
     }
 
     /// Initial state [w0; ẇ0] = [s(q0); v̄ + Vᵀ(q0 − q̄); s_q q̇0; Vᵀ q̇0] on the current chart.

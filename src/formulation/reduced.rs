@@ -117,9 +117,30 @@ impl ReducedEquations {
     /// ẍ_{start + i} = Σ_j a_ij q̈_j + c_i for the rows of `a` (the rows of r_q or s_q
     /// and r''[q̇, q̇] or s''[q̇, q̇]).
     pub(crate) fn map_rows(&mut self, start: usize, a: &DMatrix<f64>, c: &DVector<f64>) {
-        for i in 0..a.nrows() {
-            let v: f64 = a.row(i).iter().zip(&self.qdd).map(|(a, q)| a * q).sum();
-            self.rhs[start + i] = v + c[i];
+        let n = a.nrows();
+        if n == 0 {
+            return;
+        }
+        // column by column (contiguous), each row's sum in the order of j, from the
+        // start of an f64 sum: the numbers of Σ_j a_ij q̈_j written row by row
+        let out = &mut self.rhs.as_mut_slice()[start..start + n];
+        out.fill(std::iter::empty::<f64>().sum());
+        for (col, &qj) in a.as_slice().chunks_exact(n).zip(&self.qdd) {
+            for (o, &aij) in out.iter_mut().zip(col) {
+                *o += aij * qj;
+            }
+        }
+        for (o, &ci) in out.iter_mut().zip(c.iter()) {
+            *o += ci;
+        }
+    }
+
+    /// ÿ_i = q̈_{c_i} + r''_i for the inputs (y_i = q_{c_i}): the rows of r_q are
+    /// rows of the identity ([`Data::set_output_rows`]), so this is
+    /// [`ReducedEquations::map_rows`] for r_q without its products with zeros.
+    pub(crate) fn map_inputs(&mut self, model: &Model, r_dd: &DVector<f64>) {
+        for ((x, c), &a) in self.rhs.iter_mut().zip(&model.inputs).zip(r_dd.iter()) {
+            *x = self.qdd[c.0] + a;
         }
     }
 

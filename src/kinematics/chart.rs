@@ -552,9 +552,14 @@ impl ChartTracker {
         reason: TransitionReason,
     ) -> Result<()> {
         let opts = self.eval.opts;
+        let compiled = self.eval.data.compiled_terms().cloned();
         self.chart = Chart::new(model, q)?;
         self.eval = ChartEvaluator::new(model, &self.chart);
         self.eval.opts = opts;
+        if let Some(terms) = compiled {
+            // the same model: the terms stay
+            self.eval.data.keep_compiled_terms(terms);
+        }
         self.transitions += 1;
         self.reasons.push(reason);
         Ok(())

@@ -1,9 +1,16 @@
 //! Forward kinematics q = f(y) (Eqs. 4.4–4.7): Newton on Ω(q, y) = [Φ(q); r(q) − y] = 0,
 //! warm-started from the last solution, with f'(y) = Ω_q⁻¹[0; I] (Eq. 4.20) and the
 //! acceleration term K(y, ẏ) = −Ω_q⁻¹[Φ''[q̇, q̇]; r''[q̇, q̇]] (docs/equations.md, Eq. 4.22).
+//!
+//! The inputs are coordinates (y = q_I, I the input coordinates), so r_q is rows of
+//! the identity and Ω_q x = [a; b] splits: x_I = b and A x_D = a − Φ_q[:, I] b, with
+//! D the other (dependent) coordinates and A = Φ_q[:, D] the nc × nc block
+//! (det Ω_q = ± det A: Ω_q is singular exactly when A is). Ω_q is factored through
+//! A alone (`InputPartition`; the partition into independent and dependent
+//! coordinates of Wehage & Haug, J. Mech. Des. 104(1), 1982), nc³/3 instead of k³/3.
 
 use crate::error::{Error, Result};
-use crate::math::linalg::LuWorkspace;
+use crate::math::linalg::{LinalgError, LuWorkspace};
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -44,8 +51,7 @@ pub struct ForwardKinematics {
     pub data: Data,
     /// Current configuration (the warm start of the next solve).
     pub q: DVector<f64>,
-    omega_q: DMatrix<f64>,
-    lu: LuWorkspace,
+    lu: InputPartition,
     rhs: DVector<f64>,
     /// Newton iterations of the last solve.
     pub last_iterations: usize,
@@ -55,13 +61,12 @@ impl ForwardKinematics {
     /// A solver warm-started at `q0`.
     pub fn new(model: &Model, q0: &[f64]) -> Self {
         let k = model.nq();
-        let mut lu = LuWorkspace::new(k);
-        let _ = lu.set_tolerance(ForwardOptions::default().singular_tol);
+        let mut lu = InputPartition::new(model);
+        let _ = lu.lu.set_tolerance(ForwardOptions::default().singular_tol);
         ForwardKinematics {
             opts: ForwardOptions::default(),
             data: Data::new(model),
             q: DVector::from_column_slice(q0),
-            omega_q: DMatrix::zeros(k, k),
             lu,
             rhs: DVector::zeros(k),
             last_iterations: 0,
@@ -81,15 +86,18 @@ impl ForwardKinematics {
     /// and `self.data` holds Jacobians at it (Φ_q, r_q, s_q, and the body
     /// Jacobians if [`ForwardOptions::body_jacobians`]); returns the Newton iterations used.
     pub fn solve(&mut self, model: &Model, y: &[f64]) -> Result<usize> {
-        if self.lu.tolerance() != self.opts.singular_tol {
-            self.lu.set_tolerance(self.opts.singular_tol).map_err(|e| {
-                Error::numerical(
-                    "forward kinematics",
-                    e.to_string(),
-                    vec![],
-                    Some("singular_tol must be positive and finite".into()),
-                )
-            })?;
+        if self.lu.lu.tolerance() != self.opts.singular_tol {
+            self.lu
+                .lu
+                .set_tolerance(self.opts.singular_tol)
+                .map_err(|e| {
+                    Error::numerical(
+                        "forward kinematics",
+                        e.to_string(),
+                        vec![],
+                        Some("singular_tol must be positive and finite".into()),
+                    )
+                })?;
         }
         let nc = model.nc();
         let n = model.ny();
@@ -115,8 +123,7 @@ impl ForwardKinematics {
                     None,
                 ));
             }
-            self.data.omega_q_into(&mut self.omega_q);
-            if self.lu.factor(&self.omega_q).is_err() {
+            if self.lu.factor(&self.data.phi_q).is_err() {
                 return Err(self.singular_error(model, "LU pivot below tolerance"));
             }
             if res <= self.opts.tol {
@@ -139,16 +146,29 @@ impl ForwardKinematics {
         ))
     }
 
-    /// f'(y) = Ω_q⁻¹ [0; I_n] (k × n) at the last solution, into `out`.
+    /// f'(y) = Ω_q⁻¹ [0; I_n] (k × n) at the last solution, into `out` (it
+    /// allocates its scratch: not for the per-step path, which needs only
+    /// [`ForwardKinematics::k_term_into`]).
     pub fn f_prime_into(&self, model: &Model, out: &mut DMatrix<f64>) -> Result<()> {
-        let nc = model.nc();
-        out.fill(0.0);
-        for i in 0..model.ny() {
-            out[(nc + i, i)] = 1.0;
+        let (k, nc, n) = (model.nq(), model.nc(), model.ny());
+        if out.shape() != (k, n) {
+            return Err(Error::numerical(
+                "forward kinematics",
+                format!("f'(y) is {k} × {n}, the matrix given is {:?}", out.shape()),
+                vec![],
+                None,
+            ));
         }
-        self.lu
-            .solve_matrix_in_place(out)
-            .map_err(|_| self.singular_error(model, "f'(y)"))
+        let mut lu = self.lu.clone();
+        let mut col = vec![0.0; k];
+        for j in 0..n {
+            col.fill(0.0);
+            col[nc + j] = 1.0;
+            lu.solve_in_place(&mut col)
+                .map_err(|_| self.singular_error(model, "f'(y)"))?;
+            out.column_mut(j).copy_from_slice(&col);
+        }
+        Ok(())
     }
 
     /// K(y, ẏ) = −Ω_q⁻¹ [Φ''[q̇, q̇]; r''[q̇, q̇]] with q̇ = f'(y) ẏ (docs/equations.md), into `out`;
@@ -179,5 +199,91 @@ impl ForwardKinematics {
         self.lu
             .solve_in_place(out.as_mut_slice())
             .map_err(|_| self.singular_error(model, "K"))
+    }
+}
+
+/// Ω_q = [Φ_q; r_q] for inputs that are coordinates, factored through the block
+/// A = Φ_q[:, D] of the dependent coordinates D (module docs).
+#[derive(Debug, Clone)]
+struct InputPartition {
+    /// The input coordinates I, in the order of y.
+    inputs: Vec<usize>,
+    /// The other coordinates D, increasing (A's columns).
+    dependent: Vec<usize>,
+    /// A = Φ_q[:, D] (nc × nc), the matrix factored.
+    a: DMatrix<f64>,
+    /// Φ_q[:, I] at the factorisation (nc × n).
+    phi_qi: DMatrix<f64>,
+    /// LU of A (pivot threshold: [`ForwardOptions::singular_tol`] × max |A|).
+    lu: LuWorkspace,
+    /// Scratch: the input rows of a right-hand side.
+    y: Vec<f64>,
+    /// Whether the inputs are n distinct coordinates and D has nc (else Ω_q is
+    /// singular: an input listed twice).
+    square: bool,
+}
+
+impl InputPartition {
+    fn new(model: &Model) -> Self {
+        let (k, nc, n) = (model.nq(), model.nc(), model.ny());
+        let inputs: Vec<usize> = model.inputs.iter().map(|c| c.0).collect();
+        let dependent: Vec<usize> = (0..k).filter(|c| !inputs.contains(c)).collect();
+        let square = dependent.len() == nc;
+        let d = dependent.len();
+        InputPartition {
+            inputs,
+            dependent,
+            a: DMatrix::zeros(nc, d),
+            phi_qi: DMatrix::zeros(nc, n),
+            lu: LuWorkspace::new(if square { nc } else { 0 }),
+            y: vec![0.0; n],
+            square,
+        }
+    }
+
+    /// Factor Ω_q through A, from Φ_q (nc × k).
+    fn factor(&mut self, phi_q: &DMatrix<f64>) -> Result<(), LinalgError> {
+        if !self.square {
+            return Err(LinalgError::Singular {
+                pivot_index: 0,
+                pivot: 0.0,
+                threshold: 0.0,
+            });
+        }
+        for (j, &c) in self.dependent.iter().enumerate() {
+            self.a.column_mut(j).copy_from(&phi_q.column(c));
+        }
+        for (j, &c) in self.inputs.iter().enumerate() {
+            self.phi_qi.column_mut(j).copy_from(&phi_q.column(c));
+        }
+        self.lu.factor(&self.a)
+    }
+
+    /// Ω_q x = b in place: `b` holds [a; y] (constraint rows, then input rows) and
+    /// receives x by coordinate.
+    fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), LinalgError> {
+        let nc = self.a.nrows();
+        let (a, y) = b.split_at_mut(nc);
+        self.y.copy_from_slice(y);
+        // a − Φ_q[:, I] y, in place in b[..nc] (column-major: one column per input)
+        if nc > 0 {
+            for (col, &yj) in self.phi_qi.as_slice().chunks_exact(nc).zip(&self.y) {
+                if yj != 0.0 {
+                    for (bi, &p) in a.iter_mut().zip(col) {
+                        *bi -= p * yj;
+                    }
+                }
+            }
+        }
+        self.lu.solve_in_place(&mut b[..nc])?;
+        // scatter: x_D from b[..nc], x_I = y (D increasing: from the last down,
+        // each target at or after its source)
+        for (i, &c) in self.dependent.iter().enumerate().rev() {
+            b[c] = b[i];
+        }
+        for (&c, &yj) in self.inputs.iter().zip(&self.y) {
+            b[c] = yj;
+        }
+        Ok(())
     }
 }

@@ -4,6 +4,7 @@
 //! numbers, the body poses they read are seeded from the joint motion columns,
 //! [`crate::model::columns`]). None of them allocates.
 
+use crate::codegen::{CompiledTerms, TermsOut};
 use crate::kinematics::maps::{
     body_poses, body_poses_sparse, com_position, leading_rows, stacked, stacked_rows, CHUNK, D8,
 };
@@ -15,6 +16,7 @@ use crate::model::sparsity::Sparsity;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
 use num_dual::Dual2_64;
+use std::sync::Arc;
 
 /// Evaluation results and scratch space for one model (Pinocchio's Model/Data split).
 ///
@@ -110,6 +112,22 @@ pub struct Data {
     cols: Vec<Motion>,
     vel: Vec<Motion>,
     acc: Vec<Motion>,
+    /// Generated terms that evaluate the passes ([`Data::use_compiled_terms`]).
+    compiled: Option<Arc<dyn CompiledTerms>>,
+    /// M, S and Q^A of the last compiled second-order pass, at (`q`, `compiled_a`)
+    /// when `compiled_dynamics` ([`Data::compiled_dynamics_at`]).
+    compiled_m: DMatrix<f64>,
+    compiled_vp: DVector<f64>,
+    compiled_qa: DVector<f64>,
+    compiled_a: Vec<f64>,
+    compiled_dynamics: bool,
+    /// Whether the poses, centres of mass and body terms hold the values of a
+    /// generic pass (a compiled pass sets them to NaN, [`Data::forget_body_fields`]).
+    body_fields_current: bool,
+    /// Whether the body Jacobians were set to NaN by a compiled pass (a generic
+    /// pass that fills them zeroes them first: it writes only the structural
+    /// nonzeros).
+    body_jacobians_nan: bool,
 }
 
 /// How [`Data`] differentiates the body poses for the rows of [Φ; r; s].
@@ -272,6 +290,16 @@ impl<'a> JacobianRows<'a> {
     }
 }
 
+/// r_q (n × k) of inputs that are coordinates, y_i = q_{c_i}: a one in row i,
+/// column c_i (constant; the passes that evaluate the input rows write the same).
+fn input_jacobian(model: &Model) -> DMatrix<f64> {
+    let mut r_q = DMatrix::zeros(model.ny(), model.nq());
+    for (i, c) in model.inputs.iter().enumerate() {
+        r_q[(i, c.0)] = 1.0;
+    }
+    r_q
+}
+
 /// The number of stacked rows [Φ; r; s] a pass evaluates: all, or Φ's alone.
 fn stacked_row_count(model: &Model, all: bool) -> usize {
     if all {
@@ -370,7 +398,7 @@ impl Data {
             r: DVector::zeros(n),
             s: DVector::zeros(m),
             phi_q: DMatrix::zeros(nc, k),
-            r_q: DMatrix::zeros(n, k),
+            r_q: input_jacobian(model),
             s_q: DMatrix::zeros(m, k),
             rot: vec![Pose::<f64>::identity().rot; nb],
             origin: vec![[0.0; 3]; nb],
@@ -412,17 +440,27 @@ impl Data {
             cols: vec![Motion::ZERO; k],
             vel: vec![Motion::ZERO; nb],
             acc: vec![Motion::ZERO; nb],
+            compiled: None,
+            compiled_m: DMatrix::zeros(k, k),
+            compiled_vp: DVector::zeros(k),
+            compiled_qa: DVector::zeros(k),
+            compiled_a: vec![0.0; k],
+            compiled_dynamics: false,
+            body_fields_current: true,
+            body_jacobians_nan: false,
         }
     }
 
-    /// Whether the evaluation passes evaluate the inputs r and outputs s with Φ (the
+    /// Whether the evaluation passes evaluate the outputs s with Φ and r (the
     /// default, true). With false, the column passes ([`Data::update_values`],
     /// [`Data::update_kinematic_jacobians`], [`Data::update_jacobians`],
-    /// [`Data::update_second_order`]) compute Φ, Φ_q, Φ'' and Φ_q q̇ only, and r, s,
-    /// r_q, s_q, r'', s'' and s_q q̇ keep the values of the last pass that computed
-    /// them (the passes through the tree, for spherical joints, still compute
-    /// everything). For a caller that reads nothing of r and s: the Baumgarte DAE
-    /// without a controller or input and task forces.
+    /// [`Data::update_second_order`]) compute Φ, Φ_q, Φ'' and Φ_q q̇ in dual
+    /// numbers, r directly (the inputs are coordinates: r = q\[inputs\], with the
+    /// constant r_q and r'' = 0 that every pass gives), and s, s_q, s'' and s_q q̇
+    /// keep the values of the last pass that computed them (the passes through the
+    /// tree, for spherical joints, still compute everything). For a caller that
+    /// reads nothing of s: the Baumgarte DAE without a controller or task forces,
+    /// and the input-space ODE without task forces.
     pub fn set_output_rows(&mut self, on: bool) {
         self.output_rows = on;
     }
@@ -444,11 +482,157 @@ impl Data {
         self.path
     }
 
+    /// Evaluate the passes with code generated for this model (`compound codegen`,
+    /// [`crate::codegen`]): [`Data::update_values`] and
+    /// [`Data::update_kinematic_jacobians`] give Φ, Φ_q, r, r_q, s and s_q from
+    /// its position-level part, [`Data::update_second_order`] Φ_q a, Φ''[a, a], s_q a
+    /// and s''[a, a] (with M, S and Q^A at (q, a), which
+    /// [`crate::dynamics::Dynamics::assemble`] then takes), the same numbers to
+    /// rounding. They do not give the body poses, centres of mass, body Jacobians
+    /// and per-body second-order terms: those are NaN after a compiled pass.
+    /// [`Data::update_jacobians`] (body Jacobians wanted) and the dense passes
+    /// still run the generic evaluation.
+    ///
+    /// # Errors
+    /// Terms generated from another model (fingerprint or dimensions).
+    pub fn use_compiled_terms(
+        &mut self,
+        model: &Model,
+        terms: Arc<dyn CompiledTerms>,
+    ) -> crate::error::Result<()> {
+        crate::codegen::check_terms(model, &*terms)?;
+        self.compiled = Some(terms);
+        self.compiled_dynamics = false;
+        Ok(())
+    }
+
+    /// [`Data::use_compiled_terms`] for terms already checked against the model.
+    pub(crate) fn keep_compiled_terms(&mut self, terms: Arc<dyn CompiledTerms>) {
+        self.compiled = Some(terms);
+        self.compiled_dynamics = false;
+    }
+
+    /// The generated terms in use, if any ([`Data::use_compiled_terms`]).
+    pub fn compiled_terms(&self) -> Option<&Arc<dyn CompiledTerms>> {
+        self.compiled.as_ref()
+    }
+
+    /// Position-level compiled pass at q (Φ, Φ_q, r, s, s_q); false without
+    /// compiled terms.
+    fn compiled_position(&mut self, model: &Model, q: &[f64]) -> bool {
+        let Some(terms) = self.compiled.take() else {
+            return false;
+        };
+        self.set_externally(model, q);
+        self.forget_body_fields();
+        self.compiled_dynamics = false;
+        terms.evaluate_position(q, &mut self.terms_out());
+        self.compiled = Some(terms);
+        true
+    }
+
+    /// The compiled second-order pass at (q, a), with M, S and Q^A; false without
+    /// compiled terms.
+    fn compiled_second_order(&mut self, model: &Model, q: &[f64], a: &[f64]) -> bool {
+        let Some(terms) = self.compiled.take() else {
+            return false;
+        };
+        self.set_externally(model, q);
+        self.forget_body_fields();
+        terms.evaluate(q, a, &mut self.terms_out());
+        self.compiled_a.copy_from_slice(a);
+        self.compiled_dynamics = true;
+        self.compiled = Some(terms);
+        true
+    }
+
+    /// Where the generated code writes, in this data.
+    fn terms_out(&mut self) -> TermsOut<'_> {
+        TermsOut {
+            phi: self.phi.as_mut_slice(),
+            phi_q: self.phi_q.as_mut_slice(),
+            phi_d: self.phi_d.as_mut_slice(),
+            phi_dd: self.phi_dd.as_mut_slice(),
+            s: self.s.as_mut_slice(),
+            s_q: self.s_q.as_mut_slice(),
+            s_d: self.s_d.as_mut_slice(),
+            s_dd: self.s_dd.as_mut_slice(),
+            m: self.compiled_m.as_mut_slice(),
+            velocity_product: self.compiled_vp.as_mut_slice(),
+            qa: self.compiled_qa.as_mut_slice(),
+        }
+    }
+
+    /// M, S and Q^A of the last compiled second-order pass, if it was at (`q`, `a`).
+    pub(crate) fn compiled_dynamics_at(
+        &self,
+        q: &[f64],
+        a: &[f64],
+    ) -> Option<(&DMatrix<f64>, &DVector<f64>, &DVector<f64>)> {
+        (self.compiled_dynamics && self.q.as_slice() == q && self.compiled_a == a).then_some((
+            &self.compiled_m,
+            &self.compiled_vp,
+            &self.compiled_qa,
+        ))
+    }
+
+    /// What a compiled pass does not give set to NaN (once after generic passes):
+    /// rotations, origins, centres of mass, body Jacobians, per-body terms.
+    fn forget_body_fields(&mut self) {
+        if !self.body_fields_current {
+            return;
+        }
+        self.body_fields_current = false;
+        let nan3 = [f64::NAN; 3];
+        self.rot.fill([nan3; 3]);
+        for v in [
+            &mut self.origin,
+            &mut self.com,
+            &mut self.omega,
+            &mut self.v_com,
+            &mut self.jw_dot_a,
+            &mut self.jv_dot_a,
+        ] {
+            v.fill(nan3);
+        }
+        self.body_terms_current = false;
+        self.jv.fill(f64::NAN);
+        self.jw.fill(f64::NAN);
+        self.body_jacobians_nan = true;
+    }
+
     /// Values only (f64 pass): Φ, r, s, body poses and centres of mass.
     pub fn update_values(&mut self, model: &Model, q: &[f64]) {
+        if self.compiled_position(model, q) {
+            return;
+        }
         self.update_poses(model, q);
         self.rows_at_poses(model, q);
+        self.inputs_unless_evaluated(model, q);
         self.values_at_q = true;
+    }
+
+    /// Before terms evaluated outside the passes are written in (generated code,
+    /// [`crate::codegen::evaluate_into`]): the configuration and r = q[inputs] set,
+    /// and the poses, columns and body motions of earlier passes no longer reused.
+    pub(crate) fn set_externally(&mut self, model: &Model, q: &[f64]) {
+        self.q.copy_from_slice(q);
+        for (r, c) in self.r.iter_mut().zip(&model.inputs) {
+            *r = q[c.0];
+        }
+        self.values_at_q = false;
+        self.columns_at_q = false;
+        self.bias_valid = false;
+    }
+
+    /// r = q[inputs] when the passes do not evaluate the rows after Φ
+    /// ([`Data::set_output_rows`]); r_q and r'' are constant (set by [`Data::new`]).
+    fn inputs_unless_evaluated(&mut self, model: &Model, q: &[f64]) {
+        if !self.output_rows {
+            for (r, c) in self.r.iter_mut().zip(&model.inputs) {
+                *r = q[c.0];
+            }
+        }
     }
 
     /// Φ, r, s by an f64 pass of the rows at the poses of [`Data::update_poses`].
@@ -464,6 +648,8 @@ impl Data {
     /// when the last pass was [`Data::update_values`] at this q; what depends on
     /// more than q is marked stale either way.
     fn update_poses(&mut self, model: &Model, q: &[f64]) {
+        self.body_fields_current = true;
+        self.compiled_dynamics = false;
         self.columns_at_q = false;
         self.bias_valid = false;
         self.body_terms_wanted = true;
@@ -504,6 +690,14 @@ impl Data {
     /// tree instead (only through the bodies that depend on it and that the rows
     /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
+        if !bodies && self.compiled_position(model, q) {
+            return;
+        }
+        if bodies && std::mem::take(&mut self.body_jacobians_nan) {
+            // the passes write the structural nonzeros only
+            self.jv.fill(0.0);
+            self.jw.fill(0.0);
+        }
         self.update_poses(model, q);
         self.body_terms_wanted = bodies;
         joint_columns(model, &self.posesf, &mut self.cols);
@@ -520,6 +714,7 @@ impl Data {
         if !values_from_jets {
             self.rows_at_poses(model, q);
         }
+        self.inputs_unless_evaluated(model, q);
     }
 
     /// Whether the model differentiates in one narrow column chunk (k ≤ [`NARROW`],
@@ -681,6 +876,12 @@ impl Data {
     /// as the test oracle of the sparse passes of [`Data::update_jacobians`].
     #[doc(hidden)]
     pub fn update_jacobians_dense(&mut self, model: &Model, q: &[f64]) {
+        if std::mem::take(&mut self.body_jacobians_nan) {
+            self.jv.fill(0.0);
+            self.jw.fill(0.0);
+        }
+        self.body_fields_current = true;
+        self.compiled_dynamics = false;
         let bodies = true;
         let k = model.nq();
         self.q.copy_from_slice(q);
@@ -753,6 +954,9 @@ impl Data {
     /// ([`Data::update_second_order_dense`]).
     pub fn update_second_order(&mut self, model: &Model, q: &[f64], a: &[f64]) {
         self.bias_valid = false;
+        if self.compiled_second_order(model, q, a) {
+            return;
+        }
         if self.sparsity.spherical || self.path == DerivativePath::TreeJets {
             self.update_second_order_dense(model, q, a);
             return;
@@ -838,6 +1042,7 @@ impl Data {
     #[doc(hidden)]
     pub fn update_second_order_dense(&mut self, model: &Model, q: &[f64], a: &[f64]) {
         self.body_terms_current = true;
+        self.compiled_dynamics = false;
         for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
             *d = Dual2_64::new(qi, ai, 0.0);
         }

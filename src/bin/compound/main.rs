@@ -3,6 +3,7 @@
 
 mod bench;
 mod check;
+mod codegen;
 mod fk;
 mod ik;
 mod plot;
@@ -50,6 +51,8 @@ enum Cmd {
     Bench(bench::Args),
     /// Run a scenario over a grid or random samples of overrides, in parallel: DIR/sweep.csv.
     Sweep(sweep::Args),
+    /// Write the model's terms (M, S, Q^A, Φ, s and their derivatives) as straight-line Rust.
+    Codegen(codegen::Args),
 }
 
 fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
@@ -64,6 +67,7 @@ fn run(cli: Cli, stdout: &mut impl Write) -> Result<(), Failure> {
         Cmd::View(a) => view::run(a)?,
         Cmd::Bench(a) => bench::run(a, stdout)?,
         Cmd::Sweep(a) => sweep::run(a)?,
+        Cmd::Codegen(a) => codegen::run(a, stdout)?,
     }
     stdout.flush()?;
     Ok(())
