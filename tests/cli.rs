@@ -371,3 +371,43 @@ fn check_on_an_open_tree_names_the_missing_constraints() {
     assert!(!text.contains("inf"), "{text}");
     assert!(text.contains("min singular value of Omega_q(q0)"), "{text}");
 }
+
+/// `compound codegen` writes the generated terms where asked, named after the
+/// model; an unsupported model (a spherical joint) or a bad type name writes
+/// nothing and exits nonzero with the reason.
+#[test]
+fn codegen_writes_the_terms_or_nothing() {
+    let dir = std::env::temp_dir().join(format!("compound-codegen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("loader.rs");
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/models/material_loader.yaml");
+    let (ok, stdout, stderr) = run_cli(&["codegen", model, "--out", out.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    assert!(stdout.contains("type MaterialLoader"), "{stdout}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("impl compound::codegen::CompiledTerms for MaterialLoader"));
+    let shipped = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/benches/generated/material_loader.rs"
+    );
+    assert_eq!(text, std::fs::read_to_string(shipped).unwrap());
+    let spherical = concat!(env!("CARGO_MANIFEST_DIR"), "/models/spatial_loop.yaml");
+    let other = dir.join("spatial.rs");
+    let (ok, _, stderr) = run_cli(&["codegen", spherical, "--out", other.to_str().unwrap()]);
+    assert!(!ok && stderr.contains("spherical"), "{stderr}");
+    assert!(
+        !other.exists(),
+        "nothing is written for an unsupported model"
+    );
+    let (ok, _, stderr) = run_cli(&[
+        "codegen",
+        model,
+        "--out",
+        other.to_str().unwrap(),
+        "--name",
+        "not a type",
+    ]);
+    assert!(!ok && stderr.contains("not a Rust type name"), "{stderr}");
+    assert!(!other.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

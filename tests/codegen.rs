@@ -31,7 +31,7 @@ fn generic(model: &Model, q: &[f64], qd: &[f64]) -> (Data, Dynamics) {
 fn compiled(model: &Model, terms: &dyn CompiledTerms, q: &[f64], qd: &[f64]) -> (Data, Dynamics) {
     let mut d = Data::new(model);
     let mut dy = Dynamics::new(model);
-    codegen::evaluate_into(model, terms, q, qd, &mut d, &mut dy).unwrap();
+    codegen::evaluate_into(model, terms, (q, qd), true, &mut d, &mut dy).unwrap();
     (d, dy)
 }
 

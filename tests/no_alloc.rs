@@ -11,6 +11,10 @@ use compound::dynamics::Dynamics;
 use compound::formulation::{BaumgarteSystem, InputSpaceSystem, OperationalSpaceSystem};
 use compound::integrate::OdeSystem;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::Arc;
+
+#[path = "../benches/generated/material_loader.rs"]
+mod material_loader;
 use std::cell::Cell;
 
 struct Counting;
@@ -121,4 +125,30 @@ fn articulated_path_allocates_nothing() {
             assert_eq!(rhs_allocations(&mut os, &x), 0, "{name}: operational space");
         }
     }
+}
+
+/// With compiled terms (`compound codegen`) the three right-hand sides allocate
+/// nothing either, and they run the generated code.
+#[test]
+fn compiled_terms_allocate_nothing() {
+    let model = load("material_loader.yaml");
+    let forces = Forces {
+        elements: vec![Forces::limits_from_model(&model, 100.0, 0.01)],
+    };
+    let terms = Arc::new(material_loader::MaterialLoader);
+    let q0 = model.q_guess.clone();
+    let qd = compound::formulation::qdot_from_input_velocity(&model, &q0, &[0.1; 5]).unwrap();
+    let mut bs = BaumgarteSystem::new(&model, &forces);
+    bs.use_compiled_terms(terms.clone()).unwrap();
+    let x = bs.initial_state(&q0, &qd);
+    assert_eq!(rhs_allocations(&mut bs, &x), 0, "Baumgarte");
+    assert!(bs.used_compiled_terms());
+    let mut is = InputSpaceSystem::new(&model, &forces, &q0);
+    is.use_compiled_terms(terms.clone()).unwrap();
+    let x = is.initial_state(&q0, &qd);
+    assert_eq!(rhs_allocations(&mut is, &x), 0, "input space");
+    let mut os = OperationalSpaceSystem::new(&model, &forces, &q0).unwrap();
+    os.use_compiled_terms(terms).unwrap();
+    let x = os.initial_state(&q0, &qd);
+    assert_eq!(rhs_allocations(&mut os, &x), 0, "operational space");
 }

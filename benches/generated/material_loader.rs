@@ -9,9 +9,9 @@ pub struct MaterialLoader;
 #[rustfmt::skip]
 #[allow(clippy::all, clippy::pedantic, unused_variables, unused_parens)]
 impl compound::codegen::CompiledTerms for MaterialLoader {
-fn fingerprint(&self) -> u64 { 0x5e279f1c85aab9a4 }
+fn fingerprint(&self) -> u64 { 0x98a75d67b06f3fab }
 fn dims(&self) -> compound::codegen::TermDims { compound::codegen::TermDims { k: 7, nc: 2, m: 3 } }
-fn evaluate_position(&self, q: &[f64], o: &mut compound::codegen::TermsOut<'_>) {
+fn evaluate_position(&self, q: &[f64], outputs: bool, o: &mut compound::codegen::TermsOut<'_>) {
 let q = &q[..7];
 let v1 = q[0];
 let v2 = q[1];
@@ -124,6 +124,7 @@ f[10] = 0.0;
 f[11] = v103;
 f[12] = 0.0;
 f[13] = v117;
+if outputs {
 let f = &mut o.s[..3];
 f[0] = v41;
 f[1] = v42;
@@ -151,7 +152,8 @@ f[18] = 0.0;
 f[19] = 0.0;
 f[20] = 1.0;
 }
-fn evaluate(&self, q: &[f64], qd: &[f64], o: &mut compound::codegen::TermsOut<'_>) {
+}
+fn evaluate(&self, q: &[f64], qd: &[f64], outputs: bool, o: &mut compound::codegen::TermsOut<'_>) {
 let q = &q[..7];
 let qd = &qd[..7];
 let v1 = q[0];
@@ -161,7 +163,6 @@ let v4 = q[3];
 let v5 = q[4];
 let v6 = q[5];
 let v7 = q[6];
-let v8 = qd[0];
 let v9 = qd[1];
 let v10 = qd[2];
 let v11 = qd[3];
@@ -376,25 +377,12 @@ let v244 = v231 + v243;
 let v245 = v230 + v244;
 let v246 = v14 * v245;
 let v247 = v217 + v246;
-let v248 = v11 * v89;
-let v249 = v8 + v248;
 let v250 = v12 * v17;
-let v251 = v249 + v250;
-let v252 = v11 * v78;
-let v253 = v9 + v252;
 let v254 = v12 * v16;
-let v255 = v253 + v254;
-let v257 = v11 * v181;
-let v258 = v257 - v254;
-let v259 = v11 * v258;
 let v260 = v11 * v16;
 let v262 = v12 * v260;
-let v264 = v259 - v262;
-let v265 = v248 + v250;
-let v266 = v11 * v265;
 let v267 = v11 * v17;
 let v268 = v12 * v267;
-let v269 = v266 + v268;
 let v279 = v11 * v267;
 let v282 = v11 * v260;
 let v287 = v279 * 8.0;
@@ -627,40 +615,6 @@ f[1] = v128;
 let f = &mut o.phi_dd[..2];
 f[0] = v153;
 f[1] = v247;
-let f = &mut o.s[..3];
-f[0] = v41;
-f[1] = v42;
-f[2] = v7;
-let f = &mut o.s_q[..21];
-f[0] = 1.0;
-f[1] = 0.0;
-f[2] = 0.0;
-f[3] = 0.0;
-f[4] = 1.0;
-f[5] = 0.0;
-f[6] = 0.0;
-f[7] = 0.0;
-f[8] = 0.0;
-f[9] = v89;
-f[10] = v78;
-f[11] = 0.0;
-f[12] = v17;
-f[13] = v16;
-f[14] = 0.0;
-f[15] = 0.0;
-f[16] = 0.0;
-f[17] = 0.0;
-f[18] = 0.0;
-f[19] = 0.0;
-f[20] = 1.0;
-let f = &mut o.s_d[..3];
-f[0] = v251;
-f[1] = v255;
-f[2] = v14;
-let f = &mut o.s_dd[..3];
-f[0] = v264;
-f[1] = v269;
-f[2] = 0.0;
 let f = &mut o.m[..49];
 f[0] = 44.0;
 f[1] = 0.0;
@@ -727,5 +681,55 @@ f[3] = v511;
 f[4] = v535;
 f[5] = v366;
 f[6] = v549;
+if outputs {
+let v8 = qd[0];
+let v248 = v11 * v89;
+let v249 = v8 + v248;
+let v251 = v249 + v250;
+let v252 = v11 * v78;
+let v253 = v9 + v252;
+let v255 = v253 + v254;
+let v257 = v11 * v181;
+let v258 = v257 - v254;
+let v259 = v11 * v258;
+let v264 = v259 - v262;
+let v265 = v248 + v250;
+let v266 = v11 * v265;
+let v269 = v266 + v268;
+let f = &mut o.s[..3];
+f[0] = v41;
+f[1] = v42;
+f[2] = v7;
+let f = &mut o.s_q[..21];
+f[0] = 1.0;
+f[1] = 0.0;
+f[2] = 0.0;
+f[3] = 0.0;
+f[4] = 1.0;
+f[5] = 0.0;
+f[6] = 0.0;
+f[7] = 0.0;
+f[8] = 0.0;
+f[9] = v89;
+f[10] = v78;
+f[11] = 0.0;
+f[12] = v17;
+f[13] = v16;
+f[14] = 0.0;
+f[15] = 0.0;
+f[16] = 0.0;
+f[17] = 0.0;
+f[18] = 0.0;
+f[19] = 0.0;
+f[20] = 1.0;
+let f = &mut o.s_d[..3];
+f[0] = v251;
+f[1] = v255;
+f[2] = v14;
+let f = &mut o.s_dd[..3];
+f[0] = v264;
+f[1] = v269;
+f[2] = 0.0;
+}
 }
 }

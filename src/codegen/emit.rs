@@ -1,6 +1,7 @@
 //! Rust source of a recorded model ([`super::trace`]): one `let` per node the
 //! terms need, in the graph's order (operands first), constants inlined, sin and
-//! cos of one angle from one `sin_cos`, then the stores of every entry.
+//! cos of one angle from one `sin_cos`, then the stores of every entry; what only
+//! the outputs s need comes last, behind `if outputs`.
 
 use super::sym::{operands, Node};
 use super::trace::TracedTerms;
@@ -15,44 +16,80 @@ pub(crate) fn evaluate_body(t: &TracedTerms) -> (String, usize) {
     body_of(t, |_| true)
 }
 
-/// The statements of the fields `wanted` accepts, and their number of `let`s.
+/// The fields of the outputs s (the trailing `if outputs { .. }` block).
+const OUTPUT_FIELDS: [&str; 4] = ["s", "s_q", "s_d", "s_dd"];
+
+/// The statements of the fields `wanted` accepts, and their number of `let`s:
+/// those of Φ and the dynamics first, then, in an `if outputs { .. }` block, the
+/// nodes only the outputs' fields need and their stores (a caller that reads
+/// nothing of s skips them).
 pub(crate) fn body_of(t: &TracedTerms, wanted: impl Fn(&str) -> bool) -> (String, usize) {
     let nodes = &t.tape.nodes;
-    let needed = needed_nodes(t, &wanted);
-    let cos_of: std::collections::HashMap<u32, u32> = nodes
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| needed[*i])
-        .filter_map(|(i, n)| match n {
-            Node::Cos(a) => Some((*a, i as u32)),
-            _ => None,
-        })
-        .collect();
-    let sin_of: std::collections::HashMap<u32, u32> = nodes
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| needed[*i])
-        .filter_map(|(i, n)| match n {
-            Node::Sin(a) => Some((*a, i as u32)),
-            _ => None,
-        })
-        .collect();
+    let is_output = |f: &str| OUTPUT_FIELDS.contains(&f);
+    let main = needed_nodes(t, &|f: &str| wanted(f) && !is_output(f));
+    let all = needed_nodes(t, &wanted);
+    let pairs = SinCos::of(nodes, &all);
     let mut out = String::new();
     let _ = writeln!(out, "let q = &q[..{}];", t.k);
     let reads_qd = nodes
         .iter()
-        .zip(&needed)
+        .zip(&all)
         .any(|(n, &u)| u && matches!(n, Node::Var(j) if *j as usize >= t.k));
     if reads_qd {
         let _ = writeln!(out, "let qd = &qd[..{}];", t.k);
     }
-    let mut lets = 0;
     let mut done = vec![false; nodes.len()];
+    let mut lets = emit_lets(&mut out, t, &main, &mut done, &pairs);
+    emit_stores(&mut out, t, |f| wanted(f) && !is_output(f));
+    out.push_str("if outputs {\n");
+    lets += emit_lets(&mut out, t, &all, &mut done, &pairs);
+    emit_stores(&mut out, t, |f| wanted(f) && is_output(f));
+    out.push_str("}\n");
+    (out, lets)
+}
+
+/// The sin and cos nodes of each angle (computed together by one `sin_cos`).
+struct SinCos {
+    sin_of: std::collections::HashMap<u32, u32>,
+    cos_of: std::collections::HashMap<u32, u32>,
+}
+
+impl SinCos {
+    fn of(nodes: &[Node], needed: &[bool]) -> SinCos {
+        let mut p = SinCos {
+            sin_of: Default::default(),
+            cos_of: Default::default(),
+        };
+        for (i, n) in nodes.iter().enumerate().filter(|(i, _)| needed[*i]) {
+            match *n {
+                Node::Sin(a) => {
+                    p.sin_of.insert(a, i as u32);
+                }
+                Node::Cos(a) => {
+                    p.cos_of.insert(a, i as u32);
+                }
+                _ => {}
+            }
+        }
+        p
+    }
+}
+
+/// One `let` per node of `set` not `done` yet, in order; returns their number.
+fn emit_lets(
+    out: &mut String,
+    t: &TracedTerms,
+    set: &[bool],
+    done: &mut [bool],
+    pairs: &SinCos,
+) -> usize {
+    let mut lets = 0;
     let v = |i: u32| operand(t, i);
-    for (i, n) in nodes.iter().enumerate() {
-        if !needed[i] || done[i] {
+    for (i, n) in t.tape.nodes.iter().enumerate() {
+        if !set[i] || done[i] {
             continue;
         }
+        done[i] = true;
         let expr = match *n {
             Node::Const(_) => continue,
             Node::Var(j) if (j as usize) < t.k => format!("q[{j}]"),
@@ -65,7 +102,7 @@ pub(crate) fn body_of(t: &TracedTerms, wanted: impl Fn(&str) -> bool) -> (String
             Node::Sqrt(a) => format!("{}.sqrt()", v(a)),
             Node::Atan2(a, b) => format!("{}.atan2({})", v(a), v(b)),
             Node::Sin(a) | Node::Cos(a) => {
-                if let (Some(&s), Some(&c)) = (sin_of.get(&a), cos_of.get(&a)) {
+                if let (Some(&s), Some(&c)) = (pairs.sin_of.get(&a), pairs.cos_of.get(&a)) {
                     let _ = writeln!(out, "let (v{s}, v{c}) = {}.sin_cos();", v(a));
                     done[s as usize] = true;
                     done[c as usize] = true;
@@ -81,8 +118,13 @@ pub(crate) fn body_of(t: &TracedTerms, wanted: impl Fn(&str) -> bool) -> (String
         let _ = writeln!(out, "let v{i} = {expr};");
         lets += 1;
     }
+    lets
+}
+
+/// The stores of every entry of the fields `which` accepts.
+fn emit_stores(out: &mut String, t: &TracedTerms, which: impl Fn(&str) -> bool) {
     for (name, entries) in &t.fields {
-        if entries.is_empty() || !wanted(name) {
+        if entries.is_empty() || !which(name) {
             continue;
         }
         let _ = writeln!(out, "let f = &mut o.{name}[..{}];", entries.len());
@@ -90,7 +132,6 @@ pub(crate) fn body_of(t: &TracedTerms, wanted: impl Fn(&str) -> bool) -> (String
             let _ = writeln!(out, "f[{e}] = {};", operand(t, node));
         }
     }
-    (out, lets)
 }
 
 /// Which nodes the stored entries depend on (operands precede their uses, so one
@@ -177,7 +218,7 @@ pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) ->
          impl compound::codegen::CompiledTerms for {type_name} {{\n\
          fn fingerprint(&self) -> u64 {{ {fp:#018x} }}\n\
          fn dims(&self) -> compound::codegen::TermDims {{ compound::codegen::TermDims {{ k: {k}, nc: {nc}, m: {m} }} }}\n\
-         fn evaluate_position(&self, q: &[f64], o: &mut compound::codegen::TermsOut<'_>) {{\n",
+         fn evaluate_position(&self, q: &[f64], outputs: bool, o: &mut compound::codegen::TermsOut<'_>) {{\n",
         k = t.k,
         nc = t.nc,
         m = t.m,
@@ -185,7 +226,7 @@ pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) ->
     out.push_str(&position);
     out.push_str(
         "}\n\
-         fn evaluate(&self, q: &[f64], qd: &[f64], o: &mut compound::codegen::TermsOut<'_>) {\n",
+         fn evaluate(&self, q: &[f64], qd: &[f64], outputs: bool, o: &mut compound::codegen::TermsOut<'_>) {\n",
     );
     out.push_str(&body);
     out.push_str("}\n}\n");

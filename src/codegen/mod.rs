@@ -79,14 +79,15 @@ pub trait CompiledTerms: Send + Sync + std::fmt::Debug {
     fn fingerprint(&self) -> u64;
     /// The dimensions of that model.
     fn dims(&self) -> TermDims;
-    /// The terms at (q, q̇) into `o`. Panics when a slice is shorter than
-    /// [`CompiledTerms::dims`] asks: call it through [`evaluate_into`], which
+    /// The terms at (q, q̇) into `o`; the outputs' (s, s_q, s_q q̇, s'') only if
+    /// `outputs` (else those fields are untouched). Panics when a slice is shorter
+    /// than [`CompiledTerms::dims`] asks: call it through [`evaluate_into`], which
     /// checks.
-    fn evaluate(&self, q: &[f64], qd: &[f64], o: &mut TermsOut<'_>);
-    /// Φ, Φ_q, s and s_q at q into `o` (its other fields untouched): the
-    /// position-level part of [`CompiledTerms::evaluate`], the same numbers, for
-    /// Newton iterations. Panics as `evaluate` does.
-    fn evaluate_position(&self, q: &[f64], o: &mut TermsOut<'_>);
+    fn evaluate(&self, q: &[f64], qd: &[f64], outputs: bool, o: &mut TermsOut<'_>);
+    /// Φ and Φ_q (and s, s_q if `outputs`) at q into `o`, its other fields
+    /// untouched: the position-level part of [`CompiledTerms::evaluate`], the same
+    /// numbers, for Newton iterations. Panics as `evaluate` does.
+    fn evaluate_position(&self, q: &[f64], outputs: bool, o: &mut TermsOut<'_>);
 }
 
 /// The Rust source of `model`'s terms as the type `type_name` implementing
@@ -149,15 +150,15 @@ pub fn check_terms(model: &Model, terms: &dyn CompiledTerms) -> Result<()> {
     Ok(())
 }
 
-/// Evaluate `terms` at (`q`, `qd`) into `data` (Φ, Φ_q, Φ_q q̇, Φ'', r, s, s_q,
-/// s_q q̇, s'') and `dynamics` (M, S, Q^A, q̇), after checking the lengths. What
-/// the generated code does not give (body Jacobians and poses, the spatial tree)
-/// is marked stale in `data` and `dynamics`.
+/// Evaluate `terms` at (`q`, `qd`) into `data` (Φ, Φ_q, Φ_q q̇, Φ'', r, and s,
+/// s_q, s_q q̇, s'' if `outputs`) and `dynamics` (M, S, Q^A, q̇), after checking
+/// the lengths. What the generated code does not give (body Jacobians and poses,
+/// the spatial tree) is marked stale in `data` and `dynamics`.
 pub fn evaluate_into(
     model: &Model,
     terms: &dyn CompiledTerms,
-    q: &[f64],
-    qd: &[f64],
+    (q, qd): (&[f64], &[f64]),
+    outputs: bool,
     data: &mut Data,
     dynamics: &mut Dynamics,
 ) -> Result<()> {
@@ -190,7 +191,7 @@ pub fn evaluate_into(
         velocity_product: dynamics.velocity_product.as_mut_slice(),
         qa: dynamics.qa.as_mut_slice(),
     };
-    terms.evaluate(q, qd, &mut out);
+    terms.evaluate(q, qd, outputs, &mut out);
     Ok(())
 }
 
@@ -223,7 +224,7 @@ impl CompiledTerms for Interpreted {
             m: self.traced.m,
         }
     }
-    fn evaluate_position(&self, q: &[f64], o: &mut TermsOut<'_>) {
+    fn evaluate_position(&self, q: &[f64], outputs: bool, o: &mut TermsOut<'_>) {
         let vars: Vec<f64> = q.iter().chain(q).copied().collect();
         let v = self.traced.tape.evaluate(&vars);
         let outs: [&mut [f64]; 4] = [&mut *o.phi, &mut *o.phi_q, &mut *o.s, &mut *o.s_q];
@@ -232,13 +233,16 @@ impl CompiledTerms for Interpreted {
             .fields
             .iter()
             .filter(|(name, _)| emit::POSITION_FIELDS.contains(name));
-        for ((_, entries), out) in fields.zip(outs) {
+        for ((name, entries), out) in fields.zip(outs) {
+            if !outputs && name.starts_with('s') {
+                continue;
+            }
             for (x, &e) in out.iter_mut().zip(entries) {
                 *x = v[e as usize];
             }
         }
     }
-    fn evaluate(&self, q: &[f64], qd: &[f64], o: &mut TermsOut<'_>) {
+    fn evaluate(&self, q: &[f64], qd: &[f64], outputs: bool, o: &mut TermsOut<'_>) {
         let vars: Vec<f64> = q.iter().chain(qd).copied().collect();
         let v = self.traced.tape.evaluate(&vars);
         let outs: [&mut [f64]; 11] = [
@@ -254,7 +258,10 @@ impl CompiledTerms for Interpreted {
             &mut *o.velocity_product,
             &mut *o.qa,
         ];
-        for ((_, entries), out) in self.traced.fields.iter().zip(outs) {
+        for ((name, entries), out) in self.traced.fields.iter().zip(outs) {
+            if !outputs && name.starts_with('s') {
+                continue;
+            }
             for (x, &e) in out.iter_mut().zip(entries) {
                 *x = v[e as usize];
             }

@@ -156,8 +156,10 @@ impl<'a> BaumgarteSystem<'a> {
         self.used_compiled = compiled.is_some();
         let evaluated = match &compiled {
             Some(terms) => {
+                // s only for task forces (there is no controller on this path)
+                let outputs = self.forces_read_output_rows;
                 let (data, dynamics) = (&mut self.data, &mut self.dynamics);
-                crate::codegen::evaluate_into(model, &**terms, q, qd, data, dynamics)
+                crate::codegen::evaluate_into(model, &**terms, (q, qd), outputs, data, dynamics)
             }
             None => {
                 self.generic_terms(q, qd);

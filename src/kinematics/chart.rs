@@ -461,9 +461,13 @@ impl ChartEvaluator {
     pub fn compute_e(&mut self, model: &Model, wdot: &[f64]) {
         let nc = model.nc();
         self.qdot.fill(0.0);
-        for (j, &wj) in wdot.iter().enumerate() {
-            for i in 0..self.qdot.len() {
-                self.qdot[i] += self.h[(i, j)] * wj;
+        let k = self.qdot.len();
+        if k > 0 {
+            // column by column (contiguous), each entry's sum in the order of j
+            for (col, &wj) in self.h.as_slice().chunks_exact(k).zip(wdot) {
+                for (qi, &hij) in self.qdot.iter_mut().zip(col) {
+                    *qi += hij * wj;
+                }
             }
         }
         self.data

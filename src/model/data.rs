@@ -121,6 +121,9 @@ pub struct Data {
     compiled_qa: DVector<f64>,
     compiled_a: Vec<f64>,
     compiled_dynamics: bool,
+    /// Whether the last pass was a compiled [`Data::update_values`] at `q` (the
+    /// kinematic Jacobian pass that directly follows at this q reuses it).
+    compiled_values_at_q: bool,
     /// Whether the poses, centres of mass and body terms hold the values of a
     /// generic pass (a compiled pass sets them to NaN, [`Data::forget_body_fields`]).
     body_fields_current: bool,
@@ -290,6 +293,22 @@ impl<'a> JacobianRows<'a> {
     }
 }
 
+/// [a; b] into `out` (a and b with the same columns), column by column: each of
+/// its columns is a's column followed by b's, contiguous in column-major storage.
+/// Panics when `out` is not (rows of a + rows of b) × columns.
+fn stack_rows(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let (na, nb, k) = (a.nrows(), b.nrows(), a.ncols());
+    assert_eq!(out.shape(), (na + nb, k), "stacked Jacobian: output shape");
+    if na + nb == 0 {
+        return;
+    }
+    let (a, b) = (a.as_slice(), b.as_slice());
+    for (j, col) in out.as_mut_slice().chunks_exact_mut(na + nb).enumerate() {
+        col[..na].copy_from_slice(&a[j * na..(j + 1) * na]);
+        col[na..].copy_from_slice(&b[j * nb..(j + 1) * nb]);
+    }
+}
+
 /// r_q (n × k) of inputs that are coordinates, y_i = q_{c_i}: a one in row i,
 /// column c_i (constant; the passes that evaluate the input rows write the same).
 fn input_jacobian(model: &Model) -> DMatrix<f64> {
@@ -446,6 +465,7 @@ impl Data {
             compiled_qa: DVector::zeros(k),
             compiled_a: vec![0.0; k],
             compiled_dynamics: false,
+            compiled_values_at_q: false,
             body_fields_current: true,
             body_jacobians_nan: false,
         }
@@ -526,7 +546,8 @@ impl Data {
         self.set_externally(model, q);
         self.forget_body_fields();
         self.compiled_dynamics = false;
-        terms.evaluate_position(q, &mut self.terms_out());
+        let outputs = self.output_rows;
+        terms.evaluate_position(q, outputs, &mut self.terms_out());
         self.compiled = Some(terms);
         true
     }
@@ -539,7 +560,8 @@ impl Data {
         };
         self.set_externally(model, q);
         self.forget_body_fields();
-        terms.evaluate(q, a, &mut self.terms_out());
+        let outputs = self.output_rows;
+        terms.evaluate(q, a, outputs, &mut self.terms_out());
         self.compiled_a.copy_from_slice(a);
         self.compiled_dynamics = true;
         self.compiled = Some(terms);
@@ -604,6 +626,9 @@ impl Data {
     /// Values only (f64 pass): Φ, r, s, body poses and centres of mass.
     pub fn update_values(&mut self, model: &Model, q: &[f64]) {
         if self.compiled_position(model, q) {
+            // the position part gave Φ_q and s_q as well: the Jacobian pass that
+            // follows at this q (the end of a Newton iteration) has nothing to do
+            self.compiled_values_at_q = true;
             return;
         }
         self.update_poses(model, q);
@@ -621,6 +646,7 @@ impl Data {
             *r = q[c.0];
         }
         self.values_at_q = false;
+        self.compiled_values_at_q = false;
         self.columns_at_q = false;
         self.bias_valid = false;
     }
@@ -649,6 +675,7 @@ impl Data {
     /// more than q is marked stale either way.
     fn update_poses(&mut self, model: &Model, q: &[f64]) {
         self.body_fields_current = true;
+        self.compiled_values_at_q = false;
         self.compiled_dynamics = false;
         self.columns_at_q = false;
         self.bias_valid = false;
@@ -690,8 +717,11 @@ impl Data {
     /// tree instead (only through the bodies that depend on it and that the rows
     /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
-        if !bodies && self.compiled_position(model, q) {
-            return;
+        if !bodies && self.compiled.is_some() {
+            let done = std::mem::take(&mut self.compiled_values_at_q) && self.q.as_slice() == q;
+            if done || self.compiled_position(model, q) {
+                return;
+            }
         }
         if bodies && std::mem::take(&mut self.body_jacobians_nan) {
             // the passes write the structural nonzeros only
@@ -876,6 +906,7 @@ impl Data {
     /// as the test oracle of the sparse passes of [`Data::update_jacobians`].
     #[doc(hidden)]
     pub fn update_jacobians_dense(&mut self, model: &Model, q: &[f64]) {
+        self.compiled_values_at_q = false;
         if std::mem::take(&mut self.body_jacobians_nan) {
             self.jv.fill(0.0);
             self.jw.fill(0.0);
@@ -1088,15 +1119,11 @@ impl Data {
 
     /// Ω_q = [Φ_q; r_q] (k × k), written into `out` (Eq. 4.4).
     pub fn omega_q_into(&self, out: &mut DMatrix<f64>) {
-        let nc = self.phi_q.nrows();
-        out.rows_mut(0, nc).copy_from(&self.phi_q);
-        out.rows_mut(nc, self.r_q.nrows()).copy_from(&self.r_q);
+        stack_rows(&self.phi_q, &self.r_q, out);
     }
 
     /// Λ_q = [Φ_q; s_q] ((k − n + m) × k), written into `out` (Eq. 4.5).
     pub fn lambda_q_into(&self, out: &mut DMatrix<f64>) {
-        let nc = self.phi_q.nrows();
-        out.rows_mut(0, nc).copy_from(&self.phi_q);
-        out.rows_mut(nc, self.s_q.nrows()).copy_from(&self.s_q);
+        stack_rows(&self.phi_q, &self.s_q, out);
     }
 }
