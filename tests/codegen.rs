@@ -190,6 +190,8 @@ fn baumgarte_with_compiled_terms_gives_the_generic_accelerations() {
         fast.acceleration(0.0, &q, &qd, &mut a).unwrap();
         generic.acceleration(0.0, &q, &qd, &mut b).unwrap();
         assert!(fast.used_compiled_terms() && !generic.used_compiled_terms());
+        // what the generated code does not give is NaN, not stale
+        assert!(fast.data.com[2][0].is_nan() && fast.data.jv[(6, 3)].is_nan());
         let e = rel_max_diff(&a, &b);
         assert!(e <= 1e-10, "#{trial}: q̈ differs by {e:e}\n{a:?}\n{b:?}");
         let e = rel_max_diff(fast.lambda.as_slice(), generic.lambda.as_slice());
@@ -230,6 +232,16 @@ fn terms_of_another_model_unsupported_joints_and_bad_names_are_refused() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("not a Rust type name"), "{e}");
+    // a model name cannot break out of the header comments
+    let mut odd = loader.clone();
+    odd.name = "two\nlines */ fn x() {}".into();
+    let text = codegen::generate(&odd, "Odd").unwrap();
+    assert!(
+        text.lines()
+            .take(5)
+            .all(|l| l.is_empty() || l.starts_with("//")),
+        "{text:.400}"
+    );
 }
 
 /// The input-space and operational-space right-hand sides with compiled terms

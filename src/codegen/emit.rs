@@ -201,6 +201,8 @@ pub(crate) fn fnv1a(s: &str) -> u64 {
 
 /// The whole source file for the type `type_name`.
 pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) -> String {
+    // the name as it reads in a comment (no line break or control character)
+    let model_name: String = model_name.escape_debug().collect();
     let (body, lets) = evaluate_body(t);
     let (position, _) = body_of(t, |f| POSITION_FIELDS.contains(&f));
     let fp = fnv1a(&body);

@@ -544,8 +544,6 @@ impl Data {
             return false;
         };
         self.set_externally(model, q);
-        self.forget_body_fields();
-        self.compiled_dynamics = false;
         let outputs = self.output_rows;
         terms.evaluate_position(q, outputs, &mut self.terms_out());
         self.compiled = Some(terms);
@@ -559,7 +557,6 @@ impl Data {
             return false;
         };
         self.set_externally(model, q);
-        self.forget_body_fields();
         let outputs = self.output_rows;
         terms.evaluate(q, a, outputs, &mut self.terms_out());
         self.compiled_a.copy_from_slice(a);
@@ -639,8 +636,11 @@ impl Data {
 
     /// Before terms evaluated outside the passes are written in (generated code,
     /// [`crate::codegen::evaluate_into`]): the configuration and r = q[inputs] set,
-    /// and the poses, columns and body motions of earlier passes no longer reused.
+    /// the poses, columns and body motions of earlier passes no longer reused, and
+    /// what generated code does not give set to NaN ([`Data::forget_body_fields`]).
     pub(crate) fn set_externally(&mut self, model: &Model, q: &[f64]) {
+        self.forget_body_fields();
+        self.compiled_dynamics = false;
         self.q.copy_from_slice(q);
         for (r, c) in self.r.iter_mut().zip(&model.inputs) {
             *r = q[c.0];
