@@ -148,13 +148,15 @@ fn the_shipped_generated_loader_is_current_and_equals_the_graph() {
         "/benches/generated/material_loader.rs"
     );
     let shipped = std::fs::read_to_string(path).unwrap();
-    let fresh = codegen::generate(&model, "MaterialLoader").unwrap();
+    let generated = codegen::generate(&model, "MaterialLoader").unwrap();
+    let fresh = generated.source;
     assert!(
         shipped == fresh,
         "{path} is stale: regenerate it with `compound codegen models/material_loader.yaml --out benches/generated/material_loader.rs`"
     );
     let gen = material_loader::MaterialLoader;
     assert_eq!(gen.fingerprint(), codegen::fingerprint(&model).unwrap());
+    assert_eq!(gen.fingerprint(), generated.fingerprint);
     let graph = Interpreted::new(&model).unwrap();
     let mut rng = Lcg(0x10AD);
     for trial in 0..8 {
@@ -235,7 +237,7 @@ fn terms_of_another_model_unsupported_joints_and_bad_names_are_refused() {
     // a model name cannot break out of the header comments
     let mut odd = loader.clone();
     odd.name = "two\nlines */ fn x() {}".into();
-    let text = codegen::generate(&odd, "Odd").unwrap();
+    let text = codegen::generate(&odd, "Odd").unwrap().source;
     assert!(
         text.lines()
             .take(5)

@@ -199,8 +199,15 @@ pub(crate) fn fnv1a(s: &str) -> u64 {
     h
 }
 
-/// The whole source file for the type `type_name`.
-pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) -> String {
+/// The fingerprint of recorded terms: the hash of the statements of their full
+/// evaluation.
+pub(crate) fn fingerprint(t: &TracedTerms) -> u64 {
+    fnv1a(&evaluate_body(t).0)
+}
+
+/// The whole source file for the type `type_name`, and its fingerprint
+/// ([`fingerprint`], of the same statements).
+pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) -> (String, u64) {
     // the name as it reads in a comment (no line break or control character)
     let model_name: String = model_name.escape_debug().collect();
     let (body, lets) = evaluate_body(t);
@@ -232,5 +239,5 @@ pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) ->
     );
     out.push_str(&body);
     out.push_str("}\n}\n");
-    out
+    (out, fp)
 }

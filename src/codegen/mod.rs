@@ -90,9 +90,18 @@ pub trait CompiledTerms: Send + Sync + std::fmt::Debug {
     fn evaluate_position(&self, q: &[f64], outputs: bool, o: &mut TermsOut<'_>);
 }
 
+/// Generated source and the fingerprint it carries.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Generated {
+    /// The Rust source file.
+    pub source: String,
+    /// Its [`CompiledTerms::fingerprint`] (equal to [`fingerprint`] of the model).
+    pub fingerprint: u64,
+}
+
 /// The Rust source of `model`'s terms as the type `type_name` implementing
-/// [`CompiledTerms`] (module docs).
-pub fn generate(model: &Model, type_name: &str) -> Result<String> {
+/// [`CompiledTerms`] (module docs), with its fingerprint.
+pub fn generate(model: &Model, type_name: &str) -> Result<Generated> {
     if !is_identifier(type_name) {
         return Err(Error::numerical(
             "code generation",
@@ -102,15 +111,18 @@ pub fn generate(model: &Model, type_name: &str) -> Result<String> {
         ));
     }
     let traced = record(model)?;
-    Ok(emit::source_file(&traced, &model.name, type_name))
+    let (source, fingerprint) = emit::source_file(&traced, &model.name, type_name);
+    Ok(Generated {
+        source,
+        fingerprint,
+    })
 }
 
 /// The fingerprint of `model`'s generated terms: equal to
 /// [`CompiledTerms::fingerprint`] of the code [`generate`] gives for it, and
 /// different for a model whose terms differ.
 pub fn fingerprint(model: &Model) -> Result<u64> {
-    let traced = record(model)?;
-    Ok(emit::fnv1a(&emit::evaluate_body(&traced).0))
+    Ok(emit::fingerprint(&record(model)?))
 }
 
 /// The recording of `model` at its initial guess and a unit velocity (the values
@@ -118,6 +130,15 @@ pub fn fingerprint(model: &Model) -> Result<u64> {
 fn record(model: &Model) -> Result<trace::TracedTerms> {
     let qd = vec![1.0; model.nq()];
     trace::trace_terms(model, &model.q_guess, &qd)
+}
+
+/// The dimensions of `model`'s terms.
+fn model_dims(model: &Model) -> TermDims {
+    TermDims {
+        k: model.nq(),
+        nc: model.nc(),
+        m: model.nz(),
+    }
 }
 
 fn is_identifier(s: &str) -> bool {
@@ -128,11 +149,7 @@ fn is_identifier(s: &str) -> bool {
 
 /// Check that `terms` were generated from `model` (fingerprint and dimensions).
 pub fn check_terms(model: &Model, terms: &dyn CompiledTerms) -> Result<()> {
-    let dims = TermDims {
-        k: model.nq(),
-        nc: model.nc(),
-        m: model.nz(),
-    };
+    let dims = model_dims(model);
     let fp = fingerprint(model)?;
     if terms.dims() != dims || terms.fingerprint() != fp {
         return Err(Error::numerical(
@@ -163,17 +180,18 @@ pub fn evaluate_into(
     dynamics: &mut Dynamics,
 ) -> Result<()> {
     let k = model.nq();
-    if q.len() != k || qd.len() != k || terms.dims().k != k {
+    let dims = model_dims(model);
+    if q.len() != k || qd.len() != k || terms.dims() != dims {
         return Err(Error::numerical(
             "compiled terms",
             format!(
-                "q has {} and q̇ {} entries, the model {k} coordinates and the terms {}",
+                "q has {} and q̇ {} entries, the model has {dims:?} and the terms {:?}",
                 q.len(),
                 qd.len(),
-                terms.dims().k
+                terms.dims()
             ),
             vec![],
-            None,
+            Some("use terms generated from this model (`check_terms`)".into()),
         ));
     }
     data.set_externally(model, q);
@@ -208,7 +226,7 @@ impl Interpreted {
     /// Record `model`.
     pub fn new(model: &Model) -> Result<Interpreted> {
         let traced = record(model)?;
-        let fp = emit::fnv1a(&emit::evaluate_body(&traced).0);
+        let fp = emit::fingerprint(&traced);
         Ok(Interpreted { traced, fp })
     }
 }

@@ -24,7 +24,9 @@
 use super::sym::{Sym, Tape};
 use crate::error::{Error, Result};
 use crate::kinematics::maps::{body_poses, com_position, leading_rows};
-use crate::math::{Pose, Real, Vec3};
+use crate::math::{
+    cross, dot, mat_mul, mat_mul_f, mat_vec, mat_vec_f, transpose, Mat3, Pose, Real, Vec3,
+};
 use crate::model::data::body_coordinates;
 use crate::model::{JointKind, Model};
 
@@ -221,62 +223,24 @@ fn world_axes(model: &Model, poses: &[Pose<Sym>]) -> Vec<Vec3<Sym>> {
     let mut axes = vec![[Sym::zero(); 3]; model.nq()];
     for j in &model.joints {
         if let JointKind::Revolute { axis } = j.kind {
-            let parent = &poses[j.parent.0].rot;
+            // A a with A = R_parent O.R, as `crate::model::columns::single_column`
             let local = if j.shape.origin_identity {
                 axis
             } else {
-                crate::math::mat_vec(&j.origin.rot, &axis)
+                mat_vec(&j.origin.rot, &axis)
             };
-            axes[j.coords[0].0] = std::array::from_fn(|r| {
-                let mut s = Sym::zero();
-                for (c, &l) in local.iter().enumerate() {
-                    s += parent[r][c] * l;
-                }
-                s
-            });
+            axes[j.coords[0].0] = mat_vec_f(&poses[j.parent.0].rot, &local);
         }
     }
     axes
 }
 
 /// R I Rᵀ.
-fn world_inertia(r: &[[Sym; 3]; 3], i: &[[f64; 3]; 3]) -> [[Sym; 3]; 3] {
-    let ri: [[Sym; 3]; 3] = std::array::from_fn(|a| {
-        std::array::from_fn(|b| {
-            let mut s = Sym::zero();
-            for (c, row) in i.iter().enumerate() {
-                s += r[a][c] * row[b];
-            }
-            s
-        })
-    });
-    std::array::from_fn(|a| {
-        std::array::from_fn(|b| {
-            let mut s = Sym::zero();
-            for c in 0..3 {
-                s += ri[a][c] * r[b][c];
-            }
-            s
-        })
-    })
+fn world_inertia(r: &Mat3<Sym>, i: &Mat3<f64>) -> Mat3<Sym> {
+    mat_mul(&mat_mul_f(r, i), &transpose(r))
 }
 
-fn mat_vec(a: &[[Sym; 3]; 3], v: &Vec3<Sym>) -> Vec3<Sym> {
-    std::array::from_fn(|r| a[r][0] * v[0] + a[r][1] * v[1] + a[r][2] * v[2])
-}
-
-fn cross(a: &Vec3<Sym>, b: &Vec3<Sym>) -> Vec3<Sym> {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: &Vec3<Sym>, b: &Vec3<Sym>) -> Sym {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
+/// a · b for a constant b.
 fn dot_f(a: &Vec3<Sym>, b: &Vec3<f64>) -> Sym {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    dot(a, &b.map(Sym::cst))
 }

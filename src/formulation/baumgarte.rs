@@ -105,14 +105,7 @@ impl<'a> BaumgarteSystem<'a> {
     /// give.
     pub fn use_compiled_terms(&mut self, terms: Arc<dyn CompiledTerms>) -> Result<()> {
         crate::codegen::check_terms(self.model, &*terms)?;
-        if self.body_jacobians {
-            return Err(Error::numerical(
-                "Baumgarte DAE",
-                "proximity forces read the body Jacobians, which compiled terms do not give",
-                vec![],
-                Some("use the generic evaluation (do not call use_compiled_terms) with proximity forces".into()),
-            ));
-        }
+        super::refuse_compiled_with_body_jacobians(self.forces, "Baumgarte DAE")?;
         self.compiled = Some(terms);
         Ok(())
     }
@@ -244,27 +237,16 @@ impl<'a> BaumgarteSystem<'a> {
                 Some("a force element or the controller produced it (a limit spring far beyond its limit, a force expression that blows up), or the state itself diverged: reduce the step or check the forces".into()),
             ));
         }
-        let solved = if self.used_compiled {
-            // M is there, the spatial tree of the articulated-body path is not
-            self.solver.solve(
-                &self.dynamics.m,
-                &self.data.phi_q,
-                &self.rhs,
-                &self.rhs_c,
-                qdd,
-                &mut self.lambda,
-            )
-        } else {
-            self.solver.solve_tree(
-                model,
-                &mut self.dynamics,
-                &self.data.phi_q,
-                &self.rhs,
-                &self.rhs_c,
-                qdd,
-                &mut self.lambda,
-            )
-        };
+        // after compiled terms the tree is not current: the matrix path runs
+        let solved = self.solver.solve_tree(
+            model,
+            &mut self.dynamics,
+            &self.data.phi_q,
+            &self.rhs,
+            &self.rhs_c,
+            qdd,
+            &mut self.lambda,
+        );
         if let Err(e) = solved {
             return Err(Error::numerical(
                 "Baumgarte DAE",

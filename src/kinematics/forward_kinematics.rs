@@ -146,9 +146,7 @@ impl ForwardKinematics {
         ))
     }
 
-    /// f'(y) = Ω_q⁻¹ [0; I_n] (k × n) at the last solution, into `out` (it
-    /// allocates its scratch: not for the per-step path, which needs only
-    /// [`ForwardKinematics::k_term_into`]).
+    /// f'(y) = Ω_q⁻¹ [0; I_n] (k × n) at the last solution, into `out`.
     pub fn f_prime_into(&self, model: &Model, out: &mut DMatrix<f64>) -> Result<()> {
         let (k, nc, n) = (model.nq(), model.nc(), model.ny());
         if out.shape() != (k, n) {
@@ -159,14 +157,14 @@ impl ForwardKinematics {
                 None,
             ));
         }
-        let mut lu = self.lu.clone();
-        let mut col = vec![0.0; k];
-        for j in 0..n {
-            col.fill(0.0);
-            col[nc + j] = 1.0;
-            lu.solve_in_place(&mut col)
+        debug_assert_eq!(self.lu.a.nrows(), nc);
+        if k == 0 {
+            return Ok(());
+        }
+        for (j, col) in out.as_mut_slice().chunks_exact_mut(k).enumerate() {
+            self.lu
+                .f_prime_column(j, col)
                 .map_err(|_| self.singular_error(model, "f'(y)"))?;
-            out.column_mut(j).copy_from_slice(&col);
         }
         Ok(())
     }
@@ -276,14 +274,37 @@ impl InputPartition {
             }
         }
         self.lu.solve_in_place(&mut b[..nc])?;
-        // scatter: x_D from b[..nc], x_I = y (D increasing: from the last down,
-        // each target at or after its source)
-        for (i, &c) in self.dependent.iter().enumerate().rev() {
-            b[c] = b[i];
-        }
+        self.scatter_dependent(b);
         for (&c, &yj) in self.inputs.iter().zip(&self.y) {
             b[c] = yj;
         }
         Ok(())
+    }
+
+    /// Column j of f'(y) = Ω_q⁻¹[0; I_n] into `col` (k entries): the solve of
+    /// [`InputPartition::solve_in_place`] for y = e_j, x_D = −A⁻¹ Φ_q[:, I_j], without
+    /// its scratch.
+    fn f_prime_column(&self, j: usize, col: &mut [f64]) -> Result<(), LinalgError> {
+        let nc = self.a.nrows();
+        let p = &self.phi_qi.as_slice()[j * nc..(j + 1) * nc];
+        for (x, &pj) in col[..nc].iter_mut().zip(p) {
+            *x = 0.0 - pj;
+        }
+        self.lu.solve_in_place(&mut col[..nc])?;
+        self.scatter_dependent(col);
+        for &c in &self.inputs {
+            col[c] = 0.0;
+        }
+        col[self.inputs[j]] = 1.0;
+        Ok(())
+    }
+
+    /// x_D from b[..nc] to the dependent coordinates' places (D increasing: from
+    /// the last down, each target at or after its source); the input places are
+    /// left for the caller.
+    fn scatter_dependent(&self, b: &mut [f64]) {
+        for (i, &c) in self.dependent.iter().enumerate().rev() {
+            b[c] = b[i];
+        }
     }
 }

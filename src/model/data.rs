@@ -521,8 +521,7 @@ impl Data {
         terms: Arc<dyn CompiledTerms>,
     ) -> crate::error::Result<()> {
         crate::codegen::check_terms(model, &*terms)?;
-        self.compiled = Some(terms);
-        self.compiled_dynamics = false;
+        self.keep_compiled_terms(terms);
         Ok(())
     }
 
@@ -642,9 +641,7 @@ impl Data {
         self.forget_body_fields();
         self.compiled_dynamics = false;
         self.q.copy_from_slice(q);
-        for (r, c) in self.r.iter_mut().zip(&model.inputs) {
-            *r = q[c.0];
-        }
+        self.write_inputs(model, q);
         self.values_at_q = false;
         self.compiled_values_at_q = false;
         self.columns_at_q = false;
@@ -655,9 +652,14 @@ impl Data {
     /// ([`Data::set_output_rows`]); r_q and r'' are constant (set by [`Data::new`]).
     fn inputs_unless_evaluated(&mut self, model: &Model, q: &[f64]) {
         if !self.output_rows {
-            for (r, c) in self.r.iter_mut().zip(&model.inputs) {
-                *r = q[c.0];
-            }
+            self.write_inputs(model, q);
+        }
+    }
+
+    /// r = q[inputs].
+    fn write_inputs(&mut self, model: &Model, q: &[f64]) {
+        for (r, c) in self.r.iter_mut().zip(&model.inputs) {
+            *r = q[c.0];
         }
     }
 

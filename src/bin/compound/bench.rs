@@ -221,10 +221,7 @@ fn time_chart(m: &Model, f: &Forces, q: &[f64], qd: &[f64], b: usize) -> Result<
                         "the state one step of {CHART_STEP:e} (relative) away from the given \
                      one does not solve on the chart of the given one: {e}"
                     ),
-                    m.coordinate_names()
-                        .into_iter()
-                        .zip(q.iter().copied())
-                        .collect(),
+                    m.named_configuration(q),
                     Some("time the chart at a state farther from the chart's boundary".into()),
                 )
             })?;

@@ -42,7 +42,8 @@ fn type_name(model: &str) -> String {
 pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
     let m = compound::load_model(&a.model)?;
     let name = a.name.unwrap_or_else(|| type_name(&m.name));
-    let source = compound::codegen::generate(&m, &name)?;
+    let generated = compound::codegen::generate(&m, &name)?;
+    let source = &generated.source;
     write_file_atomic(&a.out, &mut |w| {
         w.write_all(source.as_bytes())
             .map_err(|e| compound::Error::Io {
@@ -55,7 +56,7 @@ pub fn run(a: Args, stdout: &mut impl Write) -> Result<(), Failure> {
         "wrote {} ({} lines): type {name}, fingerprint {:#018x}",
         a.out.display(),
         source.lines().count(),
-        compound::codegen::fingerprint(&m)?
+        generated.fingerprint
     )?;
     Ok(())
 }
