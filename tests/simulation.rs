@@ -258,7 +258,19 @@ fn reduced_formulations_equal_the_reduced_equations_and_the_baumgarte_dae() {
             let mut dxo = vec![0.0; 2 * n];
             os.rhs(0.0, &xo, &mut dxo)
                 .unwrap_or_else(|e| panic!("{name} #{trial}: operational space: {e}"));
+            // the rhs forms neither H nor E (q̇ = V v̇ − U B (Λ_q V v̇ − [0; ż])): they
+            // are NaN until computed, and H ẇ equals the rhs's q̇
+            assert!(os.tracker.eval.h[(0, 0)].is_nan() && os.tracker.eval.e[0].is_nan());
+            let qdot_rhs = os.tracker.eval.qdot.clone();
+            let tr = &mut os.tracker;
+            tr.eval.compute_h(&model, &tr.chart);
+            tr.eval.compute_e(&model, &xo[n..]);
             let ev = &os.tracker.eval;
+            let e_qd = rel(&qdot_rhs, &ev.qdot);
+            assert!(
+                e_qd <= 1e-12,
+                "{name} #{trial}: q̇ without H differs from H ẇ by {e_qd:e}"
+            );
             let (wdd, qdd_o) =
                 reduced_oracle(&model, &forces, &ev.data, ev.qdot.as_slice(), &ev.h, &ev.e);
             worst_o = worst_o.max(rel(&DVector::from_column_slice(&dxo[n..]), &wdd));

@@ -188,6 +188,7 @@ impl Forces {
                         .map_err(|message| ForceError { index, message })?;
                 }
                 ForceElement::Limits(springs) => {
+                    let out = out.as_mut_slice();
                     for s in springs {
                         out[s.coord] += s.force(q[s.coord]);
                     }
@@ -196,6 +197,7 @@ impl Forces {
                     // row i of M is its column i (M is symmetric to the bit: the
                     // CRBA writes both triangles), contiguous in column-major storage
                     let m = dynamics.m.as_slice();
+                    let out = out.as_mut_slice();
                     for (o, row) in out.iter_mut().zip(m.chunks_exact(k.max(1))) {
                         let mut v = 0.0;
                         for (mij, qj) in row.iter().zip(qdot) {

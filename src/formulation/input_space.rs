@@ -28,7 +28,6 @@ pub struct InputSpaceSystem<'a> {
     /// Generalized applied force P of the last evaluation.
     pub p: DVector<f64>,
     qdot: DVector<f64>,
-    kterm: DVector<f64>,
     reduced: ReducedEquations,
 }
 
@@ -48,7 +47,6 @@ impl<'a> InputSpaceSystem<'a> {
             dynamics: Dynamics::new(model),
             p: DVector::zeros(k),
             qdot: DVector::zeros(k),
-            kterm: DVector::zeros(k),
             reduced: ReducedEquations::new(model, forces),
         }
     }
@@ -78,8 +76,7 @@ impl<'a> InputSpaceSystem<'a> {
         let n = self.model.ny();
         let (y, yd) = x.split_at(n);
         self.fk.solve(self.model, y)?;
-        self.fk
-            .k_term_into(self.model, yd, &mut self.qdot, &mut self.kterm)
+        self.fk.qdot_into(self.model, yd, &mut self.qdot)
     }
 }
 

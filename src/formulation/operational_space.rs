@@ -80,8 +80,8 @@ impl<'a> OperationalSpaceSystem<'a> {
         let (w, wd) = x.split_at(n);
         let tr = &mut self.tracker;
         tr.eval.solve(self.model, &tr.chart, &w[..m], &w[m..])?;
-        tr.eval.compute_h(self.model, &tr.chart);
-        tr.eval.compute_e(self.model, wd);
+        // q̇ = H ẇ without H; q̈ comes from the constrained system, so E is not needed
+        tr.eval.compute_qdot(self.model, &tr.chart, wd);
         Ok(())
     }
 }

@@ -89,10 +89,19 @@ impl ReducedEquations {
         forces
             .generalized(model, t, q, qdot, data, dynamics, p)
             .map_err(|e| force_err(e, model, q))?;
-        for i in 0..self.f.len() {
-            self.f[i] = dynamics.velocity_product[i] + dynamics.qa[i] + p[i];
+        // slices, not nalgebra's indexing and strided iterators: this runs per step
+        let (s, qa) = (dynamics.velocity_product.as_slice(), dynamics.qa.as_slice());
+        for (((f, &s), &qa), &p) in self
+            .f
+            .as_mut_slice()
+            .iter_mut()
+            .zip(s)
+            .zip(qa)
+            .zip(p.as_slice())
+        {
+            *f = s + qa + p;
         }
-        for (g, &a) in self.g.iter_mut().zip(data.phi_dd.iter()) {
+        for (g, &a) in self.g.as_mut_slice().iter_mut().zip(data.phi_dd.as_slice()) {
             *g = -a;
         }
         let solved = self.solver.solve_tree(
@@ -139,7 +148,8 @@ impl ReducedEquations {
     /// rows of the identity ([`Data::set_output_rows`]), so this is
     /// [`ReducedEquations::map_rows`] for r_q without its products with zeros.
     pub(crate) fn map_inputs(&mut self, model: &Model, r_dd: &DVector<f64>) {
-        for ((x, c), &a) in self.rhs.iter_mut().zip(&model.inputs).zip(r_dd.iter()) {
+        let rhs = self.rhs.as_mut_slice();
+        for ((x, c), &a) in rhs.iter_mut().zip(&model.inputs).zip(r_dd.as_slice()) {
             *x = self.qdd[c.0] + a;
         }
     }

@@ -127,7 +127,29 @@ impl Chart {
 /// ‖P‖_F ‖B‖_F / p: a cheap condition estimate of P given B ≈ P⁻¹ (≥ 1).
 fn condition_estimate(p: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
     let n = p.nrows().max(1) as f64;
-    p.norm() * b.norm() / n
+    frobenius(p) * frobenius(b) / n
+}
+
+/// ‖A‖_F over the contiguous storage (nalgebra's `norm` iterates with strides).
+fn frobenius(a: &DMatrix<f64>) -> f64 {
+    a.as_slice().iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// `out ← base + Σ_j a[:, j] x_j` for a column-major `a` with `base.len()` rows,
+/// over contiguous columns (the per-step matrix–vector products of the chart).
+fn axpy_columns(out: &mut [f64], base: &[f64], a: &DMatrix<f64>, x: impl IntoIterator<Item = f64>) {
+    out.copy_from_slice(base);
+    let k = out.len();
+    if k == 0 {
+        return;
+    }
+    for (col, xj) in a.as_slice().chunks_exact(k).zip(x) {
+        if xj != 0.0 {
+            for (o, &v) in out.iter_mut().zip(col) {
+                *o += v * xj;
+            }
+        }
+    }
 }
 
 /// Tolerances and limits of chart evaluations.
@@ -208,6 +230,8 @@ pub struct ChartEvaluator {
     tmp_p: DVector<f64>,
     lu: LuWorkspace,
     valid: bool,
+    /// H and E hold numbers (else NaN after [`ChartEvaluator::compute_qdot`]).
+    h_current: bool,
 }
 
 impl ChartEvaluator {
@@ -244,6 +268,7 @@ impl ChartEvaluator {
             tmp_p: DVector::zeros(p),
             lu: LuWorkspace::new(p),
             valid: false,
+            h_current: true,
         };
         e.reset(model, chart);
         e
@@ -277,8 +302,13 @@ impl ChartEvaluator {
 
     fn set_q_from_u(&mut self, chart: &Chart) {
         // q = base − U u, base = q̄ + V(v − v̄)
-        self.q.copy_from(&self.base);
-        self.q.gemv(-1.0, &chart.u_mat, &self.u, 1.0);
+        let neg_u = self.u.as_slice().iter().map(|&u| -u);
+        axpy_columns(
+            self.q.as_mut_slice(),
+            self.base.as_slice(),
+            &chart.u_mat,
+            neg_u,
+        );
     }
 
     /// Newton–Schulz (Eq. 4.38) for B at the current Λ_q; falls back to a direct
@@ -293,7 +323,7 @@ impl ChartEvaluator {
             for i in 0..p {
                 self.pb_minus_i[(i, i)] -= 1.0;
             }
-            let r = self.pb_minus_i.norm();
+            let r = frobenius(&self.pb_minus_i);
             if r <= self.opts.btol {
                 break;
             }
@@ -361,13 +391,16 @@ impl ChartEvaluator {
         let nc = model.nc();
         let m = model.nz();
         // base = q̄ + V (v − v̄)
-        self.base.copy_from(&chart.q_bar);
-        for (j, (&vj, &vbj)) in v.iter().zip(chart.v_bar.iter()).enumerate() {
-            let dv = vj - vbj;
-            for i in 0..self.base.len() {
-                self.base[i] += chart.v_mat[(i, j)] * dv;
-            }
-        }
+        let dv = v
+            .iter()
+            .zip(chart.v_bar.as_slice())
+            .map(|(&vj, &vbj)| vj - vbj);
+        axpy_columns(
+            self.base.as_mut_slice(),
+            chart.q_bar.as_slice(),
+            &chart.v_mat,
+            dv,
+        );
         if self.opts.predictor && self.valid {
             // u += B (Λ_q V Δv − [0; Δz]) (from Eq. 4.27)
             self.tmp_p.fill(0.0);
@@ -445,6 +478,7 @@ impl ChartEvaluator {
     /// H(w) = [U B [0; I_m], (I − U B Λ_q) V] (k × n), Eq. (4.28), at the last solve.
     pub fn compute_h(&mut self, model: &Model, chart: &Chart) {
         let (nc, m, nv) = (model.nc(), model.nz(), model.nv());
+        self.h_current = true;
         mat_mul_into(&chart.u_mat, &self.b, &mut self.ub);
         self.h.columns_mut(0, m).copy_from(&self.ub.columns(nc, m));
         // D = V − U B (Λ_q V)
@@ -454,6 +488,66 @@ impl ChartEvaluator {
                 self.h[(i, m + j)] = chart.v_mat[(i, j)] - self.ubv[(i, j)];
             }
         }
+    }
+
+    /// q̇ = H ẇ (Eq. 4.28) at the last solve without forming H, and the
+    /// second-order pass of [`ChartEvaluator::data`] along it: with ẇ = (ż, v̇),
+    /// H ẇ = U B [0; ż] + (I − U B Λ_q) V v̇ = V v̇ − U B (Λ_q V v̇ − [0; ż]), two
+    /// matrix–vector products with B and U instead of U B (k p²) and U B Λ_q V
+    /// (k p (n − m)). This is what the operational-space ODE needs (its q̈ comes from
+    /// the constrained system, not from E); [`ChartEvaluator::compute_h`] and
+    /// [`ChartEvaluator::compute_e`] give H and E, which are NaN after this call
+    /// until computed again (never those of an earlier state).
+    pub fn compute_qdot(&mut self, model: &Model, chart: &Chart, wdot: &[f64]) {
+        let (nc, m) = (model.nc(), model.nz());
+        let (zd, vd) = wdot.split_at(m);
+        let p = self.tmp_p.len();
+        let k = self.qdot.len();
+        // t = Λ_q V v̇ − [0; ż]
+        let t = self.tmp_p.as_mut_slice();
+        t.fill(0.0);
+        for (i, &z) in zd.iter().enumerate() {
+            t[nc + i] = 0.0 - z;
+        }
+        if p > 0 {
+            for (col, &vj) in self.lam_q_v.as_slice().chunks_exact(p).zip(vd) {
+                for (ti, &a) in t.iter_mut().zip(col) {
+                    *ti += a * vj;
+                }
+            }
+        }
+        // δ = B t
+        let delta = self.du.as_mut_slice();
+        delta.fill(0.0);
+        if p > 0 {
+            for (col, &tj) in self.b.as_slice().chunks_exact(p).zip(t.iter()) {
+                for (di, &bij) in delta.iter_mut().zip(col) {
+                    *di += bij * tj;
+                }
+            }
+        }
+        // q̇ = V v̇ − U δ
+        let qd = self.qdot.as_mut_slice();
+        qd.fill(0.0);
+        if k > 0 {
+            for (col, &vj) in chart.v_mat.as_slice().chunks_exact(k).zip(vd) {
+                for (qi, &v) in qd.iter_mut().zip(col) {
+                    *qi += v * vj;
+                }
+            }
+            for (col, &dj) in chart.u_mat.as_slice().chunks_exact(k).zip(delta.iter()) {
+                for (qi, &u) in qd.iter_mut().zip(col) {
+                    *qi -= u * dj;
+                }
+            }
+        }
+        if self.h_current {
+            self.h.fill(f64::NAN);
+            self.e.fill(f64::NAN);
+            self.h_current = false;
+        }
+        self.data
+            .update_second_order(model, self.q.as_slice(), self.qdot.as_slice());
     }
 
     /// q̇ = H ẇ and E(w, ẇ) = −U B [Φ''(q)[q̇, q̇]; s''(q)[q̇, q̇]] (docs/equations.md), at the last

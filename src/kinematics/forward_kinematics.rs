@@ -169,6 +169,27 @@ impl ForwardKinematics {
         Ok(())
     }
 
+    /// q̇ = f'(y) ẏ (Eq. 4.20) into `qdot` at the last solution, and the
+    /// second-order pass of [`ForwardKinematics::data`] along it (Φ''[q̇, q̇] and
+    /// Φ_q q̇, with M, S and Q^A when the data uses generated terms): what
+    /// [`ForwardKinematics::k_term_into`] does before K.
+    ///
+    /// # Errors
+    /// Ω_q singular at the last solution (or no solution yet).
+    pub fn qdot_into(
+        &mut self,
+        model: &Model,
+        ydot: &[f64],
+        qdot: &mut DVector<f64>,
+    ) -> Result<()> {
+        self.lu
+            .velocity_into(ydot, qdot.as_mut_slice())
+            .map_err(|_| self.singular_error(model, "q̇"))?;
+        self.data
+            .update_second_order(model, self.q.as_slice(), qdot.as_slice());
+        Ok(())
+    }
+
     /// K(y, ẏ) = −Ω_q⁻¹ [Φ''[q̇, q̇]; r''[q̇, q̇]] with q̇ = f'(y) ẏ (docs/equations.md), into `out`;
     /// `qdot` receives q̇. Uses the factorisation of the last solve.
     pub fn k_term_into(
@@ -179,15 +200,7 @@ impl ForwardKinematics {
         out: &mut DVector<f64>,
     ) -> Result<()> {
         let nc = model.nc();
-        qdot.fill(0.0);
-        for i in 0..model.ny() {
-            qdot[nc + i] = ydot[i];
-        }
-        self.lu
-            .solve_in_place(qdot.as_mut_slice())
-            .map_err(|_| self.singular_error(model, "q̇"))?;
-        self.data
-            .update_second_order(model, self.q.as_slice(), qdot.as_slice());
+        self.qdot_into(model, ydot, qdot)?;
         for i in 0..nc {
             out[i] = -self.data.phi_dd[i];
         }
@@ -248,11 +261,24 @@ impl InputPartition {
                 threshold: 0.0,
             });
         }
-        for (j, &c) in self.dependent.iter().enumerate() {
-            self.a.column_mut(j).copy_from(&phi_q.column(c));
+        let nc = phi_q.nrows();
+        let col = |c: usize| &phi_q.as_slice()[c * nc..(c + 1) * nc];
+        // columns as slices (column-major), not strided views: this runs per step
+        for (dst, &c) in self
+            .a
+            .as_mut_slice()
+            .chunks_exact_mut(nc.max(1))
+            .zip(&self.dependent)
+        {
+            dst.copy_from_slice(col(c));
         }
-        for (j, &c) in self.inputs.iter().enumerate() {
-            self.phi_qi.column_mut(j).copy_from(&phi_q.column(c));
+        for (dst, &c) in self
+            .phi_qi
+            .as_mut_slice()
+            .chunks_exact_mut(nc.max(1))
+            .zip(&self.inputs)
+        {
+            dst.copy_from_slice(col(c));
         }
         self.lu.factor(&self.a)
     }
@@ -277,6 +303,30 @@ impl InputPartition {
         self.scatter_dependent(b);
         for (&c, &yj) in self.inputs.iter().zip(&self.y) {
             b[c] = yj;
+        }
+        Ok(())
+    }
+
+    /// x = Ω_q⁻¹ [0; ẏ] = f'(y) ẏ into `x` (k entries by coordinate): x_I = ẏ and
+    /// A x_D = −Φ_q[:, I] ẏ, the solve of [`InputPartition::solve_in_place`] with no
+    /// constraint rows and without its scratch copy.
+    fn velocity_into(&self, ydot: &[f64], x: &mut [f64]) -> Result<(), LinalgError> {
+        let nc = self.a.nrows();
+        let xd = &mut x[..nc];
+        xd.fill(0.0);
+        if nc > 0 {
+            for (col, &yj) in self.phi_qi.as_slice().chunks_exact(nc).zip(ydot) {
+                if yj != 0.0 {
+                    for (xi, &p) in xd.iter_mut().zip(col) {
+                        *xi -= p * yj;
+                    }
+                }
+            }
+        }
+        self.lu.solve_in_place(xd)?;
+        self.scatter_dependent(x);
+        for (&c, &yj) in self.inputs.iter().zip(ydot) {
+            x[c] = yj;
         }
         Ok(())
     }

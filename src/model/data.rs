@@ -640,7 +640,7 @@ impl Data {
     pub(crate) fn set_externally(&mut self, model: &Model, q: &[f64]) {
         self.forget_body_fields();
         self.compiled_dynamics = false;
-        self.q.copy_from_slice(q);
+        self.q.as_mut_slice().copy_from_slice(q);
         self.write_inputs(model, q);
         self.values_at_q = false;
         self.compiled_values_at_q = false;
@@ -658,7 +658,7 @@ impl Data {
 
     /// r = q[inputs].
     fn write_inputs(&mut self, model: &Model, q: &[f64]) {
-        for (r, c) in self.r.iter_mut().zip(&model.inputs) {
+        for (r, c) in self.r.as_mut_slice().iter_mut().zip(&model.inputs) {
             *r = q[c.0];
         }
     }
