@@ -120,6 +120,109 @@ fn solves_equal_the_dense_lu(small_limit: usize) {
     }
 }
 
+/// The coordinate-partitioned solve (the reduced formulations' path on small
+/// machines whose inputs partition the coordinates: R = f'ᵀ M f' by Cholesky)
+/// equals the dense LU of the augmented matrix: q̈ to 1e-12 relative, λ to 1e-9
+/// (λ from the dependent rows, Aᵀλ = f_D − (M q̈)_D, loses digits when |λ| is small
+/// against M q̈: 4e-12 on the excavator, |λ| ≈ 50 against 1e4, and 7e-11 on the
+/// forestry crane's URDF; the reduced formulations read q̈ alone). It runs on
+/// every shipped model with such a partition, the loader's singular M included.
+#[test]
+fn partitioned_solve_equals_the_dense_lu() {
+    let mut rng = Lcg(0x9A7);
+    let mut partitioned = Vec::new();
+    for (name, model) in models() {
+        let k = model.nq();
+        let forces = Forces {
+            elements: vec![Forces::limits_from_model(&model, 100.0, 0.01)],
+        };
+        let mut sys = BaumgarteSystem::new(&model, &forces);
+        sys.solver_mut().use_partition = true;
+        let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+        let (mut worst_x, mut worst_l) = (0.0f64, 0.0f64);
+        for trial in 0..10 {
+            let q: Vec<f64> = q0.iter().map(|v| v + rng.range(-0.05, 0.05)).collect();
+            let qd = rng.vec(k, 0.8);
+            let mut qdd = vec![0.0; k];
+            sys.acceleration(0.0, &q, &qd, &mut qdd)
+                .unwrap_or_else(|e| panic!("{name} #{trial}: {e}"));
+            if !sys.solver_mut().used_partition {
+                break;
+            }
+            let (_, _, x, lam) = baumgarte_oracle(&model, &mut sys);
+            worst_x = worst_x.max(rel_max_diff(&qdd, x.as_slice()));
+            worst_l = worst_l.max(rel_max_diff(sys.lambda.as_slice(), lam.as_slice()));
+            assert!(x.amax() > 1e-3, "{name}: vacuous");
+        }
+        if worst_x == 0.0 && worst_l == 0.0 {
+            continue;
+        }
+        eprintln!("{name}: q̈ {worst_x:.1e}, λ {worst_l:.1e}");
+        assert!(
+            worst_x <= 1e-12 && worst_l <= 1e-9,
+            "{name}: the partitioned q̈ differs by {worst_x:e}, λ by {worst_l:e}"
+        );
+        partitioned.push(name);
+    }
+    for expected in ["material_loader.yaml", "excavator.yaml", "four_bar.yaml"] {
+        assert!(
+            partitioned.iter().any(|n| n == expected),
+            "{expected} did not take the partitioned path ({partitioned:?})"
+        );
+    }
+    assert!(partitioned.len() >= 6, "partitioned: {partitioned:?}");
+}
+
+/// Where the dependent block A = Φ_q[:, D] is singular but Φ_q has full rank (an
+/// input singularity: the constrained problem stays regular), the partitioned solve
+/// declines and the elimination of the augmented matrix gives the LU's answer.
+#[test]
+fn partitioned_solve_declines_at_an_input_singularity() {
+    use compound::dynamics::constrained::ConstrainedSolve;
+    let model = load("material_loader.yaml");
+    let (k, nc) = (model.nq(), model.nc());
+    let forces = Forces { elements: vec![] };
+    let mut sys = BaumgarteSystem::new(&model, &forces);
+    let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+    let mut qdd = vec![0.0; k];
+    sys.acceleration(0.0, &q0, &vec![0.2; k], &mut qdd).unwrap();
+    let (f, g, _, _) = baumgarte_oracle(&model, &mut sys);
+    let inputs: Vec<usize> = model.inputs.iter().map(|c| c.0).collect();
+    let dep: Vec<usize> = (0..k).filter(|c| !inputs.contains(c)).collect();
+    // the second dependent column made equal to the first: A singular, Φ_q still
+    // of rank 2 through the input columns
+    let mut phi_q = sys.data.phi_q.clone();
+    let first = phi_q.column(dep[0]).clone_owned();
+    phi_q.set_column(dep[1], &first);
+    let mut solver = ConstrainedSolve::for_model(&model);
+    solver.use_partition = true;
+    let (mut x, mut lam) = (vec![0.0; k], nalgebra::DVector::zeros(nc));
+    solver
+        .solve(&sys.dynamics.m, &phi_q, &f, &g, &mut x, &mut lam)
+        .expect("the constrained problem is regular");
+    assert!(
+        !solver.used_partition,
+        "A is singular: the partition must decline"
+    );
+    let (mut xd, mut ld) = (vec![0.0; k], nalgebra::DVector::zeros(nc));
+    solver
+        .solve_dense(&sys.dynamics.m, &phi_q, &f, &g, &mut xd, &mut ld)
+        .unwrap();
+    let (ex, el) = (
+        rel_max_diff(&x, &xd),
+        rel_max_diff(lam.as_slice(), ld.as_slice()),
+    );
+    assert!(
+        ex <= 1e-12 && el <= 1e-12,
+        "q̈ differs by {ex:e}, λ by {el:e}"
+    );
+    // and with the original Φ_q it does run
+    solver
+        .solve(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
+        .unwrap();
+    assert!(solver.used_partition);
+}
+
 /// The structured path runs (no fallback to the LU) on the loader, where M is
 /// singular: M q̈ = … alone has no solution for q3, the constrained problem does.
 /// The small-system elimination (the loader's default path) gives the same q̈.

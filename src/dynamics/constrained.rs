@@ -30,10 +30,16 @@
 //! with every lower index an ancestor.
 //!
 //! Small constrained systems (k + nc ≤ [`SMALL_KKT`], the loader and the
-//! four-bar) skip all this: the augmented matrix itself is eliminated with partial
-//! pivoting on flat storage (`small_kkt.rs`), which costs less than forming M̃, Y
-//! and C at that size and needs no definiteness of M either. If its pivot test
-//! fails, the structured solve below is tried next.
+//! four-bar) skip all this. Where the model's inputs partition the coordinates
+//! (n = k − nc of them, as in forward kinematics) and the dependent block
+//! Φ_q[:, D] is well conditioned, the n × n reduced system Tᵀ M T of coordinate
+//! partitioning is solved by Cholesky (`partitioned.rs`; Wehage & Haug 1982).
+//! This is for the reduced formulations, which need q̈ alone
+//! ([`ConstrainedSolve::use_partition`]). Otherwise, or when that declines, the
+//! augmented matrix itself is eliminated
+//! with partial pivoting on flat storage (`small_kkt.rs`), which costs less than
+//! forming M̃, Y and C at that size and needs no definiteness of M either. If its
+//! pivot test fails, the structured solve below is tried next.
 //!
 //! Models whose every coordinate is that of one revolute or prismatic joint
 //! (no actuator lengths, no Euler parameters) have M positive definite, and above
@@ -48,6 +54,7 @@
 //! solved, and the LU's error is the one reported otherwise.
 
 use super::aba::Articulated;
+use super::partitioned::Partitioned;
 use super::small_kkt::SmallKkt;
 use super::Dynamics;
 use crate::math::linalg::{
@@ -293,6 +300,19 @@ pub struct ConstrainedSolve {
     /// runs where the model qualifies.
     pub small_limit: usize,
     small: SmallKkt,
+    /// The coordinate-partitioned solve of small systems, for models whose inputs
+    /// partition the coordinates ([`ConstrainedSolve::for_model`]).
+    partitioned: Option<Partitioned>,
+    /// Try the coordinate-partitioned solve first on small systems where the model
+    /// allows it (`partitioned.rs`). Off by default: its q̈ equals the elimination's
+    /// to rounding, but λ, from the dependent rows Aᵀλ = f_D − (M q̈)_D, loses digits
+    /// when the multipliers are small against M q̈ (the excavator: |λ| ≈ 50 against
+    /// entries of M q̈ near 1e4, 4e-12 relative to the LU's λ), so the Baumgarte DAE,
+    /// whose multipliers are a result, keeps the elimination. The reduced
+    /// formulations, which need q̈ alone, turn it on.
+    pub use_partition: bool,
+    /// Whether the last solve was the coordinate-partitioned one.
+    pub used_partition: bool,
     /// The articulated-body factorisation of M⁻¹ ([`super::aba`]), for models whose
     /// every coordinate is that of one revolute or prismatic joint.
     articulated: Option<Articulated>,
@@ -323,6 +343,7 @@ impl ConstrainedSolve {
         };
         let mut s = Self::with_factor(k, nc, fm);
         s.articulated = Articulated::for_model(model);
+        s.partitioned = Partitioned::for_model(model);
         s
     }
 
@@ -345,6 +366,9 @@ impl ConstrainedSolve {
             refinement: true,
             small_limit: SMALL_KKT,
             small: SmallKkt::new(k, nc),
+            partitioned: None,
+            use_partition: false,
+            used_partition: false,
             articulated: None,
             used_articulated: false,
         }
@@ -496,7 +520,24 @@ impl ConstrainedSolve {
     ) -> Result<(), LinalgError> {
         self.check_shapes(m, phi_q, f, g, x, lambda)?;
         self.used_fallback = false;
+        self.used_partition = false;
         let small = self.nc > 0 && self.k + self.nc <= self.small_limit;
+        if let Some(p) = self
+            .partitioned
+            .as_ref()
+            .filter(|_| small && self.use_partition)
+        {
+            let (ms, ps) = (m.as_slice(), phi_q.as_slice());
+            if p.solve(
+                (ms, ps),
+                (f.as_slice(), g.as_slice()),
+                x,
+                lambda.as_mut_slice(),
+            ) {
+                self.used_partition = true;
+                return Ok(());
+            }
+        }
         if small
             && self
                 .small

@@ -7,6 +7,7 @@
 
 use crate::description::expr::Expr;
 use crate::dynamics::Dynamics;
+use crate::math::linalg::sub_scaled_symmetric_product;
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::DVector;
@@ -196,15 +197,8 @@ impl Forces {
                 ForceElement::KineticDamping { c } => {
                     // row i of M is its column i (M is symmetric to the bit: the
                     // CRBA writes both triangles), contiguous in column-major storage
-                    let m = dynamics.m.as_slice();
-                    let out = out.as_mut_slice();
-                    for (o, row) in out.iter_mut().zip(m.chunks_exact(k.max(1))) {
-                        let mut v = 0.0;
-                        for (mij, qj) in row.iter().zip(qdot) {
-                            v += mij * qj;
-                        }
-                        *o -= c * v;
-                    }
+                    let (m, out) = (dynamics.m.as_slice(), out.as_mut_slice());
+                    sub_scaled_symmetric_product(m, qdot, *c, out);
                 }
                 ForceElement::Viscous { coord, c } => out[*coord] -= c * qdot[*coord],
                 ForceElement::Proximity => {

@@ -23,6 +23,7 @@ pub mod aba;
 pub mod constrained;
 pub mod crba;
 pub mod forces;
+mod partitioned;
 pub mod proximity;
 pub mod rnea;
 mod small_kkt;

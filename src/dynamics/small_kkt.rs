@@ -38,7 +38,7 @@
 //! index is bounds-checked; sizes above [`MAX_FIXED`] use the same elimination on a flat
 //! heap buffer allocated at construction.
 
-use crate::math::linalg::{LinalgError, DEFAULT_PIVOT_TOLERANCE};
+use crate::math::linalg::{copy_small, LinalgError, DEFAULT_PIVOT_TOLERANCE};
 use nalgebra::{DMatrix, DVector};
 
 /// The largest n = k + nc with a fixed-size kernel.
@@ -78,8 +78,9 @@ impl Kkt<'_> {
         for i in 0..k {
             let row = &mut a[i * n..(i + 1) * n];
             // M is symmetric: its column i is its row i, read contiguously
-            row[..k].copy_from_slice(&ms[i * k..(i + 1) * k]);
-            row[k..].copy_from_slice(&ps[i * nc..(i + 1) * nc]);
+            let (rm, rp) = row.split_at_mut(k);
+            copy_small(rm, &ms[i * k..(i + 1) * k]);
+            copy_small(rp, &ps[i * nc..(i + 1) * nc]);
         }
         for r in 0..nc {
             let row = &mut a[(k + r) * n..(k + r + 1) * n];

@@ -12,10 +12,16 @@
 //! ```
 //!
 //! (Φ_q q̈ = Φ_q c = −Φ''[q̇, q̇], and Tᵀ(M q̈ − S − Q^A − P) = 0 because ker Tᵀ = range
-//! Φ_qᵀ), so they are solved with the one factorisation of the Baumgarte DAE
-//! ([`ConstrainedSolve`]: elimination of the augmented matrix for small machines,
-//! else Cholesky of M + ρΦ_qᵀΦ_q and the nc × nc Schur complement)
-//! instead of forming Tᵀ M T (k²n) and factoring it. ẍ follows from q̈ by the left
+//! Φ_qᵀ), so they are solved with the factorisations of the Baumgarte DAE
+//! ([`ConstrainedSolve`]: Cholesky of M + ρΦ_qᵀΦ_q and the nc × nc Schur complement,
+//! or the articulated-body factorisation, for large machines) instead of forming
+//! Tᵀ M T (k²n) and factoring it. Small machines whose inputs partition the
+//! coordinates (k + nc ≤ 12) do form it, for T = f' itself: with the dependent
+//! block A = Φ_q[:, D], f' = [I; −A⁻¹Φ_q[:, I]] (rows I, then D) is sparse, and
+//! f'ᵀ M f' (the input-space mass matrix of (4.23)) costs about k·nc·n; its Cholesky
+//! is cheaper than eliminating the (k + nc)² augmented matrix
+//! ([`ConstrainedSolve::use_partition`], `dynamics/partitioned.rs`); the others, and
+//! configurations where A is ill conditioned, eliminate the augmented matrix. ẍ follows from q̈ by the left
 //! inverse of T, through the second derivatives the kinematics already has: ÿ = r_q q̈ +
 //! r''[q̇, q̇] for the inputs, and for w = (z, v) on a chart, z̈ = s_q q̈ + s''[q̇, q̇] and
 //! v̈ = Vᵀ q̈ (v = v̄ + Vᵀ(q − q̄)). This is the same ẍ (to the chart's B tolerance),
@@ -54,6 +60,9 @@ impl ReducedEquations {
         // without refinement ẍ equals the former reduced solve to 1e-12 here
         // (tests/simulation.rs asks 1e-10)
         solver.refinement = false;
+        // q̈ alone is needed: the coordinate-partitioned solve where the inputs
+        // partition the coordinates (the n × n system Tᵀ M T of f' itself, by Cholesky)
+        solver.use_partition = true;
         ReducedEquations {
             solver,
             f: DVector::zeros(k),

@@ -9,7 +9,7 @@
 //! E(w, ẇ) (docs/equations.md). [`ChartTracker`] replaces charts along a trajectory (Fig. 4.3).
 
 use crate::error::{Error, Result};
-use crate::math::linalg::{mat_mul_into, null_space, LuWorkspace};
+use crate::math::linalg::{mat_mul_into, mat_vec_add, null_space, LuWorkspace};
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -137,19 +137,9 @@ fn frobenius(a: &DMatrix<f64>) -> f64 {
 
 /// `out ← base + Σ_j a[:, j] x_j` for a column-major `a` with `base.len()` rows,
 /// over contiguous columns (the per-step matrix–vector products of the chart).
-fn axpy_columns(out: &mut [f64], base: &[f64], a: &DMatrix<f64>, x: impl IntoIterator<Item = f64>) {
+fn axpy_columns(out: &mut [f64], base: &[f64], a: &DMatrix<f64>, x: &[f64], scale: f64) {
     out.copy_from_slice(base);
-    let k = out.len();
-    if k == 0 {
-        return;
-    }
-    for (col, xj) in a.as_slice().chunks_exact(k).zip(x) {
-        if xj != 0.0 {
-            for (o, &v) in out.iter_mut().zip(col) {
-                *o += v * xj;
-            }
-        }
-    }
+    mat_vec_add(a.as_slice(), x, scale, out);
 }
 
 /// Tolerances and limits of chart evaluations.
@@ -228,6 +218,8 @@ pub struct ChartEvaluator {
     b_saved: DMatrix<f64>,
     du: DVector<f64>,
     tmp_p: DVector<f64>,
+    /// Scratch: v − v̄.
+    dv: DVector<f64>,
     lu: LuWorkspace,
     valid: bool,
     /// H and E hold numbers (else NaN after [`ChartEvaluator::compute_qdot`]).
@@ -266,6 +258,7 @@ impl ChartEvaluator {
             b_saved: DMatrix::zeros(p, p),
             du: DVector::zeros(p),
             tmp_p: DVector::zeros(p),
+            dv: DVector::zeros(nv),
             lu: LuWorkspace::new(p),
             valid: false,
             h_current: true,
@@ -302,13 +295,12 @@ impl ChartEvaluator {
 
     fn set_q_from_u(&mut self, chart: &Chart) {
         // q = base − U u, base = q̄ + V(v − v̄)
-        let neg_u = self.u.as_slice().iter().map(|&u| -u);
-        axpy_columns(
+        let (q, base, u) = (
             self.q.as_mut_slice(),
             self.base.as_slice(),
-            &chart.u_mat,
-            neg_u,
+            self.u.as_slice(),
         );
+        axpy_columns(q, base, &chart.u_mat, u, -1.0);
     }
 
     /// Newton–Schulz (Eq. 4.38) for B at the current Λ_q; falls back to a direct
@@ -391,15 +383,16 @@ impl ChartEvaluator {
         let nc = model.nc();
         let m = model.nz();
         // base = q̄ + V (v − v̄)
-        let dv = v
-            .iter()
-            .zip(chart.v_bar.as_slice())
-            .map(|(&vj, &vbj)| vj - vbj);
+        let dv = self.dv.as_mut_slice();
+        for ((d, &vj), &vbj) in dv.iter_mut().zip(v).zip(chart.v_bar.as_slice()) {
+            *d = vj - vbj;
+        }
         axpy_columns(
             self.base.as_mut_slice(),
             chart.q_bar.as_slice(),
             &chart.v_mat,
             dv,
+            1.0,
         );
         if self.opts.predictor && self.valid {
             // u += B (Λ_q V Δv − [0; Δz]) (from Eq. 4.27)
@@ -413,7 +406,8 @@ impl ChartEvaluator {
                     self.tmp_p[i] += self.lam_q_v[(i, j)] * dv;
                 }
             }
-            self.u.gemv(1.0, &self.b, &self.tmp_p, 1.0);
+            let (b, t) = (self.b.as_slice(), self.tmp_p.as_slice());
+            mat_vec_add(b, t, 1.0, self.u.as_mut_slice());
         }
         let mut iters = 0;
         let mut refreshed = false;
@@ -449,8 +443,12 @@ impl ChartEvaluator {
             }
             prev = res;
             // u ← u + B Λ (Eq. 4.39)
-            self.du.gemv(1.0, &self.b, &self.lam, 0.0);
-            self.u += &self.du;
+            let du = self.du.as_mut_slice();
+            du.fill(0.0);
+            mat_vec_add(self.b.as_slice(), self.lam.as_slice(), 1.0, du);
+            for (u, &d) in self.u.as_mut_slice().iter_mut().zip(du.iter()) {
+                *u += d;
+            }
             iters += 1;
         }
         // Jacobians at the solution; B by Newton–Schulz (Eq. 4.38).
@@ -501,46 +499,22 @@ impl ChartEvaluator {
     pub fn compute_qdot(&mut self, model: &Model, chart: &Chart, wdot: &[f64]) {
         let (nc, m) = (model.nc(), model.nz());
         let (zd, vd) = wdot.split_at(m);
-        let p = self.tmp_p.len();
-        let k = self.qdot.len();
         // t = Λ_q V v̇ − [0; ż]
         let t = self.tmp_p.as_mut_slice();
         t.fill(0.0);
-        for (i, &z) in zd.iter().enumerate() {
-            t[nc + i] = 0.0 - z;
+        for (ti, &z) in t[nc..].iter_mut().zip(zd) {
+            *ti = 0.0 - z;
         }
-        if p > 0 {
-            for (col, &vj) in self.lam_q_v.as_slice().chunks_exact(p).zip(vd) {
-                for (ti, &a) in t.iter_mut().zip(col) {
-                    *ti += a * vj;
-                }
-            }
-        }
+        mat_vec_add(self.lam_q_v.as_slice(), vd, 1.0, t);
         // δ = B t
         let delta = self.du.as_mut_slice();
         delta.fill(0.0);
-        if p > 0 {
-            for (col, &tj) in self.b.as_slice().chunks_exact(p).zip(t.iter()) {
-                for (di, &bij) in delta.iter_mut().zip(col) {
-                    *di += bij * tj;
-                }
-            }
-        }
+        mat_vec_add(self.b.as_slice(), t, 1.0, delta);
         // q̇ = V v̇ − U δ
         let qd = self.qdot.as_mut_slice();
         qd.fill(0.0);
-        if k > 0 {
-            for (col, &vj) in chart.v_mat.as_slice().chunks_exact(k).zip(vd) {
-                for (qi, &v) in qd.iter_mut().zip(col) {
-                    *qi += v * vj;
-                }
-            }
-            for (col, &dj) in chart.u_mat.as_slice().chunks_exact(k).zip(delta.iter()) {
-                for (qi, &u) in qd.iter_mut().zip(col) {
-                    *qi -= u * dj;
-                }
-            }
-        }
+        mat_vec_add(chart.v_mat.as_slice(), vd, 1.0, qd);
+        mat_vec_add(chart.u_mat.as_slice(), delta, -1.0, qd);
         if self.h_current {
             self.h.fill(f64::NAN);
             self.e.fill(f64::NAN);

@@ -10,7 +10,7 @@
 //! coordinates of Wehage & Haug, J. Mech. Des. 104(1), 1982), nc³/3 instead of k³/3.
 
 use crate::error::{Error, Result};
-use crate::math::linalg::{LinalgError, LuWorkspace};
+use crate::math::linalg::{copy_small, LinalgError, LuWorkspace};
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -270,7 +270,7 @@ impl InputPartition {
             .chunks_exact_mut(nc.max(1))
             .zip(&self.dependent)
         {
-            dst.copy_from_slice(col(c));
+            copy_small(dst, col(c));
         }
         for (dst, &c) in self
             .phi_qi
@@ -278,7 +278,7 @@ impl InputPartition {
             .chunks_exact_mut(nc.max(1))
             .zip(&self.inputs)
         {
-            dst.copy_from_slice(col(c));
+            copy_small(dst, col(c));
         }
         self.lu.factor(&self.a)
     }

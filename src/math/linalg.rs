@@ -394,6 +394,66 @@ macro_rules! small_size {
     };
 }
 
+/// `dst ← src` (equal lengths), with the length a compile-time constant up to 12
+/// ([`small_size!`]): the copies of a few entries on the per-step path become
+/// moves instead of calls of `memcpy`.
+#[inline(always)]
+pub(crate) fn copy_small(dst: &mut [f64], src: &[f64]) {
+    let n = dst.len();
+    small_size!(n, |c| dst[..c].copy_from_slice(&src[..c]));
+}
+
+/// `out ← out + scale · A x` for a column-major `A` with `out.len()` rows and
+/// `x.len()` columns (`a` its storage), column by column; each entry's sum in the
+/// order of the columns, the columns with x_j = 0 skipped. The row count is a
+/// compile-time constant up to 12 ([`small_size!`]).
+#[inline]
+pub(crate) fn mat_vec_add(a: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
+    let m = out.len();
+    small_size!(m, |rows| mat_vec_add_kernel(a, x, scale, out, rows));
+}
+
+/// `out_i ← out_i − c · (Σ_j a_ji x_j)` for a column-major k × k `a` (`k =
+/// out.len()`): with `a` symmetric, `out ← out − c A x` with each row's dot
+/// product read contiguously (column i is row i) and summed in the order of j
+/// from +0. The size is a compile-time constant up to 12 ([`small_size!`]).
+#[inline]
+pub(crate) fn sub_scaled_symmetric_product(a: &[f64], x: &[f64], c: f64, out: &mut [f64]) {
+    let k = out.len();
+    small_size!(k, |n| sub_scaled_symmetric_kernel(a, x, c, out, n));
+}
+
+#[inline(always)]
+fn sub_scaled_symmetric_kernel(a: &[f64], x: &[f64], c: f64, out: &mut [f64], k: usize) {
+    if k == 0 {
+        return;
+    }
+    let x = &x[..k];
+    for (o, row) in out[..k].iter_mut().zip(a[..k * k].chunks_exact(k)) {
+        let mut v = 0.0;
+        for (aij, xj) in row.iter().zip(x) {
+            v += aij * xj;
+        }
+        *o -= c * v;
+    }
+}
+
+#[inline(always)]
+fn mat_vec_add_kernel(a: &[f64], x: &[f64], scale: f64, out: &mut [f64], m: usize) {
+    if m == 0 {
+        return;
+    }
+    let out = &mut out[..m];
+    for (col, &xj) in a.chunks_exact(m).zip(x) {
+        if xj != 0.0 {
+            let s = scale * xj;
+            for (o, &v) in out.iter_mut().zip(&col[..m]) {
+                *o += v * s;
+            }
+        }
+    }
+}
+
 /// `P A = L U` in place on the column-major `n × n` matrix `lu` (partial pivoting,
 /// Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1, column oriented);
 /// the pivot rows into `piv`. Returns the sign of the permutation, or the first

@@ -9,6 +9,7 @@ use crate::kinematics::maps::{
     body_poses, body_poses_sparse, com_position, leading_rows, stacked, stacked_rows, CHUNK, D8,
 };
 use crate::math::jet::Jet;
+use crate::math::linalg::copy_small;
 use crate::math::spatial::Motion;
 use crate::math::*;
 use crate::model::columns::{joint_columns, velocities_and_bias, ColumnJets, MotionDual2};
@@ -304,8 +305,9 @@ fn stack_rows(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     }
     let (a, b) = (a.as_slice(), b.as_slice());
     for (j, col) in out.as_mut_slice().chunks_exact_mut(na + nb).enumerate() {
-        col[..na].copy_from_slice(&a[j * na..(j + 1) * na]);
-        col[na..].copy_from_slice(&b[j * nb..(j + 1) * nb]);
+        let (ca, cb) = col.split_at_mut(na);
+        copy_small(ca, &a[j * na..(j + 1) * na]);
+        copy_small(cb, &b[j * nb..(j + 1) * nb]);
     }
 }
 

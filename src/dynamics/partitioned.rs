@@ -1,0 +1,384 @@
+//! The constrained system [M Φ_qᵀ; Φ_q 0] [q̈; λ] = [f; g] of a small machine by
+//! coordinate partitioning (Wehage & Haug, "Generalized coordinate partitioning for
+//! dimension reduction in analysis of constrained dynamic systems", J. Mech. Des.
+//! 104(1), 1982; the null-space method of Nocedal & Wright, *Numerical
+//! Optimization*, 2nd ed., §16.2).
+//!
+//! The inputs I are the independent coordinates and the others, D, the dependent
+//! ones, as in forward kinematics (`kinematics/forward_kinematics.rs`). Where
+//! A = Φ_q[:, D] (nc × nc) is regular, every q̈ with Φ_q q̈ = g is
+//!
+//! ```text
+//! q̈ = T q̈_I + c,   T = [I_n; −X] (rows I, then rows D),   X = A⁻¹ Φ_q[:, I],   c = [0; A⁻¹ g]
+//! ```
+//!
+//! and the equations of motion projected onto ker Φ_q = range T are the n × n
+//! symmetric system
+//!
+//! ```text
+//! R q̈_I = Tᵀ (f − M c),   R = Tᵀ M T = M_II − Xᵀ M_DI − M_ID X + Xᵀ M_DD X,
+//! Aᵀ λ = f_D − (M q̈)_D,
+//! ```
+//!
+//! the last from the dependent rows of M q̈ + Φ_qᵀ λ = f. R is positive definite
+//! exactly when M is on ker Φ_q, the regularity of the constrained problem, so a
+//! singular M (the loader's massless cylinder length) is solved as is, by
+//! Cholesky. For the loader (k = 7, nc = 2, n = 5) this is about 150
+//! multiply-adds, against about 200 for the elimination of the 9 × 9 augmented
+//! matrix (`small_kkt.rs`), with no pivot search beyond the 2 × 2 block A and no
+//! copy of the augmented matrix.
+//!
+//! The sizes n and nc are compile-time constants (one kernel per pair with
+//! n + 2 nc ≤ 12, [`MAX_SIZE`]), so every loop has a fixed trip count. The
+//! partition is used only where it is well conditioned: A's LU must pass the
+//! relative pivot test [`PARTITION_PIVOT_TOLERANCE`] (near an input singularity
+//! the null-space basis T grows like cond A and the reduced system loses digits),
+//! and R its Cholesky test; otherwise [`Partitioned::solve`] returns false and
+//! the caller eliminates the augmented matrix, which needs neither.
+
+use crate::math::linalg::DEFAULT_PIVOT_TOLERANCE;
+use crate::model::Model;
+
+/// The smallest |pivot| / max |A_ij| of the LU of A = Φ_q[:, D] for which the
+/// partitioned solve runs (else the augmented matrix is eliminated).
+pub(crate) const PARTITION_PIVOT_TOLERANCE: f64 = 1e-3;
+
+/// The largest n + 2 nc = k + nc with a kernel (that of the small-system solve).
+const MAX_SIZE: usize = 12;
+
+/// The partition of one model's coordinates (module docs).
+#[derive(Debug, Clone)]
+pub(crate) struct Partitioned {
+    k: usize,
+    /// The input coordinates I, in the order of y.
+    inputs: Vec<usize>,
+    /// The dependent coordinates D, increasing.
+    dependent: Vec<usize>,
+}
+
+/// The inputs of one solve: M (k × k, symmetric) and Φ_q (nc × k) column-major,
+/// f, g, and the partition.
+struct System<'a> {
+    k: usize,
+    m: &'a [f64],
+    phi_q: &'a [f64],
+    f: &'a [f64],
+    g: &'a [f64],
+    inputs: &'a [usize],
+    dependent: &'a [usize],
+}
+
+impl Partitioned {
+    /// For a model whose inputs are n = k − nc distinct coordinates (the partition
+    /// of forward kinematics), with 1 ≤ nc and n + 2 nc ≤ [`MAX_SIZE`]; `None`
+    /// otherwise.
+    pub(crate) fn for_model(model: &Model) -> Option<Self> {
+        let (k, nc) = (model.nq(), model.nc());
+        let inputs: Vec<usize> = model.inputs.iter().map(|c| c.0).collect();
+        let distinct = inputs
+            .iter()
+            .enumerate()
+            .all(|(i, c)| *c < k && !inputs[..i].contains(c));
+        let dependent: Vec<usize> = (0..k).filter(|c| !inputs.contains(c)).collect();
+        let sized = nc >= 1 && k + nc <= MAX_SIZE && k > nc;
+        (sized && distinct && dependent.len() == nc).then_some(Partitioned {
+            k,
+            inputs,
+            dependent,
+        })
+    }
+
+    /// q̈ into `x` (k) and λ into `lambda` (nc) for M (k × k, symmetric) and Φ_q
+    /// (nc × k), column-major slices, and the right-hand side (f, g); false, with
+    /// `x` and `lambda` unspecified, when A or R fails its test.
+    pub(crate) fn solve(
+        &self,
+        (m, phi_q): (&[f64], &[f64]),
+        (f, g): (&[f64], &[f64]),
+        x: &mut [f64],
+        lambda: &mut [f64],
+    ) -> bool {
+        let sys = System {
+            k: self.k,
+            m,
+            phi_q,
+            f,
+            g,
+            inputs: &self.inputs,
+            dependent: &self.dependent,
+        };
+        macro_rules! kernels {
+            ($($n:literal, $nc:literal);*) => {
+                match (self.inputs.len(), self.dependent.len()) {
+                    $(($n, $nc) => sys.solve_fixed::<$n, $nc>(x, lambda),)*
+                    _ => false,
+                }
+            };
+        }
+        kernels!(1, 1; 2, 1; 3, 1; 4, 1; 5, 1; 6, 1; 7, 1; 8, 1; 9, 1; 10, 1;
+                 1, 2; 2, 2; 3, 2; 4, 2; 5, 2; 6, 2; 7, 2; 8, 2;
+                 1, 3; 2, 3; 3, 3; 4, 3; 5, 3; 6, 3;
+                 1, 4; 2, 4; 3, 4; 4, 4; 1, 5; 2, 5)
+    }
+}
+
+/// The LU factors of A (nc × nc) with partial pivoting: rows of `lu` are A's rows
+/// permuted by `perm`, L unit lower (below the diagonal), U upper.
+struct SmallLu<const C: usize> {
+    lu: [[f64; C]; C],
+    perm: [usize; C],
+}
+
+impl<const C: usize> SmallLu<C> {
+    /// Factor `a` (row-major); None when a pivot is within
+    /// [`PARTITION_PIVOT_TOLERANCE`] × max |a_ij| of zero, or not finite.
+    #[inline(always)]
+    fn factor(mut a: [[f64; C]; C]) -> Option<Self> {
+        let amax = a.iter().flatten().fold(0.0_f64, |s, v| s.max(v.abs()));
+        let threshold = PARTITION_PIVOT_TOLERANCE * amax;
+        let mut perm = [0; C];
+        for (i, p) in perm.iter_mut().enumerate() {
+            *p = i;
+        }
+        for c in 0..C {
+            let mut p = c;
+            for r in c + 1..C {
+                if a[r][c].abs() > a[p][c].abs() {
+                    p = r;
+                }
+            }
+            let pivot = a[p][c];
+            // NaN and ±∞ fail is_finite
+            if !pivot.is_finite() || pivot.abs() <= threshold {
+                return None;
+            }
+            a.swap(c, p);
+            perm.swap(c, p);
+            for r in c + 1..C {
+                let l = a[r][c] / pivot;
+                a[r][c] = l;
+                for j in c + 1..C {
+                    a[r][j] -= l * a[c][j];
+                }
+            }
+        }
+        Some(SmallLu { lu: a, perm })
+    }
+
+    /// A⁻¹ b.
+    #[inline(always)]
+    fn solve(&self, b: &[f64; C]) -> [f64; C] {
+        let mut y = [0.0; C];
+        for i in 0..C {
+            let mut v = b[self.perm[i]];
+            for j in 0..i {
+                v -= self.lu[i][j] * y[j];
+            }
+            y[i] = v;
+        }
+        for i in (0..C).rev() {
+            let mut v = y[i];
+            for j in i + 1..C {
+                v -= self.lu[i][j] * y[j];
+            }
+            y[i] = v / self.lu[i][i];
+        }
+        y
+    }
+
+    /// A⁻ᵀ b (Aᵀ = Uᵀ Lᵀ P).
+    #[inline(always)]
+    fn solve_transpose(&self, b: &[f64; C]) -> [f64; C] {
+        let mut w = [0.0; C];
+        for i in 0..C {
+            let mut v = b[i];
+            for j in 0..i {
+                v -= self.lu[j][i] * w[j];
+            }
+            w[i] = v / self.lu[i][i];
+        }
+        for i in (0..C).rev() {
+            let mut v = w[i];
+            for j in i + 1..C {
+                v -= self.lu[j][i] * w[j];
+            }
+            w[i] = v;
+        }
+        let mut x = [0.0; C];
+        for (i, &p) in self.perm.iter().enumerate() {
+            x[p] = w[i];
+        }
+        x
+    }
+}
+
+impl System<'_> {
+    /// M_ab for coordinates a, b.
+    #[inline(always)]
+    fn m(&self, a: usize, b: usize) -> f64 {
+        self.m[b * self.k + a]
+    }
+
+    /// Φ_q[r, c].
+    #[inline(always)]
+    fn phi(&self, r: usize, c: usize, nc: usize) -> f64 {
+        self.phi_q[c * nc + r]
+    }
+
+    /// The kernel for n = N independent and nc = C dependent coordinates.
+    #[inline(always)]
+    fn solve_fixed<const N: usize, const C: usize>(
+        &self,
+        x: &mut [f64],
+        lambda: &mut [f64],
+    ) -> bool {
+        let (inp, dep) = (&self.inputs[..N], &self.dependent[..C]);
+        // A = Φ_q[:, D], its LU; X = A⁻¹ Φ_q[:, I] by columns; c = A⁻¹ g
+        let mut a = [[0.0; C]; C];
+        for (r, row) in a.iter_mut().enumerate() {
+            for (v, &d) in row.iter_mut().zip(dep) {
+                *v = self.phi(r, d, C);
+            }
+        }
+        let Some(lu) = SmallLu::factor(a) else {
+            return false;
+        };
+        let mut xm = [[0.0; C]; N];
+        for (xj, &i) in xm.iter_mut().zip(inp) {
+            let mut col = [0.0; C];
+            for (r, v) in col.iter_mut().enumerate() {
+                *v = self.phi(r, i, C);
+            }
+            *xj = lu.solve(&col);
+        }
+        let mut gd = [0.0; C];
+        gd.copy_from_slice(&self.g[..C]);
+        let c = lu.solve(&gd);
+        // V = M_DI (V[j][d] = M[D_d, I_j]), M_DD, and Y = M_DD X − V (Y[j][d])
+        let mut v = [[0.0; C]; N];
+        for (vj, &i) in v.iter_mut().zip(inp) {
+            for (vjd, &d) in vj.iter_mut().zip(dep) {
+                *vjd = self.m(d, i);
+            }
+        }
+        let mut mdd = [[0.0; C]; C];
+        for (row, &d) in mdd.iter_mut().zip(dep) {
+            for (e_val, &e) in row.iter_mut().zip(dep) {
+                *e_val = self.m(d, e);
+            }
+        }
+        let mut y = [[0.0; C]; N];
+        for j in 0..N {
+            for d in 0..C {
+                let mut s = 0.0 - v[j][d];
+                for e in 0..C {
+                    s += mdd[d][e] * xm[j][e];
+                }
+                y[j][d] = s;
+            }
+        }
+        // R_ij = M[I_i, I_j] − X_jᵀ V_i + X_iᵀ Y_j (lower triangle, i ≥ j)
+        let mut r = [[0.0; N]; N];
+        for j in 0..N {
+            for i in j..N {
+                let mut s = self.m(inp[i], inp[j]);
+                for d in 0..C {
+                    s += xm[i][d] * y[j][d] - xm[j][d] * v[i][d];
+                }
+                r[i][j] = s;
+            }
+        }
+        // h = f − M c on I and D, b = h_I − Xᵀ h_D
+        let mut hd = [0.0; C];
+        for (d, h) in hd.iter_mut().enumerate() {
+            let mut s = self.f[dep[d]];
+            for e in 0..C {
+                s -= mdd[d][e] * c[e];
+            }
+            *h = s;
+        }
+        let mut b = [0.0; N];
+        for (i, bi) in b.iter_mut().enumerate() {
+            let mut s = self.f[inp[i]];
+            for d in 0..C {
+                s -= v[i][d] * c[d] + xm[i][d] * hd[d];
+            }
+            *bi = s;
+        }
+        if !cholesky_solve::<N>(&mut r, &mut b) {
+            return false;
+        }
+        // q̈_I = b, q̈_D = c − X b
+        let mut xd = c;
+        for (j, &bj) in b.iter().enumerate() {
+            for d in 0..C {
+                xd[d] -= xm[j][d] * bj;
+            }
+        }
+        for (&i, &bi) in inp.iter().zip(&b) {
+            x[i] = bi;
+        }
+        for (&d, &v) in dep.iter().zip(&xd) {
+            x[d] = v;
+        }
+        // Aᵀ λ = f_D − (M q̈)_D = f_D − M_DI q̈_I − M_DD q̈_D
+        let mut t = [0.0; C];
+        for (d, td) in t.iter_mut().enumerate() {
+            let mut s = self.f[dep[d]];
+            for j in 0..N {
+                s -= v[j][d] * b[j];
+            }
+            for e in 0..C {
+                s -= mdd[d][e] * xd[e];
+            }
+            *td = s;
+        }
+        lambda[..C].copy_from_slice(&lu.solve_transpose(&t));
+        true
+    }
+}
+
+/// R b' = b in place by Cholesky of the lower triangle of `r` (overwritten by L);
+/// false when a reduced diagonal element is within [`DEFAULT_PIVOT_TOLERANCE`] ×
+/// max R_ii of zero, negative or not finite.
+#[inline(always)]
+fn cholesky_solve<const N: usize>(r: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
+    let max_d = (0..N).fold(0.0_f64, |s, i| s.max(r[i][i]));
+    let threshold = DEFAULT_PIVOT_TOLERANCE * max_d;
+    let mut inv = [0.0; N];
+    for j in 0..N {
+        let mut d = r[j][j];
+        for p in 0..j {
+            d -= r[j][p] * r[j][p];
+        }
+        if !d.is_finite() || d <= threshold {
+            return false;
+        }
+        let l = d.sqrt();
+        r[j][j] = l;
+        inv[j] = 1.0 / l;
+        for i in j + 1..N {
+            let mut s = r[i][j];
+            for p in 0..j {
+                s -= r[i][p] * r[j][p];
+            }
+            r[i][j] = s * inv[j];
+        }
+    }
+    // L z = b, then Lᵀ b' = z
+    for i in 0..N {
+        let mut s = b[i];
+        for p in 0..i {
+            s -= r[i][p] * b[p];
+        }
+        b[i] = s * inv[i];
+    }
+    for i in (0..N).rev() {
+        let mut s = b[i];
+        for p in i + 1..N {
+            s -= r[p][i] * b[p];
+        }
+        b[i] = s * inv[i];
+    }
+    true
+}
