@@ -335,3 +335,41 @@ fn baumgarte_accelerations_do_not_depend_on_the_output_rows() {
         }
     }
 }
+
+/// Kinetic damping reads M q̇: a q̇ of another length is an error naming the
+/// element, not a panic or a product of parts.
+#[test]
+fn kinetic_damping_with_a_short_qdot_is_an_error() {
+    use compound::dynamics::forces::ForceElement;
+    let model = load("material_loader.yaml");
+    let k = model.nq();
+    let forces = Forces {
+        elements: vec![ForceElement::KineticDamping { c: 10.0 }],
+    };
+    let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
+    let mut data = compound::Data::new(&model);
+    data.update_jacobians(&model, &q0);
+    let mut dynamics = compound::dynamics::Dynamics::new(&model);
+    dynamics.assemble_at(&model, &q0, &vec![0.0; k]);
+    let mut p = DVector::zeros(k);
+    let e = forces
+        .generalized(
+            &model,
+            0.0,
+            &q0,
+            &vec![0.1; k - 1],
+            &data,
+            &dynamics,
+            &mut p,
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("force element #0") && e.contains("q̇ has 6"),
+        "{e}"
+    );
+    forces
+        .generalized(&model, 0.0, &q0, &vec![0.1; k], &data, &dynamics, &mut p)
+        .unwrap();
+    assert!(p.amax() > 0.0);
+}

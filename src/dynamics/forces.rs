@@ -198,6 +198,16 @@ impl Forces {
                     // row i of M is its column i (M is symmetric to the bit: the
                     // CRBA writes both triangles), contiguous in column-major storage
                     let (m, out) = (dynamics.m.as_slice(), out.as_mut_slice());
+                    if qdot.len() != k || m.len() != k * k || out.len() != k {
+                        return Err(ForceError {
+                            index,
+                            message: format!(
+                                "kinetic damping needs q̇ and M of the model's {k} coordinates (q̇ has {}, M {} entries)",
+                                qdot.len(),
+                                m.len()
+                            ),
+                        });
+                    }
                     sub_scaled_symmetric_product(m, qdot, *c, out);
                 }
                 ForceElement::Viscous { coord, c } => out[*coord] -= c * qdot[*coord],

@@ -135,8 +135,8 @@ fn frobenius(a: &DMatrix<f64>) -> f64 {
     a.as_slice().iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// `out ← base + Σ_j a[:, j] x_j` for a column-major `a` with `base.len()` rows,
-/// over contiguous columns (the per-step matrix–vector products of the chart).
+/// `out ← base + scale · Σ_j a[:, j] x_j` for a column-major `a` with `base.len()`
+/// rows, over contiguous columns (the per-step matrix–vector products of the chart).
 fn axpy_columns(out: &mut [f64], base: &[f64], a: &DMatrix<f64>, x: &[f64], scale: f64) {
     out.copy_from_slice(base);
     mat_vec_add(a.as_slice(), x, scale, out);
@@ -490,9 +490,9 @@ impl ChartEvaluator {
 
     /// q̇ = H ẇ (Eq. 4.28) at the last solve without forming H, and the
     /// second-order pass of [`ChartEvaluator::data`] along it: with ẇ = (ż, v̇),
-    /// H ẇ = U B [0; ż] + (I − U B Λ_q) V v̇ = V v̇ − U B (Λ_q V v̇ − [0; ż]), two
-    /// matrix–vector products with B and U instead of U B (k p²) and U B Λ_q V
-    /// (k p (n − m)). This is what the operational-space ODE needs (its q̈ comes from
+    /// H ẇ = U B [0; ż] + (I − U B Λ_q) V v̇ = V v̇ − U B (Λ_q V v̇ − [0; ż]), four
+    /// matrix–vector products (with Λ_q V of the solve, B, V and U) instead of the
+    /// matrix products U B (k p²) and U B Λ_q V (k p (n − m)). This is what the operational-space ODE needs (its q̈ comes from
     /// the constrained system, not from E); [`ChartEvaluator::compute_h`] and
     /// [`ChartEvaluator::compute_e`] give H and E, which are NaN after this call
     /// until computed again (never those of an earlier state).
