@@ -23,10 +23,11 @@
 //! the last from the dependent rows of M q̈ + Φ_qᵀ λ = f. R is positive definite
 //! exactly when M is on ker Φ_q, the regularity of the constrained problem, so a
 //! singular M (the loader's massless cylinder length) is solved as is, by
-//! Cholesky. For the loader (k = 7, nc = 2, n = 5) this is about 150
-//! multiply-adds, against about 200 for the elimination of the 9 × 9 augmented
-//! matrix (`small_kkt.rs`), with no pivot search beyond the 2 × 2 block A and no
-//! copy of the augmented matrix.
+//! Cholesky. For the loader (k = 7, nc = 2, n = 5) this is about 230
+//! multiply-adds, as many as the elimination of the 9 × 9 augmented matrix
+//! (`small_kkt.rs`) needs, but on fixed-size blocks, with no pivot search beyond the
+//! 2 × 2 block A, no symmetric interchanges and no copy of the augmented matrix:
+//! about half the instructions (docs/dynamics.md §1.2.10).
 //!
 //! The sizes n and nc are compile-time constants (one kernel per pair with
 //! n + 2 nc ≤ 12, [`MAX_SIZE`]), so every loop has a fixed trip count. The
