@@ -174,12 +174,7 @@ fn the_shipped_generated_loader_is_current_and_equals_the_graph() {
 #[test]
 fn baumgarte_with_compiled_terms_gives_the_generic_accelerations() {
     let model = load("material_loader.yaml");
-    let forces = Forces {
-        elements: vec![
-            Forces::limits_from_model(&model, 100.0, 0.01),
-            ForceElement::KineticDamping { c: 10.0 },
-        ],
-    };
+    let forces = limits_and_damping(&model);
     let mut fast = BaumgarteSystem::new(&model, &forces);
     fast.use_compiled_terms(Arc::new(material_loader::MaterialLoader))
         .unwrap();
@@ -253,12 +248,7 @@ fn terms_of_another_model_unsupported_joints_and_bad_names_are_refused() {
 #[test]
 fn reduced_formulations_with_compiled_terms_give_the_generic_right_hand_sides() {
     let model = load("material_loader.yaml");
-    let forces = Forces {
-        elements: vec![
-            Forces::limits_from_model(&model, 100.0, 0.01),
-            ForceElement::KineticDamping { c: 10.0 },
-        ],
-    };
+    let forces = limits_and_damping(&model);
     let gen = Arc::new(material_loader::MaterialLoader);
     let q0 = model.q_guess.clone();
     let mut is_fast = InputSpaceSystem::new(&model, &forces, &q0);

@@ -122,7 +122,7 @@ fn solves_equal_the_dense_lu(small_limit: usize) {
 
 /// The coordinate-partitioned solve (the reduced formulations' path on small
 /// machines whose inputs partition the coordinates: R = f'ᵀ M f' by Cholesky)
-/// equals the dense LU of the augmented matrix: q̈ to 1e-12 relative, λ to 1e-9
+/// equals the dense LU of the augmented matrix: q̈ to 1e-12 relative, λ to 2e-10
 /// (λ from the dependent rows, Aᵀλ = f_D − (M q̈)_D, loses digits when |λ| is small
 /// against M q̈: 4e-12 on the excavator, |λ| ≈ 50 against 1e4, and 7e-11 on the
 /// forestry crane's URDF; the reduced formulations read q̈ alone). It runs on
@@ -139,7 +139,7 @@ fn partitioned_solve_equals_the_dense_lu() {
         let mut sys = BaumgarteSystem::new(&model, &forces);
         sys.solver_mut().use_partition = true;
         let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
-        let (mut worst_x, mut worst_l) = (0.0f64, 0.0f64);
+        let (mut worst_x, mut worst_l, mut solved) = (0.0f64, 0.0f64, 0);
         for trial in 0..10 {
             let q: Vec<f64> = q0.iter().map(|v| v + rng.range(-0.05, 0.05)).collect();
             let qd = rng.vec(k, 0.8);
@@ -153,13 +153,15 @@ fn partitioned_solve_equals_the_dense_lu() {
             worst_x = worst_x.max(rel_max_diff(&qdd, x.as_slice()));
             worst_l = worst_l.max(rel_max_diff(sys.lambda.as_slice(), lam.as_slice()));
             assert!(x.amax() > 1e-3, "{name}: vacuous");
+            solved += 1;
         }
-        if worst_x == 0.0 && worst_l == 0.0 {
+        if solved == 0 {
+            // no partition, or it declined at the first state
             continue;
         }
         eprintln!("{name}: q̈ {worst_x:.1e}, λ {worst_l:.1e}");
         assert!(
-            worst_x <= 1e-12 && worst_l <= 1e-9,
+            worst_x <= 1e-12 && worst_l <= 2e-10,
             "{name}: the partitioned q̈ differs by {worst_x:e}, λ by {worst_l:e}"
         );
         partitioned.push(name);

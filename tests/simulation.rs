@@ -212,12 +212,7 @@ fn reduced_formulations_equal_the_reduced_equations_and_the_baumgarte_dae() {
     let rel = |a: &DVector<f64>, b: &DVector<f64>| (a - b).amax() / b.amax().max(1.0);
     for (name, model) in shipped_models_loaded() {
         let (k, n) = (model.nq(), model.ny());
-        let forces = Forces {
-            elements: vec![
-                Forces::limits_from_model(&model, 100.0, 0.01),
-                ForceElement::KineticDamping { c: 10.0 },
-            ],
-        };
+        let forces = limits_and_damping(&model);
         let (q0, _) = compound::analysis::check::initial_configuration(&model).unwrap();
         let mut is = InputSpaceSystem::new(&model, &forces, &q0);
         let mut bs = BaumgarteSystem::new(&model, &forces);

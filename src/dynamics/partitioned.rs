@@ -37,7 +37,9 @@
 //! and R its Cholesky test; otherwise [`Partitioned::solve`] returns false and
 //! the caller eliminates the augmented matrix, which needs neither.
 
-use crate::math::linalg::DEFAULT_PIVOT_TOLERANCE;
+use crate::math::linalg::{
+    lu_factor_kernel, lu_solve_kernel, lu_solve_transpose_kernel, DEFAULT_PIVOT_TOLERANCE,
+};
 use crate::model::Model;
 
 /// The smallest |pivot| / max |A_ij| of the LU of A = Φ_q[:, D] for which the
@@ -75,14 +77,9 @@ impl Partitioned {
     /// otherwise.
     pub(crate) fn for_model(model: &Model) -> Option<Self> {
         let (k, nc) = (model.nq(), model.nc());
-        let inputs: Vec<usize> = model.inputs.iter().map(|c| c.0).collect();
-        let distinct = inputs
-            .iter()
-            .enumerate()
-            .all(|(i, c)| *c < k && !inputs[..i].contains(c));
-        let dependent: Vec<usize> = (0..k).filter(|c| !inputs.contains(c)).collect();
+        let (inputs, dependent, partition) = model.input_partition();
         let sized = nc >= 1 && k + nc <= MAX_SIZE && k > nc;
-        (sized && distinct && dependent.len() == nc).then_some(Partitioned {
+        (sized && partition).then_some(Partitioned {
             k,
             inputs,
             dependent,
@@ -123,92 +120,41 @@ impl Partitioned {
     }
 }
 
-/// The LU factors of A (nc × nc) with partial pivoting: rows of `lu` are A's rows
-/// permuted by `perm`, L unit lower (below the diagonal), U upper.
+/// The LU factors of A (nc × nc) by the crate's LU kernel (`math/linalg.rs`):
+/// column-major, with LAPACK-style interchanges.
 struct SmallLu<const C: usize> {
     lu: [[f64; C]; C],
-    perm: [usize; C],
+    piv: [usize; C],
 }
 
 impl<const C: usize> SmallLu<C> {
-    /// Factor `a` (row-major); None when a pivot is within
-    /// [`PARTITION_PIVOT_TOLERANCE`] × max |a_ij| of zero, or not finite.
+    /// Factor `a` (its columns); None when an entry is not finite or a pivot is
+    /// within [`PARTITION_PIVOT_TOLERANCE`] × max |a_ij| of zero.
     #[inline(always)]
     fn factor(mut a: [[f64; C]; C]) -> Option<Self> {
-        let amax = a.iter().flatten().fold(0.0_f64, |s, v| s.max(v.abs()));
-        let threshold = PARTITION_PIVOT_TOLERANCE * amax;
-        let mut perm = [0; C];
-        for (i, p) in perm.iter_mut().enumerate() {
-            *p = i;
+        let flat = a.as_flattened_mut();
+        if flat.iter().any(|v| !v.is_finite()) {
+            return None;
         }
-        for c in 0..C {
-            let mut p = c;
-            for r in c + 1..C {
-                if a[r][c].abs() > a[p][c].abs() {
-                    p = r;
-                }
-            }
-            let pivot = a[p][c];
-            // NaN and ±∞ fail is_finite
-            if !pivot.is_finite() || pivot.abs() <= threshold {
-                return None;
-            }
-            a.swap(c, p);
-            perm.swap(c, p);
-            for r in c + 1..C {
-                let l = a[r][c] / pivot;
-                a[r][c] = l;
-                for j in c + 1..C {
-                    a[r][j] -= l * a[c][j];
-                }
-            }
-        }
-        Some(SmallLu { lu: a, perm })
+        let amax = flat.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
+        let mut piv = [0; C];
+        lu_factor_kernel(flat, &mut piv, C, PARTITION_PIVOT_TOLERANCE * amax).ok()?;
+        Some(SmallLu { lu: a, piv })
     }
 
     /// A⁻¹ b.
     #[inline(always)]
     fn solve(&self, b: &[f64; C]) -> [f64; C] {
-        let mut y = [0.0; C];
-        for i in 0..C {
-            let mut v = b[self.perm[i]];
-            for j in 0..i {
-                v -= self.lu[i][j] * y[j];
-            }
-            y[i] = v;
-        }
-        for i in (0..C).rev() {
-            let mut v = y[i];
-            for j in i + 1..C {
-                v -= self.lu[i][j] * y[j];
-            }
-            y[i] = v / self.lu[i][i];
-        }
-        y
+        let mut x = *b;
+        lu_solve_kernel(self.lu.as_flattened(), &self.piv, &mut x, C);
+        x
     }
 
-    /// A⁻ᵀ b (Aᵀ = Uᵀ Lᵀ P).
+    /// A⁻ᵀ b.
     #[inline(always)]
     fn solve_transpose(&self, b: &[f64; C]) -> [f64; C] {
-        let mut w = [0.0; C];
-        for i in 0..C {
-            let mut v = b[i];
-            for j in 0..i {
-                v -= self.lu[j][i] * w[j];
-            }
-            w[i] = v / self.lu[i][i];
-        }
-        for i in (0..C).rev() {
-            let mut v = w[i];
-            for j in i + 1..C {
-                v -= self.lu[j][i] * w[j];
-            }
-            w[i] = v;
-        }
-        let mut x = [0.0; C];
-        for (i, &p) in self.perm.iter().enumerate() {
-            x[p] = w[i];
-        }
+        let mut x = *b;
+        lu_solve_transpose_kernel(self.lu.as_flattened(), &self.piv, &mut x, C);
         x
     }
 }
@@ -220,10 +166,10 @@ impl System<'_> {
         self.m[b * self.k + a]
     }
 
-    /// Φ_q[r, c].
+    /// Column c of Φ_q (C rows).
     #[inline(always)]
-    fn phi(&self, r: usize, c: usize, nc: usize) -> f64 {
-        self.phi_q[c * nc + r]
+    fn phi_column<const C: usize>(&self, c: usize) -> &[f64] {
+        &self.phi_q[c * C..(c + 1) * C]
     }
 
     /// The kernel for n = N independent and nc = C dependent coordinates.
@@ -236,21 +182,16 @@ impl System<'_> {
         let (inp, dep) = (&self.inputs[..N], &self.dependent[..C]);
         // A = Φ_q[:, D], its LU; X = A⁻¹ Φ_q[:, I] by columns; c = A⁻¹ g
         let mut a = [[0.0; C]; C];
-        for (r, row) in a.iter_mut().enumerate() {
-            for (v, &d) in row.iter_mut().zip(dep) {
-                *v = self.phi(r, d, C);
-            }
+        for (col, &d) in a.iter_mut().zip(dep) {
+            col.copy_from_slice(self.phi_column::<C>(d));
         }
         let Some(lu) = SmallLu::factor(a) else {
             return false;
         };
         let mut xm = [[0.0; C]; N];
         for (xj, &i) in xm.iter_mut().zip(inp) {
-            let mut col = [0.0; C];
-            for (r, v) in col.iter_mut().enumerate() {
-                *v = self.phi(r, i, C);
-            }
-            *xj = lu.solve(&col);
+            xj.copy_from_slice(self.phi_column::<C>(i));
+            *xj = lu.solve(xj);
         }
         let mut gd = [0.0; C];
         gd.copy_from_slice(&self.g[..C]);
@@ -339,7 +280,11 @@ impl System<'_> {
     }
 }
 
-/// R b' = b in place by Cholesky of the lower triangle of `r` (overwritten by L);
+/// R b' = b in place by Cholesky of the lower triangle of `r` (overwritten by L),
+/// on the fixed-size array: the crate's `cholesky_factor_in_place` and
+/// `cholesky_solve_in_place` (runtime size, slices), even inlined at this size,
+/// cost the loader's input-space right-hand side about 250 instructions more
+/// (5 % of it, measured with callgrind);
 /// false when a reduced diagonal element is within [`DEFAULT_PIVOT_TOLERANCE`] ×
 /// max R_ii of zero, negative or not finite.
 #[inline(always)]

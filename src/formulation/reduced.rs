@@ -33,6 +33,7 @@ use crate::dynamics::constrained::ConstrainedSolve;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
+use crate::math::linalg::mat_vec_add;
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -143,12 +144,8 @@ impl ReducedEquations {
         // start of an f64 sum: the numbers of Σ_j a_ij q̈_j written row by row
         let out = &mut self.rhs.as_mut_slice()[start..start + n];
         out.fill(std::iter::empty::<f64>().sum());
-        for (col, &qj) in a.as_slice().chunks_exact(n).zip(&self.qdd) {
-            for (o, &aij) in out.iter_mut().zip(col) {
-                *o += aij * qj;
-            }
-        }
-        for (o, &ci) in out.iter_mut().zip(c.iter()) {
+        mat_vec_add(a.as_slice(), &self.qdd, 1.0, out);
+        for (o, &ci) in out.iter_mut().zip(c.as_slice()) {
             *o += ci;
         }
     }

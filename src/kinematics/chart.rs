@@ -142,6 +142,22 @@ fn axpy_columns(out: &mut [f64], base: &[f64], a: &DMatrix<f64>, x: &[f64], scal
     mat_vec_add(a.as_slice(), x, scale, out);
 }
 
+/// t = Λ_q V δv + [0; −δz] (Eq. 4.27: Λ_q U δu = t for the tangent step), from
+/// −δz by output and δv, with `lam_q_v` = Λ_q V (the predictor's step and q̇).
+fn tangent_rhs(
+    t: &mut [f64],
+    lam_q_v: &DMatrix<f64>,
+    nc: usize,
+    neg_dz: impl Iterator<Item = f64>,
+    dv: &[f64],
+) {
+    t.fill(0.0);
+    for (ti, v) in t[nc..].iter_mut().zip(neg_dz) {
+        *ti = v;
+    }
+    mat_vec_add(lam_q_v.as_slice(), dv, 1.0, t);
+}
+
 /// Tolerances and limits of chart evaluations.
 #[derive(Debug, Clone, Copy)]
 pub struct ChartOptions {
@@ -218,7 +234,8 @@ pub struct ChartEvaluator {
     b_saved: DMatrix<f64>,
     du: DVector<f64>,
     tmp_p: DVector<f64>,
-    /// Scratch: v − v̄.
+    /// Scratch: differences of v (v − v̄ for the base point, the step in v for the
+    /// predictor).
     dv: DVector<f64>,
     lu: LuWorkspace,
     valid: bool,
@@ -381,7 +398,6 @@ impl ChartEvaluator {
 
     fn solve_inner(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
         let nc = model.nc();
-        let m = model.nz();
         // base = q̄ + V (v − v̄)
         let dv = self.dv.as_mut_slice();
         for ((d, &vj), &vbj) in dv.iter_mut().zip(v).zip(chart.v_bar.as_slice()) {
@@ -396,16 +412,13 @@ impl ChartEvaluator {
         );
         if self.opts.predictor && self.valid {
             // u += B (Λ_q V Δv − [0; Δz]) (from Eq. 4.27)
-            self.tmp_p.fill(0.0);
-            for i in 0..m {
-                self.tmp_p[nc + i] = -(z[i] - self.z[i]);
+            let dv = self.dv.as_mut_slice();
+            for ((d, &vj), &vl) in dv.iter_mut().zip(v).zip(self.v.as_slice()) {
+                *d = vj - vl;
             }
-            for (j, &vj) in v.iter().enumerate() {
-                let dv = vj - self.v[j];
-                for i in 0..self.tmp_p.len() {
-                    self.tmp_p[i] += self.lam_q_v[(i, j)] * dv;
-                }
-            }
+            let neg_dz = z.iter().zip(self.z.as_slice()).map(|(&zi, &zl)| -(zi - zl));
+            let t = self.tmp_p.as_mut_slice();
+            tangent_rhs(t, &self.lam_q_v, nc, neg_dz, self.dv.as_slice());
             let (b, t) = (self.b.as_slice(), self.tmp_p.as_slice());
             mat_vec_add(b, t, 1.0, self.u.as_mut_slice());
         }
@@ -501,15 +514,11 @@ impl ChartEvaluator {
         let (zd, vd) = wdot.split_at(m);
         // t = Λ_q V v̇ − [0; ż]
         let t = self.tmp_p.as_mut_slice();
-        t.fill(0.0);
-        for (ti, &z) in t[nc..].iter_mut().zip(zd) {
-            *ti = 0.0 - z;
-        }
-        mat_vec_add(self.lam_q_v.as_slice(), vd, 1.0, t);
+        tangent_rhs(t, &self.lam_q_v, nc, zd.iter().map(|&z| 0.0 - z), vd);
         // δ = B t
         let delta = self.du.as_mut_slice();
         delta.fill(0.0);
-        mat_vec_add(self.b.as_slice(), t, 1.0, delta);
+        mat_vec_add(self.b.as_slice(), self.tmp_p.as_slice(), 1.0, delta);
         // q̇ = V v̇ − U δ
         let qd = self.qdot.as_mut_slice();
         qd.fill(0.0);

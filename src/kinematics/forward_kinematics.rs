@@ -236,10 +236,8 @@ struct InputPartition {
 
 impl InputPartition {
     fn new(model: &Model) -> Self {
-        let (k, nc, n) = (model.nq(), model.nc(), model.ny());
-        let inputs: Vec<usize> = model.inputs.iter().map(|c| c.0).collect();
-        let dependent: Vec<usize> = (0..k).filter(|c| !inputs.contains(c)).collect();
-        let square = dependent.len() == nc;
+        let (nc, n) = (model.nc(), model.ny());
+        let (inputs, dependent, square) = model.input_partition();
         let d = dependent.len();
         InputPartition {
             inputs,
@@ -287,45 +285,42 @@ impl InputPartition {
     /// receives x by coordinate.
     fn solve_in_place(&mut self, b: &mut [f64]) -> Result<(), LinalgError> {
         let nc = self.a.nrows();
-        let (a, y) = b.split_at_mut(nc);
-        self.y.copy_from_slice(y);
-        // a − Φ_q[:, I] y, in place in b[..nc] (column-major: one column per input)
-        if nc > 0 {
-            for (col, &yj) in self.phi_qi.as_slice().chunks_exact(nc).zip(&self.y) {
-                if yj != 0.0 {
-                    for (bi, &p) in a.iter_mut().zip(col) {
-                        *bi -= p * yj;
-                    }
-                }
-            }
-        }
-        self.lu.solve_in_place(&mut b[..nc])?;
-        self.scatter_dependent(b);
-        for (&c, &yj) in self.inputs.iter().zip(&self.y) {
-            b[c] = yj;
-        }
-        Ok(())
+        // the input rows are overwritten by the solution: keep y (no allocation:
+        // the scratch is taken out and put back)
+        let mut y = std::mem::take(&mut self.y);
+        y.copy_from_slice(&b[nc..]);
+        let solved = self.solve_with_inputs(&y, b);
+        self.y = y;
+        solved
     }
 
     /// x = Ω_q⁻¹ [0; ẏ] = f'(y) ẏ into `x` (k entries by coordinate): x_I = ẏ and
-    /// A x_D = −Φ_q[:, I] ẏ, the solve of [`InputPartition::solve_in_place`] with no
-    /// constraint rows and without its scratch copy.
+    /// A x_D = −Φ_q[:, I] ẏ, [`InputPartition::solve_in_place`] with no constraint
+    /// rows and without its scratch copy.
     fn velocity_into(&self, ydot: &[f64], x: &mut [f64]) -> Result<(), LinalgError> {
         let nc = self.a.nrows();
-        let xd = &mut x[..nc];
-        xd.fill(0.0);
+        x[..nc].fill(0.0);
+        self.solve_with_inputs(ydot, x)
+    }
+
+    /// Ω_q x = [a; y] with a in `x[..nc]` on entry: x_I = y and
+    /// A x_D = a − Φ_q[:, I] y, x by coordinate.
+    fn solve_with_inputs(&self, y: &[f64], x: &mut [f64]) -> Result<(), LinalgError> {
+        let nc = self.a.nrows();
+        // a − Φ_q[:, I] y in place in x[..nc] (column-major: one column per input)
         if nc > 0 {
-            for (col, &yj) in self.phi_qi.as_slice().chunks_exact(nc).zip(ydot) {
+            let a = &mut x[..nc];
+            for (col, &yj) in self.phi_qi.as_slice().chunks_exact(nc).zip(y) {
                 if yj != 0.0 {
-                    for (xi, &p) in xd.iter_mut().zip(col) {
-                        *xi -= p * yj;
+                    for (ai, &p) in a.iter_mut().zip(col) {
+                        *ai -= p * yj;
                     }
                 }
             }
         }
-        self.lu.solve_in_place(xd)?;
+        self.lu.solve_in_place(&mut x[..nc])?;
         self.scatter_dependent(x);
-        for (&c, &yj) in self.inputs.iter().zip(ydot) {
+        for (&c, &yj) in self.inputs.iter().zip(y) {
             x[c] = yj;
         }
         Ok(())

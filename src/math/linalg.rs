@@ -459,7 +459,7 @@ fn mat_vec_add_kernel(a: &[f64], x: &[f64], scale: f64, out: &mut [f64], m: usiz
 /// the pivot rows into `piv`. Returns the sign of the permutation, or the first
 /// pivot with |pivot| ≤ `threshold` (or zero) as an error.
 #[inline(always)]
-fn lu_factor_kernel(
+pub(crate) fn lu_factor_kernel(
     lu: &mut [f64],
     piv: &mut [usize],
     n: usize,
@@ -514,7 +514,7 @@ fn lu_factor_kernel(
 
 /// `b ← A⁻¹ b` with the factors of [`lu_factor_kernel`].
 #[inline(always)]
-fn lu_solve_kernel(lu: &[f64], piv: &[usize], b: &mut [f64], n: usize) {
+pub(crate) fn lu_solve_kernel(lu: &[f64], piv: &[usize], b: &mut [f64], n: usize) {
     let lu = &lu[..n * n];
     let b = &mut b[..n];
     for (k, &p) in piv[..n].iter().enumerate() {
@@ -541,6 +541,38 @@ fn lu_solve_kernel(lu: &[f64], piv: &[usize], b: &mut [f64], n: usize) {
             for (x, u) in b[..k].iter_mut().zip(&col[..k]) {
                 *x -= u * bk;
             }
+        }
+    }
+}
+
+/// Aᵀ x = b in place with the factors of [`lu_factor_kernel`]: with P A = L U,
+/// Aᵀ = Uᵀ Lᵀ P, so Uᵀ w = b (forward), Lᵀ v = w (backward, unit diagonal) and
+/// x = Pᵀ v (the interchanges in reverse order).
+#[inline(always)]
+pub(crate) fn lu_solve_transpose_kernel(lu: &[f64], piv: &[usize], b: &mut [f64], n: usize) {
+    let lu = &lu[..n * n];
+    let b = &mut b[..n];
+    // row k of Uᵀ is column k of U (entries 0..=k), contiguous
+    for k in 0..n {
+        let col = &lu[k * n..(k + 1) * n];
+        let mut v = b[k];
+        for (u, x) in col[..k].iter().zip(&b[..k]) {
+            v -= u * x;
+        }
+        b[k] = v / col[k];
+    }
+    // row k of Lᵀ is column k of L below the diagonal
+    for k in (0..n).rev() {
+        let col = &lu[k * n..(k + 1) * n];
+        let mut v = b[k];
+        for (l, x) in col[k + 1..].iter().zip(&b[k + 1..]) {
+            v -= l * x;
+        }
+        b[k] = v;
+    }
+    for (k, &p) in piv[..n].iter().enumerate().rev() {
+        if p != k {
+            b.swap(k, p);
         }
     }
 }
@@ -1238,6 +1270,33 @@ mod tests {
                 "{m} × {k} × {n}"
             );
         }
+    }
+
+    /// The transpose solve with the LU factors: Aᵀ x = b backward stable, on
+    /// matrices whose factorisation interchanges rows (checked), 1 × 1 to 6 × 6; a
+    /// wrong permutation or triangle gives residuals of the size of b.
+    #[test]
+    fn lu_transpose_solve() {
+        let mut rng = Lcg(0x7A5);
+        let mut swapped = false;
+        for n in 1..=6 {
+            // uniform entries: partial pivoting interchanges rows
+            let a = rng.matrix(n, n);
+            let b = rng.matrix(n, 1);
+            let mut lu = a.as_slice().to_vec();
+            let mut piv = vec![0; n];
+            lu_factor_kernel(&mut lu, &mut piv, n, 0.0).unwrap();
+            swapped |= piv.iter().enumerate().any(|(k, &p)| p != k);
+            let mut x = b.as_slice().to_vec();
+            lu_solve_transpose_kernel(&lu, &piv, &mut x, n);
+            let x = DMatrix::from_vec(n, 1, x);
+            let r = a.transpose() * &x - &b;
+            // backward stable: the residual relative to |A| |x|
+            let scale = a.amax() * x.amax() * n as f64;
+            let tol = 1e-13 * scale.max(1.0);
+            assert!(r.amax() <= tol, "n = {n}: residual {:e}", r.amax());
+        }
+        assert!(swapped, "no interchange: the permutation was not exercised");
     }
 
     #[test]

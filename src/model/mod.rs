@@ -450,6 +450,21 @@ impl Model {
     pub fn coordinate_names(&self) -> Vec<String> {
         self.coordinates.iter().map(|c| c.name.clone()).collect()
     }
+    /// The inputs as coordinates I (in the order of y) and the other coordinates D
+    /// (increasing), and whether they partition q: the inputs distinct and
+    /// n = k − nc of them, so that D has nc (forward kinematics factors Ω_q through
+    /// Φ_q[:, D], and the reduced formulations solve f'ᵀ M f' through it).
+    pub fn input_partition(&self) -> (Vec<usize>, Vec<usize>, bool) {
+        let k = self.nq();
+        let inputs: Vec<usize> = self.inputs.iter().map(|c| c.0).collect();
+        let distinct = inputs
+            .iter()
+            .enumerate()
+            .all(|(i, c)| *c < k && !inputs[..i].contains(c));
+        let dependent: Vec<usize> = (0..k).filter(|c| !inputs.contains(c)).collect();
+        let partition = distinct && dependent.len() == self.nc() && inputs.len() + self.nc() == k;
+        (inputs, dependent, partition)
+    }
     /// Pairs (name, value) for error messages.
     pub fn named_configuration(&self, q: &[f64]) -> Vec<(String, f64)> {
         self.coordinates

@@ -172,3 +172,15 @@ pub fn rel_max_diff(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0_f64, |s, (x, y)| s.max((x - y).abs()))
         / b.iter().fold(1.0_f64, |s, v| s.max(v.abs()))
 }
+
+/// The bench's forces: limit springs from the model's limits (K = 100, δ = 0.01)
+/// and kinetic damping −10 M q̇.
+pub fn limits_and_damping(model: &Model) -> compound::dynamics::forces::Forces {
+    use compound::dynamics::forces::{ForceElement, Forces};
+    Forces {
+        elements: vec![
+            Forces::limits_from_model(model, 100.0, 0.01),
+            ForceElement::KineticDamping { c: 10.0 },
+        ],
+    }
+}
