@@ -70,6 +70,52 @@ fn round_trips_and_left_inverse() {
     }
 }
 
+/// A solve that fails (a non-finite target, a target far outside the chart)
+/// returns an error and leaves the evaluator at its last good solution: the same
+/// q, B, Jacobians and condition estimate, bit for bit, and the next solve at the
+/// last good w converges at once to the same q. After a reset the condition
+/// estimate is the chart's base condition.
+#[test]
+fn a_failed_solve_keeps_the_last_good_solution() {
+    let model = load("material_loader.yaml");
+    let q0 = q0(&model);
+    let chart = Chart::new(&model, &q0).unwrap();
+    let mut ev = ChartEvaluator::new(&model, &chart);
+    let rel = (ev.condition() - chart.base_condition).abs() / chart.base_condition;
+    assert!(
+        rel < 1e-12,
+        "condition after reset {} vs base {}",
+        ev.condition(),
+        chart.base_condition
+    );
+    let z: Vec<f64> = chart.z_bar.iter().map(|a| a + 0.05).collect();
+    let v: Vec<f64> = chart.v_bar.iter().map(|a| a - 0.05).collect();
+    ev.solve(&model, &chart, &z, &v).unwrap();
+    assert!(ev.last_b_iterations >= 1, "the step should move B");
+    let (q1, b1, phi_q1, cond1) = (
+        ev.q.clone(),
+        ev.b.clone(),
+        ev.data.phi_q.clone(),
+        ev.condition(),
+    );
+    let mut bad_z = z.clone();
+    bad_z[0] = f64::NAN;
+    let far_z: Vec<f64> = z.iter().map(|a| a + 40.0).collect();
+    for target in [&bad_z, &far_z] {
+        let e = ev
+            .solve(&model, &chart, target, &v)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("inverse kinematics"), "{e}");
+        assert_eq!(ev.q, q1, "q after a failed solve");
+        assert_eq!(ev.b, b1, "B after a failed solve");
+        assert_eq!(ev.data.phi_q, phi_q1, "Φ_q after a failed solve");
+        assert_eq!(ev.condition(), cond1, "condition after a failed solve");
+    }
+    assert_eq!(ev.solve(&model, &chart, &z, &v).unwrap(), 0);
+    assert_eq!(ev.q, q1);
+}
+
 #[test]
 fn velocity_and_acceleration_against_finite_differences() {
     for name in ["material_loader.yaml", "planar_3r.yaml"] {

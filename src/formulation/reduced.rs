@@ -162,8 +162,13 @@ impl ReducedEquations {
 
     /// ẍ_{start + i} = Σ_j v_ji q̈_j for the columns of `v` (Vᵀ q̈).
     pub(crate) fn map_columns(&mut self, start: usize, v: &DMatrix<f64>) {
-        for (i, col) in v.column_iter().enumerate() {
-            self.rhs[start + i] = col.iter().zip(&self.qdd).map(|(a, q)| a * q).sum();
+        let k = v.nrows();
+        if k == 0 {
+            return;
+        }
+        let (qdd, rhs) = (self.qdd.as_slice(), &mut self.rhs.as_mut_slice()[start..]);
+        for (r, col) in rhs.iter_mut().zip(v.as_slice().chunks_exact(k)) {
+            *r = col.iter().zip(qdd).map(|(a, q)| a * q).sum();
         }
     }
 }

@@ -8,8 +8,9 @@
 //! B(q, z) = (Λ_q U)⁻¹ by the Newton–Schulz update (Eq. 4.38), H(w) (Eq. 4.28) and
 //! E(w, ẇ) (docs/equations.md). [`ChartTracker`] replaces charts along a trajectory (Fig. 4.3).
 
+use super::chart_kernels::ChartKernels;
 use crate::error::{Error, Result};
-use crate::math::linalg::{mat_mul_into, mat_vec_add, null_space, LuWorkspace};
+use crate::math::linalg::{mat_mul_into, null_space, LuWorkspace};
 use crate::model::data::Data;
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector};
@@ -135,18 +136,11 @@ fn frobenius(a: &DMatrix<f64>) -> f64 {
     a.as_slice().iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
-/// `out ← base + scale · Σ_j a[:, j] x_j` for a column-major `a` with `base.len()`
-/// rows, over contiguous columns (the per-step matrix–vector products of the chart).
-fn axpy_columns(out: &mut [f64], base: &[f64], a: &DMatrix<f64>, x: &[f64], scale: f64) {
-    out.copy_from_slice(base);
-    mat_vec_add(a.as_slice(), x, scale, out);
-}
-
 /// t = Λ_q V δv + [0; −δz] (Eq. 4.27: Λ_q U δu = t for the tangent step), from
 /// −δz by output and δv, with `lam_q_v` = Λ_q V (the predictor's step and q̇).
 fn tangent_rhs(
     t: &mut [f64],
-    lam_q_v: &DMatrix<f64>,
+    (kernels, lam_q_v): (&ChartKernels, &DMatrix<f64>),
     nc: usize,
     neg_dz: impl Iterator<Item = f64>,
     dv: &[f64],
@@ -155,7 +149,7 @@ fn tangent_rhs(
     for (ti, v) in t[nc..].iter_mut().zip(neg_dz) {
         *ti = v;
     }
-    mat_vec_add(lam_q_v.as_slice(), dv, 1.0, t);
+    kernels.lam_v_x(lam_q_v.as_slice(), dv, 1.0, t);
 }
 
 /// Tolerances and limits of chart evaluations.
@@ -217,8 +211,6 @@ pub struct ChartEvaluator {
     pub last_u_iterations: usize,
     /// Newton–Schulz iterations of the last solve.
     pub last_b_iterations: usize,
-    /// Condition estimate of Λ_q U at the last solve.
-    pub condition: f64,
     base: DVector<f64>,
     lam: DVector<f64>,
     lam_q: DMatrix<f64>,
@@ -231,13 +223,19 @@ pub struct ChartEvaluator {
     ub: DMatrix<f64>,
     ubv: DMatrix<f64>,
     u_saved: DVector<f64>,
+    /// B before the solve changed it (valid when `b_saved_now`).
     b_saved: DMatrix<f64>,
+    /// B has been saved in this solve (it is copied only when the solve changes it).
+    b_saved_now: bool,
     du: DVector<f64>,
     tmp_p: DVector<f64>,
     /// Scratch: differences of v (v − v̄ for the base point, the step in v for the
     /// predictor).
     dv: DVector<f64>,
     lu: LuWorkspace,
+    /// The products of the evaluations, fixed-size for the chart's (k, p).
+    kernels: ChartKernels,
+
     valid: bool,
     /// H and E hold numbers (else NaN after [`ChartEvaluator::compute_qdot`]).
     h_current: bool,
@@ -261,7 +259,6 @@ impl ChartEvaluator {
             qdot: DVector::zeros(k),
             last_u_iterations: 0,
             last_b_iterations: 0,
-            condition: chart.base_condition,
             base: DVector::zeros(k),
             lam: DVector::zeros(p),
             lam_q: DMatrix::zeros(p, k),
@@ -273,10 +270,12 @@ impl ChartEvaluator {
             ubv: DMatrix::zeros(k, nv),
             u_saved: DVector::zeros(p),
             b_saved: DMatrix::zeros(p, p),
+            b_saved_now: false,
             du: DVector::zeros(p),
             tmp_p: DVector::zeros(p),
             dv: DVector::zeros(nv),
             lu: LuWorkspace::new(p),
+            kernels: ChartKernels::new(k, p),
             valid: false,
             h_current: true,
         };
@@ -284,7 +283,8 @@ impl ChartEvaluator {
         e
     }
 
-    /// Restart at the chart's base point (after a transition).
+    /// Restart at the chart's base point (after a transition). The evaluations
+    /// that follow must be on this chart.
     pub fn reset(&mut self, model: &Model, chart: &Chart) {
         self.u.fill(0.0);
         self.b.copy_from(&chart.b_bar);
@@ -292,22 +292,33 @@ impl ChartEvaluator {
         self.z.copy_from(&chart.z_bar);
         self.v.copy_from(&chart.v_bar);
         self.data.update_jacobians(model, chart.q_bar.as_slice());
-        self.data.lambda_q_into(&mut self.lam_q);
-        mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
-        self.condition = chart.base_condition;
+        self.update_p(chart);
+        self.update_lam_q_v(chart);
         self.valid = true;
     }
 
+    /// ‖P‖_F ‖B‖_F / p, a cheap estimate of the condition of P = Λ_q U given
+    /// B ≈ P⁻¹ (≥ 1), at the last successful solve (or the chart's base point after
+    /// [`ChartEvaluator::reset`]): the conditioning criterion of [`TransitionPolicy`].
+    pub fn condition(&self) -> f64 {
+        let (p, b) = (self.p.as_slice(), self.b.as_slice());
+        self.kernels.norm(p) * self.kernels.norm(b) / self.p.nrows().max(1) as f64
+    }
+
     fn lambda_residual(&mut self, model: &Model, z: &[f64]) -> f64 {
-        let nc = model.nc();
         self.data.update_values(model, self.q.as_slice());
-        for i in 0..nc {
-            self.lam[i] = self.data.phi[i];
+        let (phi, s) = (self.data.phi.as_slice(), self.data.s.as_slice());
+        let (lam_phi, lam_s) = self.lam.as_mut_slice().split_at_mut(phi.len());
+        lam_phi.copy_from_slice(phi);
+        for ((l, &si), &zi) in lam_s.iter_mut().zip(s).zip(z) {
+            *l = si - zi;
         }
-        for i in 0..model.nz() {
-            self.lam[nc + i] = self.data.s[i] - z[i];
-        }
-        self.lam.norm()
+        self.lam
+            .as_slice()
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt()
     }
 
     fn set_q_from_u(&mut self, chart: &Chart) {
@@ -317,25 +328,49 @@ impl ChartEvaluator {
             self.base.as_slice(),
             self.u.as_slice(),
         );
-        axpy_columns(q, base, &chart.u_mat, u, -1.0);
+        q.copy_from_slice(base);
+        self.kernels.u_x(chart.u_mat.as_slice(), u, -1.0, q);
+    }
+
+    /// Λ_q = [Φ_q; s_q] and P = Λ_q U at the Jacobians of `self.data`.
+    fn update_p(&mut self, chart: &Chart) {
+        let (phi_q, s_q) = (&self.data.phi_q, &self.data.s_q);
+        let nc = phi_q.nrows();
+        let lam_q = self.lam_q.as_mut_slice();
+        self.kernels
+            .stack(phi_q.as_slice(), s_q.as_slice(), nc, lam_q);
+        let (lam_q, u) = (self.lam_q.as_slice(), chart.u_mat.as_slice());
+        self.kernels.lam_u(lam_q, u, self.p.as_mut_slice());
+    }
+
+    /// Λ_q V at the stacked Λ_q (of [`Self::update_p`], or of a reset).
+    fn update_lam_q_v(&mut self, chart: &Chart) {
+        let (lam_q, v) = (self.lam_q.as_slice(), chart.v_mat.as_slice());
+        self.kernels.lam_v(lam_q, v, self.lam_q_v.as_mut_slice());
+    }
+
+    /// base = q̄ + V (v − v̄), with `self.dv` = v − v̄.
+    fn set_base(&mut self, chart: &Chart) {
+        let base = self.base.as_mut_slice();
+        base.copy_from_slice(chart.q_bar.as_slice());
+        let (v, dv) = (chart.v_mat.as_slice(), self.dv.as_slice());
+        self.kernels.v_x(v, dv, 1.0, base);
     }
 
     /// Newton–Schulz (Eq. 4.38) for B at the current Λ_q; falls back to a direct
     /// inverse when the iteration cannot contract. Returns iterations.
     fn update_b(&mut self, model: &Model, chart: &Chart) -> Result<usize> {
-        mat_mul_into(&self.lam_q, &chart.u_mat, &mut self.p);
-        let p = self.p.nrows();
+        let kernels = self.kernels;
+        self.update_p(chart);
         let mut it = 0;
         loop {
             // P B − I
-            mat_mul_into(&self.p, &self.b, &mut self.pb_minus_i);
-            for i in 0..p {
-                self.pb_minus_i[(i, i)] -= 1.0;
-            }
-            let r = frobenius(&self.pb_minus_i);
+            let (pm, b) = (self.p.as_slice(), self.b.as_slice());
+            let r = kernels.residual(pm, b, self.pb_minus_i.as_mut_slice());
             if r <= self.opts.btol {
                 break;
             }
+            self.save_b();
             if r >= 0.5 || it >= self.opts.max_b_iter {
                 // Not contracting fast enough: invert directly.
                 let inverted = self
@@ -354,12 +389,23 @@ impl ChartEvaluator {
                 break;
             }
             // B ← 2B − B (P B) = B − B (P B − I)
-            mat_mul_into(&self.b, &self.pb_minus_i, &mut self.b_correction);
-            self.b -= &self.b_correction;
+            let (b, r) = (self.b.as_slice(), self.pb_minus_i.as_slice());
+            kernels.square(b, r, self.b_correction.as_mut_slice());
+            let correction = self.b_correction.as_slice();
+            for (bij, &cij) in self.b.as_mut_slice().iter_mut().zip(correction) {
+                *bij -= cij;
+            }
             it += 1;
         }
-        self.condition = condition_estimate(&self.p, &self.b);
         Ok(it)
+    }
+
+    /// Keep B for a failed solve to restore, once per solve, before it changes.
+    fn save_b(&mut self) {
+        if !self.b_saved_now {
+            self.b_saved.copy_from_slice(self.b.as_slice());
+            self.b_saved_now = true;
+        }
     }
 
     fn singular(&self, model: &Model, msg: &str) -> Error {
@@ -372,13 +418,18 @@ impl ChartEvaluator {
     pub fn solve(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
         // On failure, restore the warm start so that the next call starts from the
         // last good solution.
-        self.u_saved.copy_from(&self.u);
-        self.b_saved.copy_from(&self.b);
+        self.u_saved.copy_from_slice(self.u.as_slice());
+        self.b_saved_now = false;
         let r = self.solve_inner(model, chart, z, v);
         if r.is_err() {
-            self.u.copy_from(&self.u_saved);
-            self.b.copy_from(&self.b_saved);
+            self.u.copy_from_slice(self.u_saved.as_slice());
+            if self.b_saved_now {
+                self.b.copy_from_slice(self.b_saved.as_slice());
+            }
             self.set_q_from_u_at(chart);
+            // the Jacobians and P of the last good solution again (P is not saved)
+            self.update_jacobians(model);
+            self.update_p(chart);
             self.valid = true;
         }
         r
@@ -386,13 +437,10 @@ impl ChartEvaluator {
 
     fn set_q_from_u_at(&mut self, chart: &Chart) {
         // q at the restored (z, v): base from the last good v.
-        self.base.copy_from(&chart.q_bar);
-        for j in 0..self.v.len() {
-            let dv = self.v[j] - chart.v_bar[j];
-            for i in 0..self.base.len() {
-                self.base[i] += chart.v_mat[(i, j)] * dv;
-            }
+        for ((d, &vj), &vbj) in self.dv.iter_mut().zip(&self.v).zip(&chart.v_bar) {
+            *d = vj - vbj;
         }
+        self.set_base(chart);
         self.set_q_from_u(chart);
     }
 
@@ -403,13 +451,7 @@ impl ChartEvaluator {
         for ((d, &vj), &vbj) in dv.iter_mut().zip(v).zip(chart.v_bar.as_slice()) {
             *d = vj - vbj;
         }
-        axpy_columns(
-            self.base.as_mut_slice(),
-            chart.q_bar.as_slice(),
-            &chart.v_mat,
-            dv,
-            1.0,
-        );
+        self.set_base(chart);
         if self.opts.predictor && self.valid {
             // u += B (Λ_q V Δv − [0; Δz]) (from Eq. 4.27)
             let dv = self.dv.as_mut_slice();
@@ -418,9 +460,10 @@ impl ChartEvaluator {
             }
             let neg_dz = z.iter().zip(self.z.as_slice()).map(|(&zi, &zl)| -(zi - zl));
             let t = self.tmp_p.as_mut_slice();
-            tangent_rhs(t, &self.lam_q_v, nc, neg_dz, self.dv.as_slice());
+            let lam_q_v = (&self.kernels, &self.lam_q_v);
+            tangent_rhs(t, lam_q_v, nc, neg_dz, self.dv.as_slice());
             let (b, t) = (self.b.as_slice(), self.tmp_p.as_slice());
-            mat_vec_add(b, t, 1.0, self.u.as_mut_slice());
+            self.kernels.b_x(b, t, 1.0, self.u.as_mut_slice());
         }
         let mut iters = 0;
         let mut refreshed = false;
@@ -447,7 +490,6 @@ impl ChartEvaluator {
             if res > 0.5 * prev && !refreshed {
                 // Chord iteration contracting poorly: refresh B at the current q.
                 self.update_jacobians(model);
-                self.data.lambda_q_into(&mut self.lam_q);
                 self.update_b(model, chart)?;
                 refreshed = true;
             } else if res > prev {
@@ -458,7 +500,8 @@ impl ChartEvaluator {
             // u ← u + B Λ (Eq. 4.39)
             let du = self.du.as_mut_slice();
             du.fill(0.0);
-            mat_vec_add(self.b.as_slice(), self.lam.as_slice(), 1.0, du);
+            self.kernels
+                .b_x(self.b.as_slice(), self.lam.as_slice(), 1.0, du);
             for (u, &d) in self.u.as_mut_slice().iter_mut().zip(du.iter()) {
                 *u += d;
             }
@@ -466,9 +509,8 @@ impl ChartEvaluator {
         }
         // Jacobians at the solution; B by Newton–Schulz (Eq. 4.38).
         self.update_jacobians(model);
-        self.data.lambda_q_into(&mut self.lam_q);
         self.last_b_iterations = self.update_b(model, chart)?;
-        mat_mul_into(&self.lam_q, &chart.v_mat, &mut self.lam_q_v);
+        self.update_lam_q_v(chart);
         self.z.copy_from_slice(z);
         self.v.copy_from_slice(v);
         self.last_u_iterations = iters;
@@ -514,16 +556,18 @@ impl ChartEvaluator {
         let (zd, vd) = wdot.split_at(m);
         // t = Λ_q V v̇ − [0; ż]
         let t = self.tmp_p.as_mut_slice();
-        tangent_rhs(t, &self.lam_q_v, nc, zd.iter().map(|&z| 0.0 - z), vd);
+        let lam_q_v = (&self.kernels, &self.lam_q_v);
+        tangent_rhs(t, lam_q_v, nc, zd.iter().map(|&z| 0.0 - z), vd);
         // δ = B t
         let delta = self.du.as_mut_slice();
         delta.fill(0.0);
-        mat_vec_add(self.b.as_slice(), self.tmp_p.as_slice(), 1.0, delta);
+        let kernels = &self.kernels;
+        kernels.b_x(self.b.as_slice(), self.tmp_p.as_slice(), 1.0, delta);
         // q̇ = V v̇ − U δ
         let qd = self.qdot.as_mut_slice();
         qd.fill(0.0);
-        mat_vec_add(chart.v_mat.as_slice(), vd, 1.0, qd);
-        mat_vec_add(chart.u_mat.as_slice(), delta, -1.0, qd);
+        kernels.v_x(chart.v_mat.as_slice(), vd, 1.0, qd);
+        kernels.u_x(chart.u_mat.as_slice(), delta, -1.0, qd);
         if self.h_current {
             self.h.fill(f64::NAN);
             self.e.fill(f64::NAN);
@@ -648,7 +692,7 @@ impl ChartTracker {
 
     /// Which criterion, if any, trips at the current state.
     pub fn check_policy(&self) -> Option<TransitionReason> {
-        if self.eval.condition > self.policy.max_condition_ratio * self.chart.base_condition {
+        if self.eval.condition() > self.policy.max_condition_ratio * self.chart.base_condition {
             Some(TransitionReason::Conditioning)
         } else if self.eval.last_u_iterations > self.policy.max_iterations {
             Some(TransitionReason::Iterations)

@@ -9,6 +9,7 @@
 
 pub mod assembly;
 pub mod chart;
+mod chart_kernels;
 pub mod forward_kinematics;
 pub mod maps;
 pub mod selfmotion;

@@ -889,6 +889,17 @@ pub fn mat_mul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) 
     small_size!(m, |rows| mat_mul_kernel(ad, bd, od, rows, k, n));
 }
 
+/// `out = a · b` on column-major slices: `a` is `rows × k` with k = `a.len() / rows`,
+/// `out` is `rows × n` with n = `out.len() / rows` (the products of
+/// [`mat_mul_into`], for callers that hold the storage).
+pub(crate) fn mat_mul_slices(a: &[f64], b: &[f64], out: &mut [f64], rows: usize) {
+    if rows == 0 {
+        return;
+    }
+    let (k, n) = (a.len() / rows, out.len() / rows);
+    small_size!(rows, |m| mat_mul_kernel(a, b, out, m, k, n));
+}
+
 /// The column-oriented product of [`mat_mul_into`] on slices (`m` rows; inlined per
 /// small `m` by [`small_size!`], which unrolls the inner axpy).
 #[inline(always)]

@@ -1,0 +1,429 @@
+//! The matrix products of a chart evaluation (§4.1.5), with every dimension a
+//! compile-time constant on small machines.
+//!
+//! One evaluation of q = g(z, v) multiplies the same few shapes every time: with
+//! Λ_q = [Φ_q; s_q] (p × k), U (k × p), V (k × (k − p)) and B (p × p),
+//! - P = Λ_q U and P B (the Newton–Schulz check and step, Eq. 4.38), and Λ_q V
+//!   (the tangent step of Eq. 4.27);
+//! - U u, V δv, B Λ and (Λ_q V) δv (the base point, the chord step of Eq. 4.39,
+//!   the predictor and q̇ = H ẇ of Eq. 4.28).
+//!
+//! For k ≤ [`MAX_FIXED_K`] a [`ChartKernels`] holds these products compiled for
+//! the model's (k, p): every loop has a constant length, so each product is
+//! straight-line code with no bounds checks (on the loader, k = 7 and p = 5, the
+//! products of one right-hand side take about a third of the instructions of the
+//! same loops with run-time lengths). Larger machines get the run-time-sized
+//! products of `math/linalg.rs`. Both sum every entry in the same order (over the
+//! inner index, ascending), so they give the same numbers: the fixed kernels do
+//! not skip zero factors, which changes at most the sign of a zero.
+
+use crate::math::linalg::{mat_mul_slices, mat_vec_add};
+
+/// The largest coordinate count k with fixed-size chart kernels (p ≤ k).
+pub(crate) const MAX_FIXED_K: usize = 10;
+
+/// `out ← a b` for column-major `a` (rows × inner) and `b` (inner × cols); the
+/// last argument is the row count (used by the run-time-sized products).
+type Product = fn(&[f64], &[f64], &mut [f64], usize);
+
+/// `out ← out + scale · a x` for a column-major `a` (`out.len()` × `x.len()`).
+type MatVec = fn(&[f64], &[f64], f64, &mut [f64]);
+
+/// `out ← a b − I` for p × p matrices, and ‖a b − I‖_F.
+type Residual = fn(&[f64], &[f64], &mut [f64], usize) -> f64;
+
+/// ‖a‖_F of a p × p matrix.
+type Norm = fn(&[f64]) -> f64;
+
+/// `out ← [a; b]` (p × k) for a (nc × k) and b ((p − nc) × k); the last argument is (nc, p).
+type Stack = fn(&[f64], &[f64], &mut [f64], (usize, usize));
+
+/// The products of one chart's evaluations, for its (k, p).
+#[derive(Clone, Copy)]
+pub(crate) struct ChartKernels {
+    /// p: the rows of Λ_q.
+    p: usize,
+    /// Λ_q U (p × k by k × p).
+    lam_u: Product,
+    /// Λ_q V (p × k by k × (k − p)).
+    lam_v: Product,
+    /// B (P B − I) (p × p by p × p).
+    square: Product,
+    /// P B − I and its norm (Eq. 4.38's test).
+    residual: Residual,
+    /// ‖·‖_F of p × p matrices.
+    norm: Norm,
+    /// Λ_q = [Φ_q; s_q].
+    stack: Stack,
+    /// U u (k × p).
+    u_x: MatVec,
+    /// V δv (k × (k − p)).
+    v_x: MatVec,
+    /// B t (p × p).
+    b_x: MatVec,
+    /// (Λ_q V) δv (p × (k − p)).
+    lam_v_x: MatVec,
+    /// The products have constant dimensions.
+    fixed: bool,
+}
+
+impl std::fmt::Debug for ChartKernels {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ChartKernels")
+            .field("p", &self.p)
+            .field("fixed", &self.fixed)
+            .finish()
+    }
+}
+
+impl ChartKernels {
+    /// The kernels for k coordinates and p = nc + m rows of Λ_q: fixed-size ones
+    /// for 1 ≤ p ≤ k ≤ [`MAX_FIXED_K`], the run-time-sized ones otherwise.
+    pub(crate) fn new(k: usize, p: usize) -> Self {
+        if k > MAX_FIXED_K {
+            return Self::general(p);
+        }
+        macro_rules! table {
+            ($(($k:literal; $($p:literal, $nv:literal);*)),*) => {
+                match (k, p) {
+                    $($(($k, $p) => return Self::fixed::<$k, $p, $nv>(),)*)*
+                    _ => {}
+                }
+            };
+        }
+        table!(
+            (1; 1, 0),
+            (2; 1, 1; 2, 0),
+            (3; 1, 2; 2, 1; 3, 0),
+            (4; 1, 3; 2, 2; 3, 1; 4, 0),
+            (5; 1, 4; 2, 3; 3, 2; 4, 1; 5, 0),
+            (6; 1, 5; 2, 4; 3, 3; 4, 2; 5, 1; 6, 0),
+            (7; 1, 6; 2, 5; 3, 4; 4, 3; 5, 2; 6, 1; 7, 0),
+            (8; 1, 7; 2, 6; 3, 5; 4, 4; 5, 3; 6, 2; 7, 1; 8, 0),
+            (9; 1, 8; 2, 7; 3, 6; 4, 5; 5, 4; 6, 3; 7, 2; 8, 1; 9, 0),
+            (10; 1, 9; 2, 8; 3, 7; 4, 6; 5, 5; 6, 4; 7, 3; 8, 2; 9, 1; 10, 0)
+        );
+        Self::general(p)
+    }
+
+    /// The run-time-sized products of `math/linalg.rs`.
+    pub(crate) fn general(p: usize) -> Self {
+        ChartKernels {
+            p,
+            lam_u: mat_mul_slices,
+            lam_v: mat_mul_slices,
+            square: mat_mul_slices,
+            residual: residual_general,
+            norm: frobenius,
+            stack: stack_general,
+            u_x: mat_vec_add,
+            v_x: mat_vec_add,
+            b_x: mat_vec_add,
+            lam_v_x: mat_vec_add,
+            fixed: false,
+        }
+    }
+
+    fn fixed<const K: usize, const P: usize, const NV: usize>() -> Self {
+        ChartKernels {
+            p: P,
+            lam_u: product_skipping_zeros::<P, K, P>,
+            lam_v: product::<P, K, NV>,
+            square: product_skipping_zeros::<P, P, P>,
+            residual: residual_fixed::<P>,
+            norm: frobenius_fixed::<P>,
+            stack: stack_fixed::<K, P>,
+            u_x: mat_vec::<K, P>,
+            v_x: mat_vec::<K, NV>,
+            b_x: mat_vec::<P, P>,
+            lam_v_x: mat_vec::<P, NV>,
+            fixed: true,
+        }
+    }
+
+    /// Whether the products have constant dimensions.
+    #[cfg(test)]
+    pub(crate) fn is_fixed(&self) -> bool {
+        self.fixed
+    }
+
+    /// `p_out ← Λ_q U` (p × p).
+    #[inline]
+    pub(crate) fn lam_u(&self, lam_q: &[f64], u: &[f64], p_out: &mut [f64]) {
+        (self.lam_u)(lam_q, u, p_out, self.p);
+    }
+
+    /// `out ← Λ_q V` (p × (k − p)).
+    #[inline]
+    pub(crate) fn lam_v(&self, lam_q: &[f64], v: &[f64], out: &mut [f64]) {
+        (self.lam_v)(lam_q, v, out, self.p);
+    }
+
+    /// `out ← a b` for p × p matrices.
+    #[inline]
+    pub(crate) fn square(&self, a: &[f64], b: &[f64], out: &mut [f64]) {
+        (self.square)(a, b, out, self.p);
+    }
+
+    /// `out ← P B − I` (p × p), and ‖P B − I‖_F.
+    #[inline]
+    pub(crate) fn residual(&self, p: &[f64], b: &[f64], out: &mut [f64]) -> f64 {
+        (self.residual)(p, b, out, self.p)
+    }
+
+    /// ‖a‖_F of a p × p matrix (its entries squared and summed in storage order).
+    #[inline]
+    pub(crate) fn norm(&self, a: &[f64]) -> f64 {
+        (self.norm)(a)
+    }
+
+    /// `lam_q ← [Φ_q; s_q]` (p × k) from Φ_q (nc × k) and s_q ((p − nc) × k).
+    #[inline]
+    pub(crate) fn stack(&self, phi_q: &[f64], s_q: &[f64], nc: usize, lam_q: &mut [f64]) {
+        (self.stack)(phi_q, s_q, lam_q, (nc, self.p));
+    }
+
+    /// `out ← out + scale · U x` (k).
+    #[inline]
+    pub(crate) fn u_x(&self, u: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
+        (self.u_x)(u, x, scale, out);
+    }
+
+    /// `out ← out + scale · V x` (k).
+    #[inline]
+    pub(crate) fn v_x(&self, v: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
+        (self.v_x)(v, x, scale, out);
+    }
+
+    /// `out ← out + scale · B x` (p).
+    #[inline]
+    pub(crate) fn b_x(&self, b: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
+        (self.b_x)(b, x, scale, out);
+    }
+
+    /// `out ← out + scale · (Λ_q V) x` (p).
+    #[inline]
+    pub(crate) fn lam_v_x(&self, lam_v: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
+        (self.lam_v_x)(lam_v, x, scale, out);
+    }
+}
+
+/// `out ← a b`, a: M × K, b: K × N, column-major, each entry summed over the inner
+/// index in ascending order (as `mat_mul_slices`).
+fn product<const M: usize, const K: usize, const N: usize>(
+    a: &[f64],
+    b: &[f64],
+    out: &mut [f64],
+    _rows: usize,
+) {
+    let (a, b, out) = (&a[..M * K], &b[..K * N], &mut out[..M * N]);
+    for j in 0..N {
+        let mut col = [0.0; M];
+        for l in 0..K {
+            let blj = b[j * K + l];
+            for i in 0..M {
+                col[i] += a[l * M + i] * blj;
+            }
+        }
+        out[j * M..(j + 1) * M].copy_from_slice(&col);
+    }
+}
+
+/// ‖a‖_F over the storage of a p × p matrix: the squares summed in four
+/// interleaved partial sums (entry e into sum e mod 4), added as (s0 + s1) + (s2 +
+/// s3), which shortens the chain of dependent additions fourfold.
+fn frobenius(a: &[f64]) -> f64 {
+    let mut sums = [0.0; 4];
+    let mut chunks = a.chunks_exact(4);
+    for c in &mut chunks {
+        for (s, v) in sums.iter_mut().zip(c) {
+            *s += v * v;
+        }
+    }
+    for (s, v) in sums.iter_mut().zip(chunks.remainder()) {
+        *s += v * v;
+    }
+    ((sums[0] + sums[1]) + (sums[2] + sums[3])).sqrt()
+}
+
+/// [`frobenius`] for P × P (the same sums in the same order).
+fn frobenius_fixed<const P: usize>(a: &[f64]) -> f64 {
+    let a = &a[..P * P];
+    let mut sums = [0.0; 4];
+    for (e, v) in a.iter().enumerate() {
+        sums[e % 4] += v * v;
+    }
+    ((sums[0] + sums[1]) + (sums[2] + sums[3])).sqrt()
+}
+
+/// [a; b] column by column, a with `nc` rows and `out` with p (run-time sizes).
+fn stack_general(a: &[f64], b: &[f64], out: &mut [f64], (nc, p): (usize, usize)) {
+    if p == 0 {
+        return;
+    }
+    let m = p - nc;
+    for (j, col) in out.chunks_exact_mut(p).enumerate() {
+        col[..nc].copy_from_slice(&a[j * nc..(j + 1) * nc]);
+        col[nc..].copy_from_slice(&b[j * m..(j + 1) * m]);
+    }
+}
+
+/// [a; b] for K columns and P rows, a with `nc` of them.
+fn stack_fixed<const K: usize, const P: usize>(
+    a: &[f64],
+    b: &[f64],
+    out: &mut [f64],
+    (nc, _): (usize, usize),
+) {
+    let m = P - nc;
+    let (a, b, out) = (&a[..nc * K], &b[..m * K], &mut out[..P * K]);
+    for j in 0..K {
+        for i in 0..P {
+            out[j * P + i] = if i < nc {
+                a[j * nc + i]
+            } else {
+                b[j * m + i - nc]
+            };
+        }
+    }
+}
+
+/// `out ← a b − I` and its norm (run-time size p).
+fn residual_general(a: &[f64], b: &[f64], out: &mut [f64], p: usize) -> f64 {
+    mat_mul_slices(a, b, out, p);
+    for i in 0..p {
+        out[i * p + i] -= 1.0;
+    }
+    frobenius(out)
+}
+
+/// `out ← a b − I` and its norm (P × P).
+fn residual_fixed<const P: usize>(a: &[f64], b: &[f64], out: &mut [f64], _p: usize) -> f64 {
+    product_skipping_zeros::<P, P, P>(a, b, out, P);
+    let out = &mut out[..P * P];
+    for i in 0..P {
+        out[i * P + i] -= 1.0;
+    }
+    frobenius_fixed::<P>(out)
+}
+
+/// [`product`] with the terms of the zero entries of `b` left out (as
+/// `mat_mul_slices` does): U = Λ_q(q̄)ᵀ has the structural zeros of Λ_q (23 of 35
+/// entries on the loader), and B (P B − I and its correction) the block structure
+/// of P = Λ_q U, whose off-block entries are exact zeros.
+fn product_skipping_zeros<const M: usize, const K: usize, const N: usize>(
+    a: &[f64],
+    b: &[f64],
+    out: &mut [f64],
+    _rows: usize,
+) {
+    let (a, b, out) = (&a[..M * K], &b[..K * N], &mut out[..M * N]);
+    for j in 0..N {
+        let mut col = [0.0; M];
+        for l in 0..K {
+            let blj = b[j * K + l];
+            if blj != 0.0 {
+                for i in 0..M {
+                    col[i] += a[l * M + i] * blj;
+                }
+            }
+        }
+        out[j * M..(j + 1) * M].copy_from_slice(&col);
+    }
+}
+
+/// `out ← out + scale · a x`, a: M × N column-major, each entry's sum in the order
+/// of the columns (as `mat_vec_add`).
+fn mat_vec<const M: usize, const N: usize>(a: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
+    let (a, x) = (&a[..M * N], &x[..N]);
+    let out: &mut [f64; M] = (&mut out[..M]).try_into().expect("length M");
+    let mut acc = *out;
+    for j in 0..N {
+        let s = scale * x[j];
+        for i in 0..M {
+            acc[i] += a[j * M + i] * s;
+        }
+    }
+    *out = acc;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn data(len: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+        (0..len)
+            .map(|_| {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    /// Every fixed shape gives the same bits as the run-time-sized products (no
+    /// factor is zero here, so no zero is skipped), and every (k, p) up to the
+    /// limit has fixed kernels.
+    #[test]
+    fn fixed_kernels_equal_the_general_products() {
+        for k in 1..=MAX_FIXED_K {
+            for p in 1..=k {
+                let nv = k - p;
+                let (fixed, general) = (ChartKernels::new(k, p), ChartKernels::general(p));
+                assert!(fixed.is_fixed(), "k = {k}, p = {p}");
+                let seed = (k * 16 + p) as u64;
+                let (lam, mut u, v, mut b) = (
+                    data(p * k, seed),
+                    data(k * p, seed + 1),
+                    data(k * nv, seed + 2),
+                    data(p * p, seed + 3),
+                );
+                // zeros in the factors whose zeros are skipped (U and B)
+                for (e, x) in u.iter_mut().enumerate().filter(|(e, _)| e % 3 == 1) {
+                    *x = if e % 2 == 0 { 0.0 } else { -0.0 };
+                }
+                for x in b.iter_mut().skip(1).step_by(4) {
+                    *x = 0.0;
+                }
+                let pair = |f: &dyn Fn(&ChartKernels, &mut [f64]), len: usize| {
+                    let (mut x, mut y) = (data(len, seed + 4), data(len, seed + 4));
+                    f(&fixed, &mut x);
+                    f(&general, &mut y);
+                    assert_eq!(x, y, "k = {k}, p = {p}");
+                };
+                pair(&|c, o| c.lam_u(&lam, &u, o), p * p);
+                pair(&|c, o| c.lam_v(&lam, &v, o), p * nv);
+                pair(&|c, o| c.square(&b, &lam[..p * p], o), p * p);
+                let (mut x, mut y) = (vec![0.0; p * p], vec![0.0; p * p]);
+                let (rx, ry) = (
+                    fixed.residual(&b, &lam[..p * p], &mut x),
+                    general.residual(&b, &lam[..p * p], &mut y),
+                );
+                assert_eq!((rx, &x), (ry, &y), "k = {k}, p = {p}");
+                assert_eq!(fixed.norm(&b), general.norm(&b), "k = {k}, p = {p}");
+                for nc in 0..=p {
+                    let (phi, s) = (data(nc * k, seed + 7), data((p - nc) * k, seed + 8));
+                    let (mut x, mut y) = (vec![0.0; p * k], vec![0.0; p * k]);
+                    fixed.stack(&phi, &s, nc, &mut x);
+                    general.stack(&phi, &s, nc, &mut y);
+                    assert_eq!(x, y, "k = {k}, p = {p}, nc = {nc}");
+                    // column j of [Φ_q; s_q] is column j of Φ_q, then of s_q
+                    let j = k - 1;
+                    assert_eq!(&x[j * p..j * p + nc], &phi[j * nc..(j + 1) * nc]);
+                    assert_eq!(
+                        &x[j * p + nc..(j + 1) * p],
+                        &s[j * (p - nc)..(j + 1) * (p - nc)]
+                    );
+                }
+                let (xp, xv) = (data(p, seed + 5), data(nv, seed + 6));
+                pair(&|c, o| c.u_x(&u, &xp, -0.5, o), k);
+                pair(&|c, o| c.v_x(&v, &xv, 1.5, o), k);
+                pair(&|c, o| c.b_x(&b, &xp, 1.0, o), p);
+                pair(&|c, o| c.lam_v_x(&lam[..p * nv], &xv, 2.0, o), p);
+            }
+        }
+        assert!(!ChartKernels::new(MAX_FIXED_K + 1, 3).is_fixed());
+    }
+}
