@@ -7,6 +7,8 @@
 //! preallocated scratch of the per-step evaluations: u = h(z, v) by Newton (Eq. 4.39),
 //! B(q, z) = (Λ_q U)⁻¹ by the Newton–Schulz update (Eq. 4.38), H(w) (Eq. 4.28) and
 //! E(w, ẇ) (docs/equations.md). [`ChartTracker`] replaces charts along a trajectory (Fig. 4.3).
+//! The matrix products of the per-step evaluations have every dimension a
+//! compile-time constant for k ≤ 10 (`chart_kernels.rs`).
 
 use super::chart_kernels::ChartKernels;
 use crate::error::{Error, Result};
