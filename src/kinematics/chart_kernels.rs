@@ -127,9 +127,9 @@ impl ChartKernels {
     fn fixed<const K: usize, const P: usize, const NV: usize>() -> Self {
         ChartKernels {
             p: P,
-            lam_u: product_skipping_zeros::<P, K, P>,
-            lam_v: product::<P, K, NV>,
-            square: product_skipping_zeros::<P, P, P>,
+            lam_u: product::<P, K, P, true>,
+            lam_v: product::<P, K, NV, false>,
+            square: product::<P, P, P, true>,
             residual: residual_fixed::<P>,
             norm: frobenius_fixed::<P>,
             stack: stack_fixed::<K, P>,
@@ -209,8 +209,12 @@ impl ChartKernels {
 }
 
 /// `out ← a b`, a: M × K, b: K × N, column-major, each entry summed over the inner
-/// index in ascending order (as `mat_mul_slices`).
-fn product<const M: usize, const K: usize, const N: usize>(
+/// index in ascending order, as `mat_mul_slices`. With `SKIP_ZEROS` the terms of
+/// the zero entries of `b` are left out (as `mat_mul_slices` does): U = Λ_q(q̄)ᵀ
+/// has the structural zeros of Λ_q (23 of 35 entries on the loader), and B (and
+/// P B − I) the block structure of P = Λ_q U, whose off-block entries are exact
+/// zeros. V has none, and Λ_q V is formed without the test.
+fn product<const M: usize, const K: usize, const N: usize, const SKIP_ZEROS: bool>(
     a: &[f64],
     b: &[f64],
     out: &mut [f64],
@@ -221,6 +225,9 @@ fn product<const M: usize, const K: usize, const N: usize>(
         let mut col = [0.0; M];
         for l in 0..K {
             let blj = b[j * K + l];
+            if SKIP_ZEROS && blj == 0.0 {
+                continue;
+            }
             for i in 0..M {
                 col[i] += a[l * M + i] * blj;
             }
@@ -299,37 +306,12 @@ fn residual_general(a: &[f64], b: &[f64], out: &mut [f64], p: usize) -> f64 {
 
 /// `out ← a b − I` and its norm (P × P).
 fn residual_fixed<const P: usize>(a: &[f64], b: &[f64], out: &mut [f64], _p: usize) -> f64 {
-    product_skipping_zeros::<P, P, P>(a, b, out, P);
+    product::<P, P, P, true>(a, b, out, P);
     let out = &mut out[..P * P];
     for i in 0..P {
         out[i * P + i] -= 1.0;
     }
     frobenius_fixed::<P>(out)
-}
-
-/// [`product`] with the terms of the zero entries of `b` left out (as
-/// `mat_mul_slices` does): U = Λ_q(q̄)ᵀ has the structural zeros of Λ_q (23 of 35
-/// entries on the loader), and B (P B − I and its correction) the block structure
-/// of P = Λ_q U, whose off-block entries are exact zeros.
-fn product_skipping_zeros<const M: usize, const K: usize, const N: usize>(
-    a: &[f64],
-    b: &[f64],
-    out: &mut [f64],
-    _rows: usize,
-) {
-    let (a, b, out) = (&a[..M * K], &b[..K * N], &mut out[..M * N]);
-    for j in 0..N {
-        let mut col = [0.0; M];
-        for l in 0..K {
-            let blj = b[j * K + l];
-            if blj != 0.0 {
-                for i in 0..M {
-                    col[i] += a[l * M + i] * blj;
-                }
-            }
-        }
-        out[j * M..(j + 1) * M].copy_from_slice(&col);
-    }
 }
 
 /// `out ← out + scale · a x`, a: M × N column-major, each entry's sum in the order
@@ -352,15 +334,7 @@ mod tests {
     use super::*;
 
     fn data(len: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-        (0..len)
-            .map(|_| {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-            })
-            .collect()
+        crate::testing::Lcg(seed).vec(len, 1.0)
     }
 
     /// Every fixed shape gives the same bits as the run-time-sized products (no

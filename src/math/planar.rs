@@ -266,17 +266,11 @@ mod tests {
 
     /// Deterministic values in [−1, 1).
     fn values(seed: u64, n: usize) -> Vec<f64> {
-        let mut x = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (0..n)
-            .map(|_| {
-                x = x
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((x >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-            })
-            .collect()
+        let mut rng = crate::testing::Lcg(
+            seed.wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407),
+        );
+        rng.vec(n, 1.0)
     }
 
     /// A planar motion in plane `n` from three values (ω_n, v_i, v_j).
