@@ -723,3 +723,56 @@ impl ChartTracker {
         Ok(None)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The evaluator with the fixed-size kernels (the loader, k = 7) and with the
+    /// run-time-sized ones of larger machines gives the same numbers along a path
+    /// that takes chord iterations and Newton–Schulz steps: q, B, q̇ and the
+    /// condition estimate compare equal (the two sum in the same order).
+    #[test]
+    fn fixed_and_general_kernels_give_the_same_evaluations() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/material_loader.yaml");
+        let model = crate::load_model(path).unwrap();
+        let q0 = crate::kinematics::assembly::assemble_initial(&model)
+            .unwrap()
+            .0;
+        let chart = Chart::new(&model, &q0).unwrap();
+        let mut fixed = ChartEvaluator::new(&model, &chart);
+        let mut general = ChartEvaluator::new(&model, &chart);
+        general.kernels = ChartKernels::general(chart.u_mat.ncols());
+        assert!(fixed.kernels.is_fixed() && !general.kernels.is_fixed());
+        let (m, nv) = (model.nz(), model.nv());
+        let (mut u_iters, mut b_iters) = (0, 0);
+        for step in 1..=20 {
+            let t = 0.02 * step as f64;
+            let z: Vec<f64> = (0..m)
+                .map(|i| chart.z_bar[i] + 0.3 * t * (1.0 + i as f64).sin())
+                .collect();
+            let v: Vec<f64> = (0..nv)
+                .map(|i| chart.v_bar[i] - 0.2 * t * (2.0 + i as f64).cos())
+                .collect();
+            let wdot: Vec<f64> = (0..m + nv).map(|i| 0.1 * (i as f64 + t).cos()).collect();
+            for ev in [&mut fixed, &mut general] {
+                ev.solve(&model, &chart, &z, &v).unwrap();
+                ev.compute_qdot(&model, &chart, &wdot);
+            }
+            u_iters += fixed.last_u_iterations;
+            b_iters += fixed.last_b_iterations;
+            assert_eq!(fixed.q, general.q, "q at step {step}");
+            assert_eq!(fixed.b, general.b, "B at step {step}");
+            assert_eq!(fixed.qdot, general.qdot, "q̇ at step {step}");
+            assert_eq!(
+                fixed.condition(),
+                general.condition(),
+                "condition at step {step}"
+            );
+        }
+        assert!(
+            u_iters > 0 && b_iters > 0,
+            "the path must iterate ({u_iters}, {b_iters})"
+        );
+    }
+}
