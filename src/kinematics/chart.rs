@@ -97,7 +97,8 @@ impl Chart {
         })?;
         let q_bar_v = DVector::from_column_slice(q_bar);
         let v_bar = v_mat.transpose() * &q_bar_v;
-        let base_condition = condition_estimate(&utu, &b_bar);
+        let kernels = ChartKernels::new(k, p);
+        let base_condition = kernels.condition(utu.as_slice(), b_bar.as_slice());
         Ok(Chart {
             q_bar: q_bar_v,
             z_bar: d.s.clone(),
@@ -125,17 +126,6 @@ impl Chart {
         out.rows_mut(m, nv).copy_from(&self.v_mat.transpose());
         out
     }
-}
-
-/// ‖P‖_F ‖B‖_F / p: a cheap condition estimate of P given B ≈ P⁻¹ (≥ 1).
-fn condition_estimate(p: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
-    let n = p.nrows().max(1) as f64;
-    frobenius(p) * frobenius(b) / n
-}
-
-/// ‖A‖_F over the contiguous storage (nalgebra's `norm` iterates with strides).
-fn frobenius(a: &DMatrix<f64>) -> f64 {
-    a.as_slice().iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
 /// t = Λ_q V δv + [0; −δz] (Eq. 4.27: Λ_q U δu = t for the tangent step), from
@@ -237,7 +227,6 @@ pub struct ChartEvaluator {
     lu: LuWorkspace,
     /// The products of the evaluations, fixed-size for the chart's (k, p).
     kernels: ChartKernels,
-
     valid: bool,
     /// H and E hold numbers (else NaN after [`ChartEvaluator::compute_qdot`]).
     h_current: bool,
@@ -303,8 +292,7 @@ impl ChartEvaluator {
     /// B ≈ P⁻¹ (≥ 1), at the last successful solve (or the chart's base point after
     /// [`ChartEvaluator::reset`]): the conditioning criterion of [`TransitionPolicy`].
     pub fn condition(&self) -> f64 {
-        let (p, b) = (self.p.as_slice(), self.b.as_slice());
-        self.kernels.norm(p) * self.kernels.norm(b) / self.p.nrows().max(1) as f64
+        self.kernels.condition(self.p.as_slice(), self.b.as_slice())
     }
 
     fn lambda_residual(&mut self, model: &Model, z: &[f64]) -> f64 {

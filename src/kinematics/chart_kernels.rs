@@ -17,7 +17,7 @@
 //! inner index, ascending), so they give the same numbers: the fixed kernels do
 //! not skip zero factors, which changes at most the sign of a zero.
 
-use crate::math::linalg::{mat_mul_slices, mat_vec_add};
+use crate::math::linalg::{mat_mul_slices, mat_vec_add, stack_rows_into};
 
 /// The largest coordinate count k with fixed-size chart kernels (p ≤ k).
 pub(crate) const MAX_FIXED_K: usize = 10;
@@ -183,6 +183,12 @@ impl ChartKernels {
         (self.stack)(phi_q, s_q, lam_q, (nc, self.p));
     }
 
+    /// ‖P‖_F ‖B‖_F / p: a cheap condition estimate of P given B ≈ P⁻¹ (≥ 1), for
+    /// p × p matrices `p` and `b`.
+    pub(crate) fn condition(&self, p: &[f64], b: &[f64]) -> f64 {
+        self.norm(p) * self.norm(b) / self.p.max(1) as f64
+    }
+
     /// `out ← out + scale · U x` (k).
     #[inline]
     pub(crate) fn u_x(&self, u: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
@@ -265,14 +271,7 @@ fn frobenius_fixed<const P: usize>(a: &[f64]) -> f64 {
 
 /// [a; b] column by column, a with `nc` rows and `out` with p (run-time sizes).
 fn stack_general(a: &[f64], b: &[f64], out: &mut [f64], (nc, p): (usize, usize)) {
-    if p == 0 {
-        return;
-    }
-    let m = p - nc;
-    for (j, col) in out.chunks_exact_mut(p).enumerate() {
-        col[..nc].copy_from_slice(&a[j * nc..(j + 1) * nc]);
-        col[nc..].copy_from_slice(&b[j * m..(j + 1) * m]);
-    }
+    stack_rows_into(a, b, out, (nc, p - nc));
 }
 
 /// [a; b] for K columns and P rows, a with `nc` of them.

@@ -403,6 +403,20 @@ pub(crate) fn copy_small(dst: &mut [f64], src: &[f64]) {
     small_size!(n, |c| dst[..c].copy_from_slice(&src[..c]));
 }
 
+/// `out ← [a; b]` column by column for column-major `a` (`na` rows) and `b`
+/// (`nb` rows) with the same columns: each column of `out` is a's column followed
+/// by b's (copies of a few entries as in [`copy_small`]).
+pub(crate) fn stack_rows_into(a: &[f64], b: &[f64], out: &mut [f64], (na, nb): (usize, usize)) {
+    if na + nb == 0 {
+        return;
+    }
+    for (j, col) in out.chunks_exact_mut(na + nb).enumerate() {
+        let (ca, cb) = col.split_at_mut(na);
+        copy_small(ca, &a[j * na..(j + 1) * na]);
+        copy_small(cb, &b[j * nb..(j + 1) * nb]);
+    }
+}
+
 /// `out ← out + scale · A x` for a column-major `A` with `out.len()` rows and
 /// `x.len()` columns (`a` its storage), column by column; each entry's sum in the
 /// order of the columns, the columns with x_j = 0 skipped. The row count is a

@@ -9,7 +9,7 @@ use crate::kinematics::maps::{
     body_poses, body_poses_sparse, com_position, leading_rows, stacked, stacked_rows, CHUNK, D8,
 };
 use crate::math::jet::Jet;
-use crate::math::linalg::copy_small;
+use crate::math::linalg::stack_rows_into;
 use crate::math::spatial::Motion;
 use crate::math::*;
 use crate::model::columns::{joint_columns, velocities_and_bias, ColumnJets, MotionDual2};
@@ -300,15 +300,7 @@ impl<'a> JacobianRows<'a> {
 fn stack_rows(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let (na, nb, k) = (a.nrows(), b.nrows(), a.ncols());
     assert_eq!(out.shape(), (na + nb, k), "stacked Jacobian: output shape");
-    if na + nb == 0 {
-        return;
-    }
-    let (a, b) = (a.as_slice(), b.as_slice());
-    for (j, col) in out.as_mut_slice().chunks_exact_mut(na + nb).enumerate() {
-        let (ca, cb) = col.split_at_mut(na);
-        copy_small(ca, &a[j * na..(j + 1) * na]);
-        copy_small(cb, &b[j * nb..(j + 1) * nb]);
-    }
+    stack_rows_into(a.as_slice(), b.as_slice(), out.as_mut_slice(), (na, nb));
 }
 
 /// r_q (n × k) of inputs that are coordinates, y_i = q_{c_i}: a one in row i,
