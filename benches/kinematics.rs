@@ -150,7 +150,7 @@ fn benches(c: &mut Criterion) {
             }
             sp.eval(t, &mut p, &mut vel, &mut acc);
             ev.solve(&model, &chart, &p, &vbar).expect("solve");
-            ev.compute_h(&model, &chart);
+            ev.compute_h(&model, &chart).unwrap();
             ev.compute_e(&model, &wdot);
         })
     });

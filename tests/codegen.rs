@@ -323,3 +323,102 @@ fn data_with_compiled_terms_marks_what_it_does_not_evaluate() {
     assert_eq!(d.com, fresh.com);
     assert!(rel_max_diff(d.phi_q.as_slice(), fresh.phi_q.as_slice()) == 0.0);
 }
+
+/// The buffers of one evaluation of generated terms (the fields of
+/// [`codegen::TermsOut`], NaN until written).
+struct Buffers(Vec<Vec<f64>>);
+
+impl Buffers {
+    fn new(model: &Model) -> Buffers {
+        let (k, nc, m) = (model.nq(), model.nc(), model.nz());
+        let lens = [nc, nc * k, nc, nc, m, m * k, m, m, k * k, k, k];
+        Buffers(lens.iter().map(|&n| vec![f64::NAN; n]).collect())
+    }
+
+    fn out(&mut self) -> codegen::TermsOut<'_> {
+        let [phi, phi_q, phi_d, phi_dd, s, s_q, s_d, s_dd, m, velocity_product, qa] =
+            &mut self.0[..]
+        else {
+            unreachable!("eleven fields")
+        };
+        codegen::TermsOut {
+            phi,
+            phi_q,
+            phi_d,
+            phi_dd,
+            s,
+            s_q,
+            s_d,
+            s_dd,
+            m,
+            velocity_product,
+            qa,
+        }
+    }
+}
+
+/// The generated loader's velocity pass after its position pass (which keeps the
+/// sines and cosines of Φ) gives every field bit for bit as the full evaluation,
+/// at random states; `Data` takes that path only after a position pass at the
+/// same q: its second-order pass at another q, or after the outputs setting
+/// changed, equals a fresh evaluation there.
+#[test]
+fn the_velocity_pass_after_the_position_pass_equals_the_full_evaluation() {
+    let model = load("material_loader.yaml");
+    let gen = material_loader::MaterialLoader;
+    assert_eq!(gen.kept_len(), 4, "sin and cos of q4 and q7");
+    let mut rng = Lcg(0x5E1);
+    for trial in 0..8 {
+        let (q, qd) = random_state(&model, &mut rng);
+        let mut full = Buffers::new(&model);
+        gen.evaluate(&q, &qd, true, &mut full.out());
+        let mut split = Buffers::new(&model);
+        let mut kept = vec![f64::NAN; gen.kept_len()];
+        gen.evaluate_position_keeping(&q, true, &mut split.out(), &mut kept);
+        gen.evaluate_velocity(&q, &qd, true, &mut split.out(), &kept);
+        for (f, (a, b)) in full.0.iter().zip(&split.0).enumerate() {
+            let (a, b): (Vec<u64>, Vec<u64>) = (
+                a.iter().map(|x| x.to_bits()).collect(),
+                b.iter().map(|x| x.to_bits()).collect(),
+            );
+            assert_eq!(a, b, "#{trial}: field {f}");
+        }
+    }
+    // through Data: after the position pass at q1, the second-order pass at q1
+    // (the kept path), at q2 (not), and at q1 after the outputs setting changed
+    let terms: Arc<dyn CompiledTerms> = Arc::new(gen);
+    let (q1, qd) = random_state(&model, &mut rng);
+    let (q2, _) = random_state(&model, &mut rng);
+    let fresh = |q: &[f64], outputs: bool| {
+        let mut d = Data::new(&model);
+        d.set_output_rows(outputs);
+        d.use_compiled_terms(&model, terms.clone()).unwrap();
+        d.update_second_order(&model, q, &qd);
+        d
+    };
+    let same = |a: &Data, b: &Data, what: &str| {
+        for (x, y, name) in [
+            (&a.phi, &b.phi, "Φ"),
+            (&a.phi_dd, &b.phi_dd, "Φ''"),
+            (&a.s, &b.s, "s"),
+            (&a.s_dd, &b.s_dd, "s''"),
+        ] {
+            assert_eq!(x, y, "{what}: {name}");
+        }
+        assert_eq!(a.phi_q, b.phi_q, "{what}: Φ_q");
+        assert_eq!(a.s_q, b.s_q, "{what}: s_q");
+    };
+    let mut d = Data::new(&model);
+    d.use_compiled_terms(&model, terms.clone()).unwrap();
+    d.update_values(&model, &q1);
+    d.update_second_order(&model, &q1, &qd);
+    same(&d, &fresh(&q1, true), "at the q of the position pass");
+    d.update_values(&model, &q1);
+    d.update_second_order(&model, &q2, &qd);
+    same(&d, &fresh(&q2, true), "at another q");
+    d.set_output_rows(false);
+    d.update_values(&model, &q1);
+    d.set_output_rows(true);
+    d.update_second_order(&model, &q1, &qd);
+    same(&d, &fresh(&q1, true), "after the outputs setting changed");
+}

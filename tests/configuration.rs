@@ -59,7 +59,7 @@ fn round_trips_and_left_inverse() {
                 assert!((a - b).abs() < 1e-12, "{name}: ψ⁻¹(ψ(w)) ≠ w: {a} vs {b}");
             }
             // H⁻ᴸ H = I
-            ev.compute_h(&model, &chart);
+            ev.compute_h(&model, &chart).unwrap();
             let hl = chart.h_left_inverse(&ev.data);
             let i = &hl * &ev.h;
             let err = (i - DMatrix::identity(m + nv, m + nv)).abs().max();
@@ -159,7 +159,7 @@ fn velocity_and_acceleration_against_finite_differences() {
             let qp = q_at(t + h, &mut ev);
             let qc = q_at(t, &mut ev);
             let (_, wd, wdd) = w(t);
-            ev.compute_h(&model, &chart);
+            ev.compute_h(&model, &chart).unwrap();
             ev.compute_e(&model, &wd);
             let qdot = &ev.h * DVector::from_column_slice(&wd);
             let qdd = &ev.h * DVector::from_column_slice(&wdd) + &ev.e;

@@ -223,6 +223,16 @@ fn partitioned_solve_declines_at_an_input_singularity() {
         .solve(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut x, &mut lam)
         .unwrap();
     assert!(solver.used_partition);
+    // without the multipliers (the reduced formulations): the same q̈ to the bit,
+    // λ left as it was
+    solver.multipliers = false;
+    let (mut xm, mut lm) = (vec![0.0; k], nalgebra::DVector::from_element(nc, 7.0));
+    solver
+        .solve(&sys.dynamics.m, &sys.data.phi_q, &f, &g, &mut xm, &mut lm)
+        .unwrap();
+    assert!(solver.used_partition);
+    assert_eq!(xm, x, "q̈ without the multipliers");
+    assert!(lm.iter().all(|&l| l == 7.0), "λ is not computed");
 }
 
 /// The structured path runs (no fallback to the LU) on the loader, where M is

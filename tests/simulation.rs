@@ -258,7 +258,7 @@ fn reduced_formulations_equal_the_reduced_equations_and_the_baumgarte_dae() {
             assert!(os.tracker.eval.h[(0, 0)].is_nan() && os.tracker.eval.e[0].is_nan());
             let qdot_rhs = os.tracker.eval.qdot.clone();
             let tr = &mut os.tracker;
-            tr.eval.compute_h(&model, &tr.chart);
+            tr.eval.compute_h(&model, &tr.chart).unwrap();
             tr.eval.compute_e(&model, &xo[n..]);
             let ev = &os.tracker.eval;
             let e_qd = rel(&qdot_rhs, &ev.qdot);

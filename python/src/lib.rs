@@ -270,7 +270,7 @@ impl PyModel {
         let z: Vec<f64> = chart.z_bar.iter().copied().collect();
         let v: Vec<f64> = chart.v_bar.iter().copied().collect();
         eval.solve(m, &chart, &z, &v).map_err(err)?;
-        eval.compute_h(m, &chart);
+        eval.compute_h(m, &chart).map_err(err)?;
         eval.compute_e(m, &wdot);
         let out = PyDict::new(py);
         out.set_item("U", mat(py, &chart.u_mat)?)?;

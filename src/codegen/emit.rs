@@ -13,7 +13,33 @@ pub(crate) const POSITION_FIELDS: [&str; 4] = ["phi", "phi_q", "s", "s_q"];
 /// The body of `evaluate` (the statements of every field: what the fingerprint
 /// hashes) and the number of `let` statements in it.
 pub(crate) fn evaluate_body(t: &TracedTerms) -> (String, usize) {
-    body_of(t, |_| true)
+    body_of(t, |_| true, Kept::None)
+}
+
+/// The values `evaluate_position_keeping` keeps for `evaluate_velocity`: the
+/// sines, cosines and arc tangents that Φ and Φ_q need (always evaluated, so
+/// always kept), in the order of the graph. The velocity pass reads them instead
+/// of evaluating them again: they are its only long-latency operations on q.
+pub(crate) fn kept_nodes(t: &TracedTerms) -> Vec<u32> {
+    let needed = needed_nodes(t, &|f: &str| f == "phi" || f == "phi_q");
+    t.tape
+        .nodes
+        .iter()
+        .enumerate()
+        .filter(|&(i, n)| needed[i] && matches!(n, Node::Sin(_) | Node::Cos(_) | Node::Atan2(..)))
+        .map(|(i, _)| i as u32)
+        .collect()
+}
+
+/// What a body does with the kept values ([`kept_nodes`]).
+#[derive(Clone, Copy)]
+pub(crate) enum Kept<'a> {
+    /// Nothing.
+    None,
+    /// Stores them into `kept` after the statements of Φ and the dynamics.
+    Store(&'a [u32]),
+    /// Reads them from `kept` instead of evaluating them.
+    Load(&'a [u32]),
 }
 
 /// The fields of the outputs s (the trailing `if outputs { .. }` block).
@@ -23,12 +49,28 @@ const OUTPUT_FIELDS: [&str; 4] = ["s", "s_q", "s_d", "s_dd"];
 /// those of Φ and the dynamics first, then, in an `if outputs { .. }` block, the
 /// nodes only the outputs' fields need and their stores (a caller that reads
 /// nothing of s skips them).
-pub(crate) fn body_of(t: &TracedTerms, wanted: impl Fn(&str) -> bool) -> (String, usize) {
+pub(crate) fn body_of(
+    t: &TracedTerms,
+    wanted: impl Fn(&str) -> bool,
+    kept: Kept<'_>,
+) -> (String, usize) {
     let nodes = &t.tape.nodes;
     let is_output = |f: &str| OUTPUT_FIELDS.contains(&f);
-    let main = needed_nodes(t, &|f: &str| wanted(f) && !is_output(f));
-    let all = needed_nodes(t, &wanted);
-    let pairs = SinCos::of(nodes, &all);
+    let mut main = needed_nodes(t, &|f: &str| wanted(f) && !is_output(f));
+    if let Kept::Store(list) = kept {
+        for &i in list {
+            main[i as usize] = true;
+        }
+    }
+    let mut all = needed_nodes(t, &wanted);
+    for (a, &m) in all.iter_mut().zip(&main) {
+        *a |= m;
+    }
+    let loaded: std::collections::HashMap<u32, usize> = match kept {
+        Kept::Load(list) => list.iter().enumerate().map(|(j, &i)| (i, j)).collect(),
+        _ => Default::default(),
+    };
+    let pairs = SinCos::of(nodes, &all, &loaded);
     let mut out = String::new();
     let _ = writeln!(out, "let q = &q[..{}];", t.k);
     let reads_qd = nodes
@@ -38,11 +80,20 @@ pub(crate) fn body_of(t: &TracedTerms, wanted: impl Fn(&str) -> bool) -> (String
     if reads_qd {
         let _ = writeln!(out, "let qd = &qd[..{}];", t.k);
     }
+    if let Kept::Load(list) = kept {
+        let _ = writeln!(out, "let kept = &kept[..{}];", list.len());
+    }
     let mut done = vec![false; nodes.len()];
-    let mut lets = emit_lets(&mut out, t, &main, &mut done, &pairs);
+    let mut lets = emit_lets(&mut out, t, &main, &mut done, (&pairs, &loaded));
     emit_stores(&mut out, t, |f| wanted(f) && !is_output(f));
+    if let Kept::Store(list) = kept {
+        let _ = writeln!(out, "let c = &mut kept[..{}];", list.len());
+        for (j, &i) in list.iter().enumerate() {
+            let _ = writeln!(out, "c[{j}] = v{i};");
+        }
+    }
     out.push_str("if outputs {\n");
-    lets += emit_lets(&mut out, t, &all, &mut done, &pairs);
+    lets += emit_lets(&mut out, t, &all, &mut done, (&pairs, &loaded));
     emit_stores(&mut out, t, |f| wanted(f) && is_output(f));
     out.push_str("}\n");
     (out, lets)
@@ -55,12 +106,19 @@ struct SinCos {
 }
 
 impl SinCos {
-    fn of(nodes: &[Node], needed: &[bool]) -> SinCos {
+    /// The pairs among the `needed` nodes, leaving out those `loaded` (read from
+    /// the kept values).
+    fn of(
+        nodes: &[Node],
+        needed: &[bool],
+        loaded: &std::collections::HashMap<u32, usize>,
+    ) -> SinCos {
         let mut p = SinCos {
             sin_of: Default::default(),
             cos_of: Default::default(),
         };
-        for (i, n) in nodes.iter().enumerate().filter(|(i, _)| needed[*i]) {
+        let wanted = |i: &usize| needed[*i] && !loaded.contains_key(&(*i as u32));
+        for (i, n) in nodes.iter().enumerate().filter(|(i, _)| wanted(i)) {
             match *n {
                 Node::Sin(a) => {
                     p.sin_of.insert(a, i as u32);
@@ -75,13 +133,14 @@ impl SinCos {
     }
 }
 
-/// One `let` per node of `set` not `done` yet, in order; returns their number.
+/// One `let` per node of `set` not `done` yet, in order (the `loaded` ones read
+/// from `kept`); returns their number.
 fn emit_lets(
     out: &mut String,
     t: &TracedTerms,
     set: &[bool],
     done: &mut [bool],
-    pairs: &SinCos,
+    (pairs, loaded): (&SinCos, &std::collections::HashMap<u32, usize>),
 ) -> usize {
     let mut lets = 0;
     let v = |i: u32| operand(t, i);
@@ -90,6 +149,11 @@ fn emit_lets(
             continue;
         }
         done[i] = true;
+        if let Some(j) = loaded.get(&(i as u32)) {
+            let _ = writeln!(out, "let v{i} = kept[{j}];");
+            lets += 1;
+            continue;
+        }
         let expr = match *n {
             Node::Const(_) => continue,
             Node::Var(j) if (j as usize) < t.k => format!("q[{j}]"),
@@ -211,7 +275,10 @@ pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) ->
     // the name as it reads in a comment (no line break or control character)
     let model_name: String = model_name.escape_debug().collect();
     let (body, lets) = evaluate_body(t);
-    let (position, _) = body_of(t, |f| POSITION_FIELDS.contains(&f));
+    let kept = kept_nodes(t);
+    let (position, _) = body_of(t, |f| POSITION_FIELDS.contains(&f), Kept::None);
+    let (keeping, _) = body_of(t, |f| POSITION_FIELDS.contains(&f), Kept::Store(&kept));
+    let (velocity, _) = body_of(t, |f| !POSITION_FIELDS.contains(&f), Kept::Load(&kept));
     let fp = fnv1a(&body);
     let mut out = String::new();
     let _ = write!(
@@ -238,6 +305,19 @@ pub(crate) fn source_file(t: &TracedTerms, model_name: &str, type_name: &str) ->
          fn evaluate(&self, q: &[f64], qd: &[f64], outputs: bool, o: &mut compound::codegen::TermsOut<'_>) {\n",
     );
     out.push_str(&body);
+    let _ = write!(
+        out,
+        "}}\n\
+         fn kept_len(&self) -> usize {{ {} }}\n\
+         fn evaluate_position_keeping(&self, q: &[f64], outputs: bool, o: &mut compound::codegen::TermsOut<'_>, kept: &mut [f64]) {{\n",
+        kept.len()
+    );
+    out.push_str(&keeping);
+    out.push_str(
+        "}\n\
+         fn evaluate_velocity(&self, q: &[f64], qd: &[f64], outputs: bool, o: &mut compound::codegen::TermsOut<'_>, kept: &[f64]) {\n",
+    );
+    out.push_str(&velocity);
     out.push_str("}\n}\n");
     (out, fp)
 }

@@ -88,6 +88,44 @@ pub trait CompiledTerms: Send + Sync + std::fmt::Debug {
     /// untouched: the position-level part of [`CompiledTerms::evaluate`], the same
     /// numbers, for Newton iterations. Panics as `evaluate` does.
     fn evaluate_position(&self, q: &[f64], outputs: bool, o: &mut TermsOut<'_>);
+    /// The number of values [`CompiledTerms::evaluate_position_keeping`] keeps for
+    /// [`CompiledTerms::evaluate_velocity`] (0 by default).
+    fn kept_len(&self) -> usize {
+        0
+    }
+    /// [`CompiledTerms::evaluate_position`], also writing into `kept` (of
+    /// [`CompiledTerms::kept_len`]) the values of q that
+    /// [`CompiledTerms::evaluate_velocity`] reads instead of evaluating them
+    /// again (the generated code keeps the sines, cosines and arc tangents of Φ
+    /// and Φ_q). The default keeps nothing.
+    fn evaluate_position_keeping(
+        &self,
+        q: &[f64],
+        outputs: bool,
+        o: &mut TermsOut<'_>,
+        kept: &mut [f64],
+    ) {
+        let _ = kept;
+        self.evaluate_position(q, outputs, o);
+    }
+    /// The fields of [`CompiledTerms::evaluate`] other than Φ, Φ_q, s and s_q at
+    /// (q, q̇), for an `o` that holds the numbers of
+    /// [`CompiledTerms::evaluate_position_keeping`] at the same q and `outputs`,
+    /// and `kept` what it kept: the second-order pass after a Newton iteration
+    /// that ended at q, without the position-level stores and the long-latency
+    /// operations already done. The same numbers as `evaluate`. The default calls
+    /// `evaluate`. Panics as `evaluate` does.
+    fn evaluate_velocity(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        outputs: bool,
+        o: &mut TermsOut<'_>,
+        kept: &[f64],
+    ) {
+        let _ = kept;
+        self.evaluate(q, qd, outputs, o);
+    }
 }
 
 /// Generated source and the fingerprint it carries.

@@ -292,6 +292,10 @@ pub struct ConstrainedSolve {
     /// back the digits the augmentation costs; the reduced formulations, which
     /// need 1e-10, not 1e-12, switch it off).
     pub refinement: bool,
+    /// Compute the multipliers λ (default true). The reduced formulations, which
+    /// read q̈ alone, switch it off: the coordinate-partitioned solve then leaves
+    /// `lambda` unspecified (the others give it at no extra cost).
+    pub multipliers: bool,
     /// Constrained systems with k + nc up to this size are solved by partial
     /// pivoting on the augmented matrix ([`SMALL_KKT`] by default; 0 forces the
     /// structured solve, as the tests do to check it on small machines). Up to
@@ -364,6 +368,7 @@ impl ConstrainedSolve {
             kkt_rhs: DVector::zeros(k + nc),
             used_fallback: false,
             refinement: true,
+            multipliers: true,
             small_limit: SMALL_KKT,
             small: SmallKkt::new(k, nc),
             partitioned: None,
@@ -528,12 +533,8 @@ impl ConstrainedSolve {
             .filter(|_| small && self.use_partition)
         {
             let (ms, ps) = (m.as_slice(), phi_q.as_slice());
-            if p.solve(
-                (ms, ps),
-                (f.as_slice(), g.as_slice()),
-                x,
-                lambda.as_mut_slice(),
-            ) {
+            let lambda = self.multipliers.then_some(lambda.as_mut_slice());
+            if p.solve((ms, ps), (f.as_slice(), g.as_slice()), x, lambda) {
                 self.used_partition = true;
                 return Ok(());
             }

@@ -22,8 +22,10 @@
 //!
 //! the last from the dependent rows of M q̈ + Φ_qᵀ λ = f. R is positive definite
 //! exactly when M is on ker Φ_q, the regularity of the constrained problem, so a
-//! singular M (the loader's massless cylinder length) is solved as is, by
-//! Cholesky. For the loader (k = 7, nc = 2, n = 5) this is about 230
+//! singular M (the loader's massless cylinder length) is solved as is, by the
+//! LDLᵀ form of Cholesky (Golub & Van Loan, *Matrix Computations*, 4th ed.,
+//! §4.1.2: no square roots; its pivots d_j are the squares of Cholesky's
+//! diagonal, and the same positivity test applies). For the loader (k = 7, nc = 2, n = 5) this is about 230
 //! multiply-adds, as many as the elimination of the 9 × 9 augmented matrix
 //! (`small_kkt.rs`) needs, but on fixed-size blocks, with no pivot search beyond the
 //! 2 × 2 block A, no symmetric interchanges and no copy of the augmented matrix:
@@ -34,12 +36,10 @@
 //! partition is used only where it is well conditioned: A's LU must pass the
 //! relative pivot test [`PARTITION_PIVOT_TOLERANCE`] (near an input singularity
 //! the null-space basis T grows like cond A and the reduced system loses digits),
-//! and R its Cholesky test; otherwise [`Partitioned::solve`] returns false and
+//! and R its positive-definiteness test; otherwise [`Partitioned::solve`] returns false and
 //! the caller eliminates the augmented matrix, which needs neither.
 
-use crate::math::linalg::{
-    lu_factor_kernel, lu_solve_kernel, lu_solve_transpose_kernel, DEFAULT_PIVOT_TOLERANCE,
-};
+use crate::math::linalg::{lu_factor_kernel, DEFAULT_PIVOT_TOLERANCE};
 use crate::model::Model;
 
 /// The smallest |pivot| / max |A_ij| of the LU of A = Φ_q[:, D] for which the
@@ -86,15 +86,15 @@ impl Partitioned {
         })
     }
 
-    /// q̈ into `x` (k) and λ into `lambda` (nc) for M (k × k, symmetric) and Φ_q
-    /// (nc × k), column-major slices, and the right-hand side (f, g); false, with
-    /// `x` and `lambda` unspecified, when A or R fails its test.
+    /// q̈ into `x` (k) and, if `lambda` is given, λ into it (nc) for M (k × k,
+    /// symmetric) and Φ_q (nc × k), column-major slices, and the right-hand side
+    /// (f, g); false, with `x` and `lambda` unspecified, when A or R fails its test.
     pub(crate) fn solve(
         &self,
         (m, phi_q): (&[f64], &[f64]),
         (f, g): (&[f64], &[f64]),
         x: &mut [f64],
-        lambda: &mut [f64],
+        lambda: Option<&mut [f64]>,
     ) -> bool {
         let sys = System {
             k: self.k,
@@ -121,10 +121,14 @@ impl Partitioned {
 }
 
 /// The LU factors of A (nc × nc) by the crate's LU kernel (`math/linalg.rs`):
-/// column-major, with LAPACK-style interchanges.
+/// column-major, with LAPACK-style interchanges, and the reciprocals of U's
+/// diagonal, so that the N + 2 solves with the same factors multiply where the
+/// crate's solve divides (divisions are long-latency; these are on the path of
+/// every right-hand side).
 struct SmallLu<const C: usize> {
     lu: [[f64; C]; C],
     piv: [usize; C],
+    inv_diag: [f64; C],
 }
 
 impl<const C: usize> SmallLu<C> {
@@ -139,22 +143,60 @@ impl<const C: usize> SmallLu<C> {
         let amax = flat.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
         let mut piv = [0; C];
         lu_factor_kernel(flat, &mut piv, C, PARTITION_PIVOT_TOLERANCE * amax).ok()?;
-        Some(SmallLu { lu: a, piv })
+        let inv_diag = std::array::from_fn(|k| 1.0 / a[k][k]);
+        Some(SmallLu {
+            lu: a,
+            piv,
+            inv_diag,
+        })
     }
 
-    /// A⁻¹ b.
+    /// A⁻¹ b: P b, then L (unit lower) and U column by column, as the crate's
+    /// `lu_solve_kernel` but with every term kept (no zero tests at this size)
+    /// and U's diagonal applied as its reciprocal.
     #[inline(always)]
     fn solve(&self, b: &[f64; C]) -> [f64; C] {
-        let mut x = *b;
-        lu_solve_kernel(self.lu.as_flattened(), &self.piv, &mut x, C);
+        let (lu, mut x) = (&self.lu, *b);
+        for (k, &p) in self.piv.iter().enumerate() {
+            x.swap(k, p);
+        }
+        for k in 0..C {
+            for i in k + 1..C {
+                x[i] -= lu[k][i] * x[k];
+            }
+        }
+        for k in (0..C).rev() {
+            x[k] *= self.inv_diag[k];
+            for i in 0..k {
+                x[i] -= lu[k][i] * x[k];
+            }
+        }
         x
     }
 
-    /// A⁻ᵀ b.
+    /// A⁻ᵀ b: with P A = L U, Aᵀ = Uᵀ Lᵀ P, so Uᵀ w = b (forward), Lᵀ v = w
+    /// (backward, unit diagonal) and x = Pᵀ v (the interchanges in reverse order),
+    /// U's diagonal applied as its reciprocal.
     #[inline(always)]
     fn solve_transpose(&self, b: &[f64; C]) -> [f64; C] {
-        let mut x = *b;
-        lu_solve_transpose_kernel(self.lu.as_flattened(), &self.piv, &mut x, C);
+        let (lu, mut x) = (&self.lu, *b);
+        for k in 0..C {
+            let mut v = x[k];
+            for i in 0..k {
+                v -= lu[k][i] * x[i];
+            }
+            x[k] = v * self.inv_diag[k];
+        }
+        for k in (0..C).rev() {
+            let mut v = x[k];
+            for i in k + 1..C {
+                v -= lu[k][i] * x[i];
+            }
+            x[k] = v;
+        }
+        for (k, &p) in self.piv.iter().enumerate().rev() {
+            x.swap(k, p);
+        }
         x
     }
 }
@@ -177,7 +219,7 @@ impl System<'_> {
     fn solve_fixed<const N: usize, const C: usize>(
         &self,
         x: &mut [f64],
-        lambda: &mut [f64],
+        lambda: Option<&mut [f64]>,
     ) -> bool {
         let (inp, dep) = (&self.inputs[..N], &self.dependent[..C]);
         // A = Φ_q[:, D], its LU; X = A⁻¹ Φ_q[:, I] by columns; c = A⁻¹ g
@@ -247,7 +289,7 @@ impl System<'_> {
             }
             *bi = s;
         }
-        if !cholesky_solve::<N>(&mut r, &mut b) {
+        if !ldlt_solve::<N>(&mut r, &mut b) {
             return false;
         }
         // q̈_I = b, q̈_D = c − X b
@@ -263,6 +305,9 @@ impl System<'_> {
         for (&d, &v) in dep.iter().zip(&xd) {
             x[d] = v;
         }
+        let Some(lambda) = lambda else {
+            return true;
+        };
         // Aᵀ λ = f_D − (M q̈)_D = f_D − M_DI q̈_I − M_DD q̈_D
         let mut t = [0.0; C];
         for (d, td) in t.iter_mut().enumerate() {
@@ -280,51 +325,153 @@ impl System<'_> {
     }
 }
 
-/// R b' = b in place by Cholesky of the lower triangle of `r` (overwritten by L),
-/// on the fixed-size array: the crate's `cholesky_factor_in_place` and
-/// `cholesky_solve_in_place` (runtime size, slices), even inlined at this size,
-/// cost the loader's input-space right-hand side about 250 instructions more
-/// (5 % of it, measured with callgrind);
-/// false when a reduced diagonal element is within [`DEFAULT_PIVOT_TOLERANCE`] ×
-/// max R_ii of zero, negative or not finite.
+/// R b' = b in place by the LDLᵀ factorisation of the lower triangle of `r`
+/// (overwritten by L below the diagonal and D on it), on the fixed-size array:
+/// the crate's `cholesky_factor_in_place` and `cholesky_solve_in_place`
+/// (runtime size, slices), even inlined at this size, cost the loader's
+/// input-space right-hand side about 250 instructions more (5 % of it, measured
+/// with callgrind), and LDLᵀ keeps the square roots of LLᵀ off the chain of
+/// dependent long-latency operations (one reciprocal per column remains); false
+/// when a pivot d_j (the square of LLᵀ's diagonal) is within
+/// [`DEFAULT_PIVOT_TOLERANCE`] × max R_ii of zero, negative or not finite: the
+/// test of the Cholesky factorisation.
 #[inline(always)]
-fn cholesky_solve<const N: usize>(r: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
+fn ldlt_solve<const N: usize>(r: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
     let max_d = (0..N).fold(0.0_f64, |s, i| s.max(r[i][i]));
     let threshold = DEFAULT_PIVOT_TOLERANCE * max_d;
     let mut inv = [0.0; N];
     for j in 0..N {
+        // w_p = l_jp d_p; d_j = r_jj − Σ l_jp w_p
+        let mut w = [0.0; N];
         let mut d = r[j][j];
         for p in 0..j {
-            d -= r[j][p] * r[j][p];
+            w[p] = r[j][p] * r[p][p];
+            d -= r[j][p] * w[p];
         }
         if !d.is_finite() || d <= threshold {
             return false;
         }
-        let l = d.sqrt();
-        r[j][j] = l;
-        inv[j] = 1.0 / l;
+        r[j][j] = d;
+        inv[j] = 1.0 / d;
         for i in j + 1..N {
             let mut s = r[i][j];
             for p in 0..j {
-                s -= r[i][p] * r[j][p];
+                s -= r[i][p] * w[p];
             }
             r[i][j] = s * inv[j];
         }
     }
-    // L z = b, then Lᵀ b' = z
+    // L z = b, D y = z, Lᵀ b' = y
     for i in 0..N {
         let mut s = b[i];
         for p in 0..i {
             s -= r[i][p] * b[p];
         }
-        b[i] = s * inv[i];
+        b[i] = s;
     }
     for i in (0..N).rev() {
-        let mut s = b[i];
+        let mut s = b[i] * inv[i];
         for p in i + 1..N {
             s -= r[p][i] * b[p];
         }
-        b[i] = s * inv[i];
+        b[i] = s;
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::Lcg;
+    use nalgebra::DMatrix;
+
+    /// Entries uniform in [-1, 1).
+    fn matrix(rng: &mut Lcg, r: usize, c: usize) -> DMatrix<f64> {
+        DMatrix::from_fn(r, c, |_, _| rng.range(-1.0, 1.0))
+    }
+
+    /// A x = b and Aᵀ x = b by [`SmallLu`] for one size: backward stable (the
+    /// residual against |A| |x|); true if the factorisation interchanged rows.
+    fn check_small_lu<const C: usize>(rng: &mut Lcg) -> bool {
+        let a = matrix(rng, C, C);
+        let b = matrix(rng, C, 1);
+        let mut cols = [[0.0; C]; C];
+        for (j, col) in cols.iter_mut().enumerate() {
+            for (i, v) in col.iter_mut().enumerate() {
+                *v = a[(i, j)];
+            }
+        }
+        let lu = SmallLu::factor(cols).expect("regular");
+        let mut rhs = [0.0; C];
+        rhs.copy_from_slice(b.as_slice());
+        for (x, at) in [
+            (lu.solve(&rhs), a.clone()),
+            (lu.solve_transpose(&rhs), a.transpose()),
+        ] {
+            let x = DMatrix::from_column_slice(C, 1, &x);
+            let r = &at * &x - &b;
+            let tol = 1e-13 * (a.amax() * x.amax() * C as f64).max(1.0);
+            assert!(r.amax() <= tol, "C = {C}: residual {:e}", r.amax());
+        }
+        lu.piv.iter().enumerate().any(|(k, &p)| p != k)
+    }
+
+    /// The LU solves of the partitioned kernel (reciprocal pivots, every term
+    /// kept), 1 × 1 to 5 × 5, on matrices whose factorisation interchanges rows; a
+    /// wrong permutation, triangle or reciprocal gives residuals of the size of b.
+    #[test]
+    fn small_lu_solves_and_transpose_solves() {
+        let mut rng = Lcg(0x7A5);
+        let mut swapped = false;
+        for _ in 0..4 {
+            swapped |= check_small_lu::<1>(&mut rng);
+            swapped |= check_small_lu::<2>(&mut rng);
+            swapped |= check_small_lu::<3>(&mut rng);
+            swapped |= check_small_lu::<4>(&mut rng);
+            swapped |= check_small_lu::<5>(&mut rng);
+        }
+        assert!(swapped, "no interchange: the permutation was not exercised");
+    }
+
+    /// The LDLᵀ solve: R x = b for random symmetric positive definite R = G Gᵀ +
+    /// I/2 of sizes 1 to 6, backward stable; an indefinite R (a negative pivot) is
+    /// declined.
+    #[test]
+    fn ldlt_solves_positive_definite_systems() {
+        fn one<const N: usize>(rng: &mut Lcg) {
+            let g = matrix(rng, N, N);
+            let r = &g * g.transpose() + DMatrix::identity(N, N) * 0.5;
+            let b = matrix(rng, N, 1);
+            let mut rr = [[0.0; N]; N];
+            for i in 0..N {
+                for j in 0..N {
+                    rr[i][j] = r[(i, j)];
+                }
+            }
+            let mut x = [0.0; N];
+            x.copy_from_slice(b.as_slice());
+            assert!(ldlt_solve::<N>(&mut rr, &mut x), "N = {N}");
+            let xv = DMatrix::from_column_slice(N, 1, &x);
+            let res = &r * &xv - &b;
+            let tol = 1e-13 * (r.amax() * xv.amax() * N as f64).max(1.0);
+            assert!(res.amax() <= tol, "N = {N}: residual {:e}", res.amax());
+            // −R is negative definite: the first pivot is negative
+            let mut neg = [[0.0; N]; N];
+            for i in 0..N {
+                for j in 0..N {
+                    neg[i][j] = -r[(i, j)];
+                }
+            }
+            assert!(!ldlt_solve::<N>(&mut neg, &mut x.clone()), "N = {N}");
+        }
+        let mut rng = Lcg(0x1D1);
+        for _ in 0..4 {
+            one::<1>(&mut rng);
+            one::<2>(&mut rng);
+            one::<3>(&mut rng);
+            one::<4>(&mut rng);
+            one::<5>(&mut rng);
+            one::<6>(&mut rng);
+        }
+    }
 }

@@ -37,6 +37,8 @@ impl<'a> OperationalSpaceSystem<'a> {
         let k = model.nq();
         let mut tracker = ChartTracker::new(model, q0)?;
         tracker.eval.opts.body_jacobians = super::needs_body_jacobians(forces);
+        // B is read only through q̇, which compute_qdot checks a posteriori
+        tracker.eval.opts.b_at_solution = false;
         Ok(OperationalSpaceSystem {
             model,
             forces,
@@ -81,8 +83,7 @@ impl<'a> OperationalSpaceSystem<'a> {
         let tr = &mut self.tracker;
         tr.eval.solve(self.model, &tr.chart, &w[..m], &w[m..])?;
         // q̇ = H ẇ without H; q̈ comes from the constrained system, so E is not needed
-        tr.eval.compute_qdot(self.model, &tr.chart, wd);
-        Ok(())
+        tr.eval.compute_qdot(self.model, &tr.chart, wd)
     }
 }
 
@@ -117,7 +118,7 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
         let (m, n) = (self.model.nz(), self.model.ny());
         // The policy is checked on the evaluator's last state (the step's final
         // stage, close to the accepted one); only a transition re-solves at x.
-        let Some(reason) = self.tracker.check_policy() else {
+        let Some(reason) = self.tracker.check_policy(self.model)? else {
             return Ok(false);
         };
         self.kinematics(x)?;

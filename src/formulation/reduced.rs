@@ -64,6 +64,8 @@ impl ReducedEquations {
         // q̈ alone is needed: the coordinate-partitioned solve where the inputs
         // partition the coordinates (the n × n system Tᵀ M T of f' itself, by Cholesky)
         solver.use_partition = true;
+        // nor λ
+        solver.multipliers = false;
         ReducedEquations {
             solver,
             f: DVector::zeros(k),

@@ -10,7 +10,7 @@
 //! The matrix products of the per-step evaluations have every dimension a
 //! compile-time constant for k ≤ 10 (`chart_kernels.rs`).
 
-use super::chart_kernels::ChartKernels;
+use super::chart_kernels::{ChartKernels, QdotOperands};
 use crate::error::{Error, Result};
 use crate::math::linalg::{mat_mul_into, null_space, LuWorkspace};
 use crate::model::data::Data;
@@ -36,6 +36,9 @@ pub struct Chart {
     pub singular_values: Vec<f64>,
     /// Condition number of Λ_q(q̄) U at the base (for the transition criterion).
     pub base_condition: f64,
+    /// ‖U‖_F = ‖Λ_q(q̄)‖_F: the scale of Λ_q q̇ in the a-posteriori check of q̇
+    /// ([`ChartEvaluator::compute_qdot`]).
+    pub u_norm: f64,
 }
 
 impl Chart {
@@ -97,8 +100,9 @@ impl Chart {
         })?;
         let q_bar_v = DVector::from_column_slice(q_bar);
         let v_bar = v_mat.transpose() * &q_bar_v;
-        let kernels = ChartKernels::new(k, p);
+        let kernels = ChartKernels::new(k, p, nc);
         let base_condition = kernels.condition(utu.as_slice(), b_bar.as_slice());
+        let u_norm = u_mat.norm();
         Ok(Chart {
             q_bar: q_bar_v,
             z_bar: d.s.clone(),
@@ -108,6 +112,7 @@ impl Chart {
             b_bar,
             singular_values: sv,
             base_condition,
+            u_norm,
         })
     }
 
@@ -144,6 +149,10 @@ fn tangent_rhs(
     kernels.lam_v_x(lam_q_v.as_slice(), dv, 1.0, t);
 }
 
+/// The most refinements of q̇ in [`ChartEvaluator::compute_qdot`] before B is
+/// brought to `btol` instead (with ‖I − Λ_q U B‖ ≤ 10⁻³, three reach 10⁻¹²).
+pub const QDOT_REFINEMENTS: usize = 3;
+
 /// Tolerances and limits of chart evaluations.
 #[derive(Debug, Clone, Copy)]
 pub struct ChartOptions {
@@ -157,6 +166,14 @@ pub struct ChartOptions {
     pub max_b_iter: usize,
     /// Use the tangent predictor u ← u + B(Λ_q V Δv − [0; Δz]) (from Eq. 4.27) before iterating.
     pub predictor: bool,
+    /// Bring B to `btol` at every solution by Newton–Schulz (Eq. 4.38; default
+    /// true). Off, a solve leaves B as the chord iteration used it, and B is
+    /// brought to `btol` only where it is read: [`ChartEvaluator::compute_h`],
+    /// [`ChartEvaluator::refresh_b`] and the transition policy
+    /// ([`ChartTracker::check_policy`]); [`ChartEvaluator::compute_qdot`] then
+    /// checks q̇ a posteriori instead and refines it with B. The operational-space
+    /// ODE switches it off: it reads B only through q̇.
+    pub b_at_solution: bool,
     /// Fill the body Jacobians J_v, J_ω of [`ChartEvaluator::data`] at the solution
     /// (default true). Only proximity forces read them; the operational-space
     /// ODE switches them off when its forces do not.
@@ -171,6 +188,7 @@ impl Default for ChartOptions {
             max_u_iter: 30,
             max_b_iter: 8,
             predictor: true,
+            b_at_solution: true,
             body_jacobians: true,
         }
     }
@@ -219,6 +237,14 @@ pub struct ChartEvaluator {
     b_saved: DMatrix<f64>,
     /// B has been saved in this solve (it is copied only when the solve changes it).
     b_saved_now: bool,
+    /// ‖P B − I‖_F ≤ btol was established at the current q (or B is P⁻¹ from the
+    /// direct inverse), with P = Λ_q U current: set by the Newton–Schulz pass at
+    /// the solution ([`ChartOptions::b_at_solution`]) or [`ChartEvaluator::refresh_b`].
+    b_current: bool,
+    /// `b_current` before the solve (restored with B when it fails).
+    b_current_saved: bool,
+    /// Refinements of q̇ by [`ChartEvaluator::compute_qdot`] so far (for tests).
+    qdot_refinements: usize,
     du: DVector<f64>,
     tmp_p: DVector<f64>,
     /// Scratch: differences of v (v − v̄ for the base point, the step in v for the
@@ -262,11 +288,14 @@ impl ChartEvaluator {
             u_saved: DVector::zeros(p),
             b_saved: DMatrix::zeros(p, p),
             b_saved_now: false,
+            b_current: false,
+            b_current_saved: false,
+            qdot_refinements: 0,
             du: DVector::zeros(p),
             tmp_p: DVector::zeros(p),
             dv: DVector::zeros(nv),
             lu: LuWorkspace::new(p),
-            kernels: ChartKernels::new(k, p),
+            kernels: ChartKernels::new(k, p, nc),
             valid: false,
             h_current: true,
         };
@@ -285,12 +314,15 @@ impl ChartEvaluator {
         self.data.update_jacobians(model, chart.q_bar.as_slice());
         self.update_p(chart);
         self.update_lam_q_v(chart);
+        self.b_current = false;
         self.valid = true;
     }
 
     /// ‖P‖_F ‖B‖_F / p, a cheap estimate of the condition of P = Λ_q U given
     /// B ≈ P⁻¹ (≥ 1), at the last successful solve (or the chart's base point after
     /// [`ChartEvaluator::reset`]): the conditioning criterion of [`TransitionPolicy`].
+    /// With [`ChartOptions::b_at_solution`] off, P and B are those of the last
+    /// [`ChartEvaluator::refresh_b`] (which [`ChartTracker::check_policy`] runs).
     pub fn condition(&self) -> f64 {
         self.kernels.condition(self.p.as_slice(), self.b.as_slice())
     }
@@ -322,13 +354,16 @@ impl ChartEvaluator {
         self.kernels.u_x(chart.u_mat.as_slice(), u, -1.0, q);
     }
 
+    /// Λ_q = [Φ_q; s_q] at the Jacobians of `self.data`.
+    fn stack_lam_q(&mut self) {
+        let (phi_q, s_q) = (&self.data.phi_q, &self.data.s_q);
+        let lam_q = self.lam_q.as_mut_slice();
+        self.kernels.stack(phi_q.as_slice(), s_q.as_slice(), lam_q);
+    }
+
     /// Λ_q = [Φ_q; s_q] and P = Λ_q U at the Jacobians of `self.data`.
     fn update_p(&mut self, chart: &Chart) {
-        let (phi_q, s_q) = (&self.data.phi_q, &self.data.s_q);
-        let nc = phi_q.nrows();
-        let lam_q = self.lam_q.as_mut_slice();
-        self.kernels
-            .stack(phi_q.as_slice(), s_q.as_slice(), nc, lam_q);
+        self.stack_lam_q();
         let (lam_q, u) = (self.lam_q.as_slice(), chart.u_mat.as_slice());
         self.kernels.lam_u(lam_q, u, self.p.as_mut_slice());
     }
@@ -410,12 +445,14 @@ impl ChartEvaluator {
         // last good solution.
         self.u_saved.copy_from_slice(self.u.as_slice());
         self.b_saved_now = false;
+        self.b_current_saved = self.b_current;
         let r = self.solve_inner(model, chart, z, v);
         if r.is_err() {
             self.u.copy_from_slice(self.u_saved.as_slice());
             if self.b_saved_now {
                 self.b.copy_from_slice(self.b_saved.as_slice());
             }
+            self.b_current = self.b_current_saved;
             self.set_q_from_u_at(chart);
             // the Jacobians and P of the last good solution again (P is not saved)
             self.update_jacobians(model);
@@ -497,9 +534,17 @@ impl ChartEvaluator {
             }
             iters += 1;
         }
-        // Jacobians at the solution; B by Newton–Schulz (Eq. 4.38).
+        // Jacobians at the solution; B by Newton–Schulz (Eq. 4.38), or left for
+        // the a-posteriori check of q̇ (ChartOptions::b_at_solution)
         self.update_jacobians(model);
-        self.last_b_iterations = self.update_b(model, chart)?;
+        self.b_current = false;
+        if self.opts.b_at_solution {
+            self.last_b_iterations = self.update_b(model, chart)?;
+            self.b_current = true;
+        } else {
+            self.stack_lam_q();
+            self.last_b_iterations = 0;
+        }
         self.update_lam_q_v(chart);
         self.z.copy_from_slice(z);
         self.v.copy_from_slice(v);
@@ -518,8 +563,36 @@ impl ChartEvaluator {
         }
     }
 
-    /// H(w) = [U B [0; I_m], (I − U B Λ_q) V] (k × n), Eq. (4.28), at the last solve.
-    pub fn compute_h(&mut self, model: &Model, chart: &Chart) {
+    /// Bring B to `btol` at the last solution by Newton–Schulz (Eq. 4.38), unless
+    /// it is there already (always, with [`ChartOptions::b_at_solution`] on);
+    /// returns the Newton–Schulz iterations, which are also added to
+    /// `last_b_iterations`. If Λ_q U is singular the error names the
+    /// configuration and B is left as it was.
+    pub fn refresh_b(&mut self, model: &Model, chart: &Chart) -> Result<usize> {
+        if self.b_current {
+            return Ok(0);
+        }
+        self.b_saved_now = false;
+        match self.update_b(model, chart) {
+            Ok(it) => {
+                self.b_current = true;
+                self.last_b_iterations += it;
+                Ok(it)
+            }
+            Err(e) => {
+                if self.b_saved_now {
+                    self.b.copy_from_slice(self.b_saved.as_slice());
+                }
+                Err(e)
+            }
+        }
+    }
+
+    /// H(w) = [U B [0; I_m], (I − U B Λ_q) V] (k × n), Eq. (4.28), at the last
+    /// solve, with B brought to `btol` first ([`ChartEvaluator::refresh_b`], whose
+    /// error it returns).
+    pub fn compute_h(&mut self, model: &Model, chart: &Chart) -> Result<()> {
+        self.refresh_b(model, chart)?;
         let (nc, m, nv) = (model.nc(), model.nz(), model.nv());
         self.h_current = true;
         mat_mul_into(&chart.u_mat, &self.b, &mut self.ub);
@@ -531,33 +604,36 @@ impl ChartEvaluator {
                 self.h[(i, m + j)] = chart.v_mat[(i, j)] - self.ubv[(i, j)];
             }
         }
+        Ok(())
     }
 
     /// q̇ = H ẇ (Eq. 4.28) at the last solve without forming H, and the
     /// second-order pass of [`ChartEvaluator::data`] along it: with ẇ = (ż, v̇),
     /// H ẇ = U B [0; ż] + (I − U B Λ_q) V v̇ = V v̇ − U B (Λ_q V v̇ − [0; ż]), four
     /// matrix–vector products (with Λ_q V of the solve, B, V and U) instead of the
-    /// matrix products U B (k p²) and U B Λ_q V (k p (n − m)). This is what the operational-space ODE needs (its q̈ comes from
-    /// the constrained system, not from E); [`ChartEvaluator::compute_h`] and
-    /// [`ChartEvaluator::compute_e`] give H and E, which are NaN after this call
-    /// until computed again (never those of an earlier state).
-    pub fn compute_qdot(&mut self, model: &Model, chart: &Chart, wdot: &[f64]) {
-        let (nc, m) = (model.nc(), model.nz());
+    /// matrix products U B (k p²) and U B Λ_q V (k p (n − m)). This is what the
+    /// operational-space ODE needs (its q̈ comes from the constrained system, not
+    /// from E); [`ChartEvaluator::compute_h`] and [`ChartEvaluator::compute_e`] give
+    /// H and E, which are NaN after this call until computed again (never those of
+    /// an earlier state).
+    ///
+    /// Where the solve left B unchecked ([`ChartOptions::b_at_solution`] off), q̇ is
+    /// checked instead: q̇ solves Λ_q q̇ = [0; ż] with Vᵀ q̇ = v̇, and it is accepted
+    /// when the residual ρ = Λ_q q̇ − [0; ż] has ‖ρ‖ ≤ btol (‖t‖ + ‖U‖_F ‖q̇‖),
+    /// t = Λ_q V v̇ − [0; ż] (a normwise relative residual of 1e-12 by default:
+    /// what ‖Λ_q U B − I‖_F ≤ btol gives, to rounding). Otherwise it is refined,
+    /// q̇ ← q̇ − U B ρ (iterative refinement; each pass multiplies ρ by
+    /// I − Λ_q U B), at most [`QDOT_REFINEMENTS`] times, and if ρ is still too large,
+    /// B is brought to `btol` ([`ChartEvaluator::refresh_b`], whose error this
+    /// returns) and q̇ computed again.
+    pub fn compute_qdot(&mut self, model: &Model, chart: &Chart, wdot: &[f64]) -> Result<()> {
+        let m = model.nz();
         let (zd, vd) = wdot.split_at(m);
-        // t = Λ_q V v̇ − [0; ż]
-        let t = self.tmp_p.as_mut_slice();
-        let lam_q_v = (&self.kernels, &self.lam_q_v);
-        tangent_rhs(t, lam_q_v, nc, zd.iter().map(|&z| 0.0 - z), vd);
-        // δ = B t
-        let delta = self.du.as_mut_slice();
-        delta.fill(0.0);
-        let kernels = &self.kernels;
-        kernels.b_x(self.b.as_slice(), self.tmp_p.as_slice(), 1.0, delta);
-        // q̇ = V v̇ − U δ
-        let qd = self.qdot.as_mut_slice();
-        qd.fill(0.0);
-        kernels.v_x(chart.v_mat.as_slice(), vd, 1.0, qd);
-        kernels.u_x(chart.u_mat.as_slice(), delta, -1.0, qd);
+        let t_norm = self.qdot_with_b(chart, zd, vd);
+        if !self.b_current && !self.qdot_checked(chart, zd, t_norm) {
+            self.refresh_b(model, chart)?;
+            self.qdot_with_b(chart, zd, vd);
+        }
         if self.h_current {
             self.h.fill(f64::NAN);
             self.e.fill(f64::NAN);
@@ -565,6 +641,49 @@ impl ChartEvaluator {
         }
         self.data
             .update_second_order(model, self.q.as_slice(), self.qdot.as_slice());
+        Ok(())
+    }
+
+    /// q̇ = V v̇ − U B t with t = Λ_q V v̇ − [0; ż] (in `tmp_p`, δ = B t in `du`);
+    /// returns ‖t‖.
+    fn qdot_with_b(&mut self, chart: &Chart, zd: &[f64], vd: &[f64]) -> f64 {
+        let ops = QdotOperands {
+            lam_q_v: self.lam_q_v.as_slice(),
+            b: self.b.as_slice(),
+            u: chart.u_mat.as_slice(),
+            v: chart.v_mat.as_slice(),
+            zd,
+            vd,
+        };
+        let scratch = (self.tmp_p.as_mut_slice(), self.du.as_mut_slice());
+        self.kernels.qdot(&ops, scratch, self.qdot.as_mut_slice())
+    }
+
+    /// The a-posteriori check of q̇ and its refinement ([`Self::compute_qdot`]):
+    /// true when q̇ passes, at once or after at most [`QDOT_REFINEMENTS`] passes.
+    fn qdot_checked(&mut self, chart: &Chart, zd: &[f64], t_norm: f64) -> bool {
+        let kernels = self.kernels;
+        for pass in 0..=QDOT_REFINEMENTS {
+            // ρ = Λ_q q̇ − [0; ż]
+            let (lam_q, qdot) = (self.lam_q.as_slice(), self.qdot.as_slice());
+            let rho = self.tmp_p.as_mut_slice();
+            let (rho_norm, qdot_norm) = kernels.qdot_residual(lam_q, qdot, zd, rho);
+            if rho_norm <= self.opts.btol * (t_norm + chart.u_norm * qdot_norm) {
+                return true;
+            }
+            if pass == QDOT_REFINEMENTS {
+                break;
+            }
+            // q̇ ← q̇ − U (B ρ)
+            let (b, u, rho) = (
+                self.b.as_slice(),
+                chart.u_mat.as_slice(),
+                self.tmp_p.as_slice(),
+            );
+            kernels.qdot_refine(b, u, rho, self.du.as_mut_slice(), self.qdot.as_mut_slice());
+            self.qdot_refinements += 1;
+        }
+        false
     }
 
     /// q̇ = H ẇ and E(w, ẇ) = −U B [Φ''(q)[q̇, q̇]; s''(q)[q̇, q̇]] (docs/equations.md), at the last
@@ -680,17 +799,23 @@ impl ChartTracker {
         Ok(())
     }
 
-    /// Which criterion, if any, trips at the current state.
-    pub fn check_policy(&self) -> Option<TransitionReason> {
-        if self.eval.condition() > self.policy.max_condition_ratio * self.chart.base_condition {
-            Some(TransitionReason::Conditioning)
-        } else if self.eval.last_u_iterations > self.policy.max_iterations {
-            Some(TransitionReason::Iterations)
-        } else if (&self.eval.q - &self.chart.q_bar).norm() > self.policy.max_distance {
-            Some(TransitionReason::Distance)
-        } else {
-            None
-        }
+    /// Which criterion, if any, trips at the current state. B is brought to `btol`
+    /// first ([`ChartEvaluator::refresh_b`]: a no-op with
+    /// [`ChartOptions::b_at_solution`] on), so that the condition estimate is that
+    /// of the current configuration; its error is returned.
+    pub fn check_policy(&mut self, model: &Model) -> Result<Option<TransitionReason>> {
+        self.eval.refresh_b(model, &self.chart)?;
+        Ok(
+            if self.eval.condition() > self.policy.max_condition_ratio * self.chart.base_condition {
+                Some(TransitionReason::Conditioning)
+            } else if self.eval.last_u_iterations > self.policy.max_iterations {
+                Some(TransitionReason::Iterations)
+            } else if (&self.eval.q - &self.chart.q_bar).norm() > self.policy.max_distance {
+                Some(TransitionReason::Distance)
+            } else {
+                None
+            },
+        )
     }
 
     /// v and v̇ of configuration (q, q̇) on the current chart: v = v̄ + Vᵀ(q − q̄), v̇ = Vᵀq̇.
@@ -703,7 +828,7 @@ impl ChartTracker {
     /// After a successful evaluation, switch charts if the policy trips. Returns the
     /// reason if a transition happened.
     pub fn maybe_transition(&mut self, model: &Model) -> Result<Option<TransitionReason>> {
-        if let Some(r) = self.check_policy() {
+        if let Some(r) = self.check_policy(model)? {
             let q = self.eval.q.clone();
             self.transition_at(model, q.as_slice(), r)?;
             return Ok(Some(r));
@@ -730,7 +855,7 @@ mod tests {
         let chart = Chart::new(&model, &q0).unwrap();
         let mut fixed = ChartEvaluator::new(&model, &chart);
         let mut general = ChartEvaluator::new(&model, &chart);
-        general.kernels = ChartKernels::general(chart.u_mat.ncols());
+        general.kernels = ChartKernels::general(chart.u_mat.ncols(), model.nc());
         assert!(fixed.kernels.is_fixed() && !general.kernels.is_fixed());
         let (m, nv) = (model.nz(), model.nv());
         let (mut u_iters, mut b_iters) = (0, 0);
@@ -745,7 +870,7 @@ mod tests {
             let wdot: Vec<f64> = (0..m + nv).map(|i| 0.1 * (i as f64 + t).cos()).collect();
             for ev in [&mut fixed, &mut general] {
                 ev.solve(&model, &chart, &z, &v).unwrap();
-                ev.compute_qdot(&model, &chart, &wdot);
+                ev.compute_qdot(&model, &chart, &wdot).unwrap();
             }
             u_iters += fixed.last_u_iterations;
             b_iters += fixed.last_b_iterations;
@@ -762,5 +887,80 @@ mod tests {
             u_iters > 0 && b_iters > 0,
             "the path must iterate ({u_iters}, {b_iters})"
         );
+    }
+
+    /// With Newton–Schulz left out of the solves ([`ChartOptions::b_at_solution`]
+    /// off), q and q̇ equal those of the default evaluator along a path of small
+    /// steps (where refinement of q̇ suffices) and large ones (where B is
+    /// refreshed), q̇ satisfies Λ_q q̇ = [0; ż] and Vᵀ q̇ = v̇, and H (which brings
+    /// B to btol first) equals the default's; fewer Newton–Schulz updates run.
+    #[test]
+    fn qdot_checked_a_posteriori_equals_the_newton_schulz_path() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/material_loader.yaml");
+        let model = crate::load_model(path).unwrap();
+        let q0 = crate::kinematics::assembly::assemble_initial(&model)
+            .unwrap()
+            .0;
+        let chart = Chart::new(&model, &q0).unwrap();
+        let mut ns = ChartEvaluator::new(&model, &chart);
+        let mut post = ChartEvaluator::new(&model, &chart);
+        post.opts.b_at_solution = false;
+        let (m, nv, nc) = (model.nz(), model.nv(), model.nc());
+        let (mut b_ns, mut b_post, mut refreshed) = (0, 0, 0);
+        let mut t = 0.0;
+        for step in 1..=40 {
+            // 20 steps of 2 ms, then 20 of 20 ms
+            t += if step <= 20 { 0.002 } else { 0.02 };
+            let z: Vec<f64> = (0..m)
+                .map(|i| chart.z_bar[i] + 0.3 * t * (1.0 + i as f64).sin())
+                .collect();
+            let v: Vec<f64> = (0..nv)
+                .map(|i| chart.v_bar[i] - 0.2 * t * (2.0 + i as f64).cos())
+                .collect();
+            let wdot: Vec<f64> = (0..m + nv).map(|i| 0.5 * (i as f64 + t).cos()).collect();
+            for ev in [&mut ns, &mut post] {
+                ev.solve(&model, &chart, &z, &v).unwrap();
+            }
+            assert_eq!(post.last_b_iterations, 0, "no Newton–Schulz in the solve");
+            for ev in [&mut ns, &mut post] {
+                ev.compute_qdot(&model, &chart, &wdot).unwrap();
+            }
+            b_ns += ns.last_b_iterations;
+            b_post += post.last_b_iterations;
+            refreshed += usize::from(post.last_b_iterations > 0);
+            let dq = (&post.q - &ns.q).amax();
+            assert!(dq <= 1e-12, "q at step {step}: {dq:.2e}");
+            let dqd = (&post.qdot - &ns.qdot).amax() / ns.qdot.amax();
+            assert!(dqd <= 1e-11, "q̇ at step {step}: {dqd:.2e}");
+            // Λ_q q̇ = [0; ż] to btol of its scale, Vᵀ q̇ = v̇
+            let d = &post.data;
+            let mut rho = DVector::zeros(nc + m);
+            rho.rows_mut(0, nc).copy_from(&(&d.phi_q * &post.qdot));
+            let zd = DVector::from_column_slice(&wdot[..m]);
+            rho.rows_mut(nc, m).copy_from(&(&d.s_q * &post.qdot - zd));
+            let scale =
+                chart.u_norm * post.qdot.norm() + wdot.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!(
+                rho.norm() <= 1e-12 * scale,
+                "Λ_q q̇ − [0; ż] at step {step}: {:.2e}",
+                rho.norm()
+            );
+            let vd = chart.v_mat.transpose() * &post.qdot;
+            for (a, b) in vd.iter().zip(&wdot[m..]) {
+                assert!((a - b).abs() <= 1e-13, "Vᵀ q̇ at step {step}: {a} vs {b}");
+            }
+            let dphi = (&post.data.phi_dd - &ns.data.phi_dd).amax();
+            assert!(
+                dphi <= 1e-10 * (1.0 + ns.data.phi_dd.amax()),
+                "Φ'' at step {step}"
+            );
+        }
+        assert!(post.qdot_refinements > 0, "the small steps refine q̇");
+        assert!(refreshed > 0, "the large steps refresh B");
+        assert!(b_post < b_ns, "Newton–Schulz updates: {b_post} vs {b_ns}");
+        ns.compute_h(&model, &chart).unwrap();
+        post.compute_h(&model, &chart).unwrap();
+        let dh = (&post.h - &ns.h).amax();
+        assert!(dh <= 1e-12 * ns.h.amax(), "H: {dh:.2e}");
     }
 }

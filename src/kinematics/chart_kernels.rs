@@ -6,7 +6,9 @@
 //! - P = Λ_q U and P B (the Newton–Schulz check and step, Eq. 4.38), and Λ_q V
 //!   (the tangent step of Eq. 4.27);
 //! - U u, V δv, B Λ and (Λ_q V) δv (the base point, the chord step of Eq. 4.39,
-//!   the predictor and q̇ = H ẇ of Eq. 4.28).
+//!   the predictor and q̇ = H ẇ of Eq. 4.28), and Λ_q q̇ (the residual of q̇ where
+//!   it is checked a posteriori); the products of q̇ and of its check are fused
+//!   into one kernel each.
 //!
 //! For k ≤ [`MAX_FIXED_K`] a [`ChartKernels`] holds these products compiled for
 //! the model's (k, p): every loop has a constant length, so each product is
@@ -38,11 +40,39 @@ type Norm = fn(&[f64]) -> f64;
 /// `out ← [a; b]` (p × k) for a (nc × k) and b ((p − nc) × k); the last argument is (nc, p).
 type Stack = fn(&[f64], &[f64], &mut [f64], (usize, usize));
 
+/// The operands of q̇ = V v̇ − U B (Λ_q V v̇ − [0; ż]) (Eq. 4.28 without H).
+pub(crate) struct QdotOperands<'a> {
+    /// Λ_q V (p × (k − p)).
+    pub(crate) lam_q_v: &'a [f64],
+    /// B (p × p).
+    pub(crate) b: &'a [f64],
+    /// U (k × p).
+    pub(crate) u: &'a [f64],
+    /// V (k × (k − p)).
+    pub(crate) v: &'a [f64],
+    /// ż (p − nc).
+    pub(crate) zd: &'a [f64],
+    /// v̇ (k − p).
+    pub(crate) vd: &'a [f64],
+}
+
+/// q̇ of [`QdotOperands`] into the last argument, with t = Λ_q V v̇ − [0; ż] and
+/// δ = B t into the first two; returns ‖t‖₂.
+type Qdot = fn(&QdotOperands<'_>, usize, (&mut [f64], &mut [f64]), &mut [f64]) -> f64;
+
+/// ρ = Λ_q q̇ − [0; ż] (p) for Λ_q, q̇, ż and nc; returns (‖ρ‖₂, ‖q̇‖₂).
+type QdotResidual = fn(&[f64], &[f64], &[f64], usize, &mut [f64]) -> (f64, f64);
+
+/// c = B ρ and q̇ ← q̇ − U c for B, U, ρ (one refinement of q̇).
+type QdotRefine = fn(&[f64], &[f64], &[f64], &mut [f64], &mut [f64]);
+
 /// The products of one chart's evaluations, for its (k, p).
 #[derive(Clone, Copy)]
 pub(crate) struct ChartKernels {
     /// p: the rows of Λ_q.
     p: usize,
+    /// nc: the rows of Λ_q that are Φ_q's.
+    nc: usize,
     /// Λ_q U (p × k by k × p).
     lam_u: Product,
     /// Λ_q V (p × k by k × (k − p)).
@@ -63,6 +93,12 @@ pub(crate) struct ChartKernels {
     b_x: MatVec,
     /// (Λ_q V) δv (p × (k − p)).
     lam_v_x: MatVec,
+    /// q̇ = V v̇ − U B t.
+    qdot: Qdot,
+    /// Λ_q q̇ − [0; ż].
+    qdot_residual: QdotResidual,
+    /// q̇ ← q̇ − U B ρ.
+    qdot_refine: QdotRefine,
     /// The products have constant dimensions.
     fixed: bool,
 }
@@ -77,16 +113,17 @@ impl std::fmt::Debug for ChartKernels {
 }
 
 impl ChartKernels {
-    /// The kernels for k coordinates and p = nc + m rows of Λ_q: fixed-size ones
-    /// for 1 ≤ p ≤ k ≤ [`MAX_FIXED_K`], the run-time-sized ones otherwise.
-    pub(crate) fn new(k: usize, p: usize) -> Self {
-        if k > MAX_FIXED_K {
-            return Self::general(p);
+    /// The kernels for k coordinates and p = nc + m rows of Λ_q (nc ≤ p of them
+    /// Φ_q's): fixed-size ones for 1 ≤ p ≤ k ≤ [`MAX_FIXED_K`], the run-time-sized
+    /// ones otherwise.
+    pub(crate) fn new(k: usize, p: usize, nc: usize) -> Self {
+        if k > MAX_FIXED_K || nc > p {
+            return Self::general(p, nc);
         }
         macro_rules! table {
             ($(($k:literal; $($p:literal, $nv:literal);*)),*) => {
                 match (k, p) {
-                    $($(($k, $p) => return Self::fixed::<$k, $p, $nv>(),)*)*
+                    $($(($k, $p) => return Self::fixed::<$k, $p, $nv>(nc),)*)*
                     _ => {}
                 }
             };
@@ -103,13 +140,14 @@ impl ChartKernels {
             (9; 1, 8; 2, 7; 3, 6; 4, 5; 5, 4; 6, 3; 7, 2; 8, 1; 9, 0),
             (10; 1, 9; 2, 8; 3, 7; 4, 6; 5, 5; 6, 4; 7, 3; 8, 2; 9, 1; 10, 0)
         );
-        Self::general(p)
+        Self::general(p, nc)
     }
 
     /// The run-time-sized products of `math/linalg.rs`.
-    pub(crate) fn general(p: usize) -> Self {
+    pub(crate) fn general(p: usize, nc: usize) -> Self {
         ChartKernels {
             p,
+            nc,
             lam_u: mat_mul_slices,
             lam_v: mat_mul_slices,
             square: mat_mul_slices,
@@ -120,23 +158,30 @@ impl ChartKernels {
             v_x: mat_vec_add,
             b_x: mat_vec_add,
             lam_v_x: mat_vec_add,
+            qdot: qdot_general,
+            qdot_residual: qdot_residual_general,
+            qdot_refine: qdot_refine_general,
             fixed: false,
         }
     }
 
-    fn fixed<const K: usize, const P: usize, const NV: usize>() -> Self {
+    fn fixed<const K: usize, const P: usize, const NV: usize>(nc: usize) -> Self {
         ChartKernels {
             p: P,
+            nc,
             lam_u: product::<P, K, P, true>,
             lam_v: product::<P, K, NV, false>,
             square: product::<P, P, P, true>,
             residual: residual_fixed::<P>,
             norm: frobenius_fixed::<P>,
-            stack: stack_fixed::<K, P>,
+            stack: stack_for::<K, P>(nc),
             u_x: mat_vec::<K, P>,
             v_x: mat_vec::<K, NV>,
             b_x: mat_vec::<P, P>,
             lam_v_x: mat_vec::<P, NV>,
+            qdot: qdot_fixed::<K, P, NV>,
+            qdot_residual: qdot_residual_fixed::<K, P>,
+            qdot_refine: qdot_refine_fixed::<K, P>,
             fixed: true,
         }
     }
@@ -177,10 +222,11 @@ impl ChartKernels {
         (self.norm)(a)
     }
 
-    /// `lam_q ← [Φ_q; s_q]` (p × k) from Φ_q (nc × k) and s_q ((p − nc) × k).
+    /// `lam_q ← [Φ_q; s_q]` (p × k) from Φ_q (nc × k) and s_q ((p − nc) × k), nc
+    /// that of [`ChartKernels::new`].
     #[inline]
-    pub(crate) fn stack(&self, phi_q: &[f64], s_q: &[f64], nc: usize, lam_q: &mut [f64]) {
-        (self.stack)(phi_q, s_q, lam_q, (nc, self.p));
+    pub(crate) fn stack(&self, phi_q: &[f64], s_q: &[f64], lam_q: &mut [f64]) {
+        (self.stack)(phi_q, s_q, lam_q, (self.nc, self.p));
     }
 
     /// ‖P‖_F ‖B‖_F / p: a cheap condition estimate of P given B ≈ P⁻¹ (≥ 1), for
@@ -211,6 +257,43 @@ impl ChartKernels {
     #[inline]
     pub(crate) fn lam_v_x(&self, lam_v: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
         (self.lam_v_x)(lam_v, x, scale, out);
+    }
+
+    /// q̇ = V v̇ − U δ with δ = B t, t = Λ_q V v̇ − [0; ż] (`scratch` = (t, δ), p
+    /// each); returns ‖t‖₂.
+    #[inline]
+    pub(crate) fn qdot(
+        &self,
+        o: &QdotOperands<'_>,
+        scratch: (&mut [f64], &mut [f64]),
+        qdot: &mut [f64],
+    ) -> f64 {
+        (self.qdot)(o, self.nc, scratch, qdot)
+    }
+
+    /// ρ = Λ_q q̇ − [0; ż] into `rho`; returns (‖ρ‖₂, ‖q̇‖₂).
+    #[inline]
+    pub(crate) fn qdot_residual(
+        &self,
+        lam_q: &[f64],
+        qdot: &[f64],
+        zd: &[f64],
+        rho: &mut [f64],
+    ) -> (f64, f64) {
+        (self.qdot_residual)(lam_q, qdot, zd, self.nc, rho)
+    }
+
+    /// c = B ρ, q̇ ← q̇ − U c.
+    #[inline]
+    pub(crate) fn qdot_refine(
+        &self,
+        b: &[f64],
+        u: &[f64],
+        rho: &[f64],
+        c: &mut [f64],
+        qdot: &mut [f64],
+    ) {
+        (self.qdot_refine)(b, u, rho, c, qdot);
     }
 }
 
@@ -274,22 +357,37 @@ fn stack_general(a: &[f64], b: &[f64], out: &mut [f64], (nc, p): (usize, usize))
     stack_rows_into(a, b, out, (nc, p - nc));
 }
 
-/// [a; b] for K columns and P rows, a with `nc` of them.
-fn stack_fixed<const K: usize, const P: usize>(
+/// The stacking for K columns and P rows, `nc` of them a's: fixed-size for
+/// nc ≤ P (every model), else the run-time-sized one.
+fn stack_for<const K: usize, const P: usize>(nc: usize) -> Stack {
+    macro_rules! arms {
+        ($($nc:literal)*) => {
+            match nc {
+                0 => stack_fixed::<K, P, 0>,
+                $($nc if $nc <= P => stack_fixed::<K, P, $nc>,)*
+                _ => stack_general,
+            }
+        };
+    }
+    arms!(1 2 3 4 5 6 7 8 9 10)
+}
+
+/// [a; b] for K columns and P rows, NC ≤ P of them a's: every loop of constant
+/// length.
+fn stack_fixed<const K: usize, const P: usize, const NC: usize>(
     a: &[f64],
     b: &[f64],
     out: &mut [f64],
-    (nc, _): (usize, usize),
+    _: (usize, usize),
 ) {
-    let m = P - nc;
-    let (a, b, out) = (&a[..nc * K], &b[..m * K], &mut out[..P * K]);
+    let m = P.saturating_sub(NC);
+    let (a, b, out) = (&a[..NC * K], &b[..m * K], &mut out[..P * K]);
     for j in 0..K {
-        for i in 0..P {
-            out[j * P + i] = if i < nc {
-                a[j * nc + i]
-            } else {
-                b[j * m + i - nc]
-            };
+        for i in 0..NC {
+            out[j * P + i] = a[j * NC + i];
+        }
+        for i in 0..m {
+            out[j * P + NC + i] = b[j * m + i];
         }
     }
 }
@@ -315,6 +413,7 @@ fn residual_fixed<const P: usize>(a: &[f64], b: &[f64], out: &mut [f64], _p: usi
 
 /// `out ← out + scale · a x`, a: M × N column-major, each entry's sum in the order
 /// of the columns (as `mat_vec_add`).
+#[inline(always)]
 fn mat_vec<const M: usize, const N: usize>(a: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
     let (a, x) = (&a[..M * N], &x[..N]);
     let out: &mut [f64; M] = (&mut out[..M]).try_into().expect("length M");
@@ -326,6 +425,110 @@ fn mat_vec<const M: usize, const N: usize>(a: &[f64], x: &[f64], scale: f64, out
         }
     }
     *out = acc;
+}
+
+/// ‖x‖₂, the squares summed in index order.
+#[inline(always)]
+fn norm2(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// [0; −ż] into `t` (nc zeros, then −ż).
+#[inline(always)]
+fn zero_then_neg(t: &mut [f64], zd: &[f64], nc: usize) {
+    t[..nc].fill(0.0);
+    for (ti, &z) in t[nc..].iter_mut().zip(zd) {
+        *ti = 0.0 - z;
+    }
+}
+
+/// [`Qdot`] with run-time sizes.
+fn qdot_general(
+    o: &QdotOperands<'_>,
+    nc: usize,
+    (t, delta): (&mut [f64], &mut [f64]),
+    qdot: &mut [f64],
+) -> f64 {
+    zero_then_neg(t, o.zd, nc);
+    mat_vec_add(o.lam_q_v, o.vd, 1.0, t);
+    delta.fill(0.0);
+    mat_vec_add(o.b, t, 1.0, delta);
+    qdot.fill(0.0);
+    mat_vec_add(o.v, o.vd, 1.0, qdot);
+    mat_vec_add(o.u, delta, -1.0, qdot);
+    norm2(t)
+}
+
+/// [`Qdot`] for K coordinates, P rows and NV = K − P: the same sums in the same
+/// order as [`qdot_general`], on arrays (no fills, copies or calls between the
+/// products).
+fn qdot_fixed<const K: usize, const P: usize, const NV: usize>(
+    o: &QdotOperands<'_>,
+    nc: usize,
+    (t, delta): (&mut [f64], &mut [f64]),
+    qdot: &mut [f64],
+) -> f64 {
+    let mut tt = [0.0; P];
+    zero_then_neg(&mut tt, o.zd, nc);
+    mat_vec::<P, NV>(o.lam_q_v, o.vd, 1.0, &mut tt);
+    let mut d = [0.0; P];
+    mat_vec::<P, P>(o.b, &tt, 1.0, &mut d);
+    let mut qd = [0.0; K];
+    mat_vec::<K, NV>(o.v, o.vd, 1.0, &mut qd);
+    mat_vec::<K, P>(o.u, &d, -1.0, &mut qd);
+    t[..P].copy_from_slice(&tt);
+    delta[..P].copy_from_slice(&d);
+    qdot[..K].copy_from_slice(&qd);
+    norm2(&tt)
+}
+
+/// [`QdotResidual`] with run-time sizes.
+fn qdot_residual_general(
+    lam_q: &[f64],
+    qdot: &[f64],
+    zd: &[f64],
+    nc: usize,
+    rho: &mut [f64],
+) -> (f64, f64) {
+    zero_then_neg(rho, zd, nc);
+    mat_vec_add(lam_q, qdot, 1.0, rho);
+    (norm2(rho), norm2(qdot))
+}
+
+/// [`QdotResidual`] for K coordinates and P rows (the sums of the general one).
+fn qdot_residual_fixed<const K: usize, const P: usize>(
+    lam_q: &[f64],
+    qdot: &[f64],
+    zd: &[f64],
+    nc: usize,
+    rho: &mut [f64],
+) -> (f64, f64) {
+    let mut r = [0.0; P];
+    zero_then_neg(&mut r, zd, nc);
+    mat_vec::<P, K>(lam_q, qdot, 1.0, &mut r);
+    rho[..P].copy_from_slice(&r);
+    (norm2(&r), norm2(&qdot[..K]))
+}
+
+/// [`QdotRefine`] with run-time sizes.
+fn qdot_refine_general(b: &[f64], u: &[f64], rho: &[f64], c: &mut [f64], qdot: &mut [f64]) {
+    c.fill(0.0);
+    mat_vec_add(b, rho, 1.0, c);
+    mat_vec_add(u, c, -1.0, qdot);
+}
+
+/// [`QdotRefine`] for K coordinates and P rows.
+fn qdot_refine_fixed<const K: usize, const P: usize>(
+    b: &[f64],
+    u: &[f64],
+    rho: &[f64],
+    c: &mut [f64],
+    qdot: &mut [f64],
+) {
+    let mut cc = [0.0; P];
+    mat_vec::<P, P>(b, rho, 1.0, &mut cc);
+    mat_vec::<K, P>(u, &cc, -1.0, qdot);
+    c[..P].copy_from_slice(&cc);
 }
 
 #[cfg(test)]
@@ -344,7 +547,8 @@ mod tests {
         for k in 1..=MAX_FIXED_K {
             for p in 1..=k {
                 let nv = k - p;
-                let (fixed, general) = (ChartKernels::new(k, p), ChartKernels::general(p));
+                let nc = p / 2;
+                let (fixed, general) = (ChartKernels::new(k, p, nc), ChartKernels::general(p, nc));
                 assert!(fixed.is_fixed(), "k = {k}, p = {p}");
                 let seed = (k * 16 + p) as u64;
                 let (lam, mut u, v, mut b) = (
@@ -379,8 +583,11 @@ mod tests {
                 for nc in 0..=p {
                     let (phi, s) = (data(nc * k, seed + 7), data((p - nc) * k, seed + 8));
                     let (mut x, mut y) = (vec![0.0; p * k], vec![0.0; p * k]);
-                    fixed.stack(&phi, &s, nc, &mut x);
-                    general.stack(&phi, &s, nc, &mut y);
+                    let (fixed, general) =
+                        (ChartKernels::new(k, p, nc), ChartKernels::general(p, nc));
+                    assert!(fixed.is_fixed(), "k = {k}, p = {p}, nc = {nc}");
+                    fixed.stack(&phi, &s, &mut x);
+                    general.stack(&phi, &s, &mut y);
                     assert_eq!(x, y, "k = {k}, p = {p}, nc = {nc}");
                     // column j of [Φ_q; s_q] is column j of Φ_q, then of s_q
                     let j = k - 1;
@@ -395,8 +602,37 @@ mod tests {
                 pair(&|c, o| c.v_x(&v, &xv, 1.5, o), k);
                 pair(&|c, o| c.b_x(&b, &xp, 1.0, o), p);
                 pair(&|c, o| c.lam_v_x(&lam[..p * nv], &xv, 2.0, o), p);
+                // the fused q̇ products, with nc = p / 2 rows of zeros in t and ρ
+                let zd = data(p - nc, seed + 14);
+                let ops = QdotOperands {
+                    lam_q_v: &lam[..p * nv],
+                    b: &b,
+                    u: &u,
+                    v: &v,
+                    zd: &zd,
+                    vd: &xv,
+                };
+                let run = |c: &ChartKernels| {
+                    let (mut t, mut d, mut qd) = (vec![9.0; p], vec![9.0; p], vec![9.0; k]);
+                    let tn = c.qdot(&ops, (&mut t, &mut d), &mut qd);
+                    let mut rho = vec![9.0; p];
+                    let norms = c.qdot_residual(&lam, &qd, &zd, &mut rho);
+                    let mut cc = vec![9.0; p];
+                    c.qdot_refine(&b, &u, &rho, &mut cc, &mut qd);
+                    (tn, t, d, norms, rho, cc, qd)
+                };
+                let (f, g) = (run(&fixed), run(&general));
+                assert_eq!(f, g, "k = {k}, p = {p}");
+                // against the separate products: t, δ, q̇ and ρ
+                let mut t = vec![0.0; p];
+                t[nc..].iter_mut().zip(&zd).for_each(|(ti, z)| *ti = -z);
+                general.lam_v_x(&lam[..p * nv], &xv, 1.0, &mut t);
+                assert_eq!(f.1, t, "t, k = {k}, p = {p}");
+                let mut d = vec![0.0; p];
+                general.b_x(&b, &t, 1.0, &mut d);
+                assert_eq!(f.2, d, "δ, k = {k}, p = {p}");
             }
         }
-        assert!(!ChartKernels::new(MAX_FIXED_K + 1, 3).is_fixed());
+        assert!(!ChartKernels::new(MAX_FIXED_K + 1, 3, 1).is_fixed());
     }
 }

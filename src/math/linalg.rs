@@ -559,38 +559,6 @@ pub(crate) fn lu_solve_kernel(lu: &[f64], piv: &[usize], b: &mut [f64], n: usize
     }
 }
 
-/// Aᵀ x = b in place with the factors of [`lu_factor_kernel`]: with P A = L U,
-/// Aᵀ = Uᵀ Lᵀ P, so Uᵀ w = b (forward), Lᵀ v = w (backward, unit diagonal) and
-/// x = Pᵀ v (the interchanges in reverse order).
-#[inline(always)]
-pub(crate) fn lu_solve_transpose_kernel(lu: &[f64], piv: &[usize], b: &mut [f64], n: usize) {
-    let lu = &lu[..n * n];
-    let b = &mut b[..n];
-    // row k of Uᵀ is column k of U (entries 0..=k), contiguous
-    for k in 0..n {
-        let col = &lu[k * n..(k + 1) * n];
-        let mut v = b[k];
-        for (u, x) in col[..k].iter().zip(&b[..k]) {
-            v -= u * x;
-        }
-        b[k] = v / col[k];
-    }
-    // row k of Lᵀ is column k of L below the diagonal
-    for k in (0..n).rev() {
-        let col = &lu[k * n..(k + 1) * n];
-        let mut v = b[k];
-        for (l, x) in col[k + 1..].iter().zip(&b[k + 1..]) {
-            v -= l * x;
-        }
-        b[k] = v;
-    }
-    for (k, &p) in piv[..n].iter().enumerate().rev() {
-        if p != k {
-            b.swap(k, p);
-        }
-    }
-}
-
 impl LuWorkspace {
     /// Allocates a workspace for `n × n` matrices with the default relative pivot
     /// threshold [`DEFAULT_PIVOT_TOLERANCE`].
@@ -1067,6 +1035,19 @@ pub fn null_space(a: &DMatrix<f64>, dim: usize) -> Result<NullSpace, LinalgError
     })
 }
 
+/// Whether `a` and `b` hold the same numbers bit for bit (the test that lets a
+/// pass reuse the results of the last one at the same configuration): all
+/// entries compared, without an early exit, so the loop vectorises. Unlike `==`
+/// it tells −0 from +0 (a reuse missed, never a wrong one) and a NaN equals
+/// itself (the results at it are those NaNs again).
+pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .fold(0, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+            == 0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1297,31 +1278,21 @@ mod tests {
         }
     }
 
-    /// The transpose solve with the LU factors: Aᵀ x = b backward stable, on
-    /// matrices whose factorisation interchanges rows (checked), 1 × 1 to 6 × 6; a
-    /// wrong permutation or triangle gives residuals of the size of b.
+    /// `same_bits`: equal slices, a changed entry anywhere, another length, −0
+    /// against +0 (different bits: a reuse missed), and a NaN against itself.
     #[test]
-    fn lu_transpose_solve() {
-        let mut rng = Lcg(0x7A5);
-        let mut swapped = false;
-        for n in 1..=6 {
-            // uniform entries: partial pivoting interchanges rows
-            let a = rng.matrix(n, n);
-            let b = rng.matrix(n, 1);
-            let mut lu = a.as_slice().to_vec();
-            let mut piv = vec![0; n];
-            lu_factor_kernel(&mut lu, &mut piv, n, 0.0).unwrap();
-            swapped |= piv.iter().enumerate().any(|(k, &p)| p != k);
-            let mut x = b.as_slice().to_vec();
-            lu_solve_transpose_kernel(&lu, &piv, &mut x, n);
-            let x = DMatrix::from_vec(n, 1, x);
-            let r = a.transpose() * &x - &b;
-            // backward stable: the residual relative to |A| |x|
-            let scale = a.amax() * x.amax() * n as f64;
-            let tol = 1e-13 * scale.max(1.0);
-            assert!(r.amax() <= tol, "n = {n}: residual {:e}", r.amax());
+    fn same_bits_compares_every_entry_bit_for_bit() {
+        let a = [1.0, -2.5, 3.0, 0.0, 7.0, 1e-300, -4.0];
+        assert!(same_bits(&a, &a.clone()));
+        for i in 0..a.len() {
+            let mut b = a;
+            b[i] = f64::from_bits(b[i].to_bits() ^ 1);
+            assert!(!same_bits(&a, &b), "entry {i}");
         }
-        assert!(swapped, "no interchange: the permutation was not exercised");
+        assert!(!same_bits(&a, &a[..6]));
+        assert!(!same_bits(&[0.0], &[-0.0]));
+        assert!(same_bits(&[f64::NAN], &[f64::NAN]));
+        assert!(same_bits(&[], &[]));
     }
 
     #[test]

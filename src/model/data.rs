@@ -9,7 +9,7 @@ use crate::kinematics::maps::{
     body_poses, body_poses_sparse, com_position, leading_rows, stacked, stacked_rows, CHUNK, D8,
 };
 use crate::math::jet::Jet;
-use crate::math::linalg::stack_rows_into;
+use crate::math::linalg::{same_bits, stack_rows_into};
 use crate::math::spatial::Motion;
 use crate::math::*;
 use crate::model::columns::{joint_columns, velocities_and_bias, ColumnJets, MotionDual2};
@@ -125,6 +125,14 @@ pub struct Data {
     /// Whether the last pass was a compiled [`Data::update_values`] at `q` (the
     /// kinematic Jacobian pass that directly follows at this q reuses it).
     compiled_values_at_q: bool,
+    /// Whether Φ, Φ_q (and s, s_q with [`Data::set_output_rows`]) and
+    /// `compiled_kept` hold the numbers of the compiled position pass at `q`: the
+    /// compiled second-order pass at this q then evaluates only the rest
+    /// ([`CompiledTerms::evaluate_velocity`]).
+    compiled_position_at_q: bool,
+    /// The values the compiled position pass keeps for the second-order pass
+    /// ([`CompiledTerms::kept_len`]).
+    compiled_kept: Vec<f64>,
     /// Whether the poses, centres of mass and body terms hold the values of a
     /// generic pass (a compiled pass sets them to NaN, [`Data::forget_body_fields`]).
     body_fields_current: bool,
@@ -460,6 +468,8 @@ impl Data {
             compiled_a: vec![0.0; k],
             compiled_dynamics: false,
             compiled_values_at_q: false,
+            compiled_position_at_q: false,
+            compiled_kept: Vec::new(),
             body_fields_current: true,
             body_jacobians_nan: false,
         }
@@ -476,6 +486,7 @@ impl Data {
     /// reads nothing of s: the Baumgarte DAE without a controller or task forces,
     /// and the input-space ODE without task forces.
     pub fn set_output_rows(&mut self, on: bool) {
+        self.compiled_position_at_q &= self.output_rows == on;
         self.output_rows = on;
     }
 
@@ -521,6 +532,8 @@ impl Data {
 
     /// [`Data::use_compiled_terms`] for terms already checked against the model.
     pub(crate) fn keep_compiled_terms(&mut self, terms: Arc<dyn CompiledTerms>) {
+        self.compiled_kept = vec![0.0; terms.kept_len()];
+        self.compiled_position_at_q = false;
         self.compiled = Some(terms);
         self.compiled_dynamics = false;
     }
@@ -538,8 +551,11 @@ impl Data {
         };
         self.set_externally(model, q);
         let outputs = self.output_rows;
-        terms.evaluate_position(q, outputs, &mut self.terms_out());
+        let mut kept = std::mem::take(&mut self.compiled_kept);
+        terms.evaluate_position_keeping(q, outputs, &mut self.terms_out(), &mut kept);
+        self.compiled_kept = kept;
         self.compiled = Some(terms);
+        self.compiled_position_at_q = true;
         true
     }
 
@@ -549,12 +565,26 @@ impl Data {
         let Some(terms) = self.compiled.take() else {
             return false;
         };
-        self.set_externally(model, q);
+        // after the position pass at this q (the end of a chart or
+        // forward-kinematics solve), the rest only
+        let kept_valid = self.compiled_position_at_q && same_bits(self.q.as_slice(), q);
+        if !kept_valid {
+            // (after the position pass at this q, q, r and the flags are set)
+            self.set_externally(model, q);
+        }
         let outputs = self.output_rows;
-        terms.evaluate(q, a, outputs, &mut self.terms_out());
+        let kept = std::mem::take(&mut self.compiled_kept);
+        if kept_valid {
+            terms.evaluate_velocity(q, a, outputs, &mut self.terms_out(), &kept);
+        } else {
+            terms.evaluate(q, a, outputs, &mut self.terms_out());
+        }
+        self.compiled_kept = kept;
         self.compiled_a.copy_from_slice(a);
         self.compiled_dynamics = true;
         self.compiled = Some(terms);
+        // the kept values are still those of this q only if they were before
+        self.compiled_position_at_q = kept_valid;
         true
     }
 
@@ -581,11 +611,10 @@ impl Data {
         q: &[f64],
         a: &[f64],
     ) -> Option<(&DMatrix<f64>, &DVector<f64>, &DVector<f64>)> {
-        (self.compiled_dynamics && self.q.as_slice() == q && self.compiled_a == a).then_some((
-            &self.compiled_m,
-            &self.compiled_vp,
-            &self.compiled_qa,
-        ))
+        (self.compiled_dynamics
+            && same_bits(self.q.as_slice(), q)
+            && same_bits(&self.compiled_a, a))
+        .then_some((&self.compiled_m, &self.compiled_vp, &self.compiled_qa))
     }
 
     /// What a compiled pass does not give set to NaN (once after generic passes):
@@ -638,6 +667,7 @@ impl Data {
         self.write_inputs(model, q);
         self.values_at_q = false;
         self.compiled_values_at_q = false;
+        self.compiled_position_at_q = false;
         self.columns_at_q = false;
         self.bias_valid = false;
     }
@@ -672,11 +702,12 @@ impl Data {
     fn update_poses(&mut self, model: &Model, q: &[f64]) {
         self.body_fields_current = true;
         self.compiled_values_at_q = false;
+        self.compiled_position_at_q = false;
         self.compiled_dynamics = false;
         self.columns_at_q = false;
         self.bias_valid = false;
         self.body_terms_wanted = true;
-        let kept = std::mem::take(&mut self.values_at_q) && self.q.as_slice() == q;
+        let kept = std::mem::take(&mut self.values_at_q) && same_bits(self.q.as_slice(), q);
         if kept {
             return;
         }
@@ -714,7 +745,8 @@ impl Data {
     /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
         if !bodies && self.compiled.is_some() {
-            let done = std::mem::take(&mut self.compiled_values_at_q) && self.q.as_slice() == q;
+            let done =
+                std::mem::take(&mut self.compiled_values_at_q) && same_bits(self.q.as_slice(), q);
             if done || self.compiled_position(model, q) {
                 return;
             }
@@ -903,6 +935,7 @@ impl Data {
     #[doc(hidden)]
     pub fn update_jacobians_dense(&mut self, model: &Model, q: &[f64]) {
         self.compiled_values_at_q = false;
+        self.compiled_position_at_q = false;
         if std::mem::take(&mut self.body_jacobians_nan) {
             self.jv.fill(0.0);
             self.jw.fill(0.0);
@@ -989,7 +1022,7 @@ impl Data {
             return;
         }
         // The poses and columns of the Jacobian pass at the same q are reused.
-        if !(self.columns_at_q && self.columns_q == q) {
+        if !(self.columns_at_q && same_bits(&self.columns_q, q)) {
             self.body_terms_wanted = true;
             self.values_at_q = false;
             body_poses(model, q, &mut self.posesf);
@@ -1070,6 +1103,7 @@ impl Data {
     pub fn update_second_order_dense(&mut self, model: &Model, q: &[f64], a: &[f64]) {
         self.body_terms_current = true;
         self.compiled_dynamics = false;
+        self.compiled_position_at_q = false;
         for ((d, &qi), &ai) in self.q2.iter_mut().zip(q).zip(a) {
             *d = Dual2_64::new(qi, ai, 0.0);
         }
@@ -1092,15 +1126,19 @@ impl Data {
     /// derivative pass, if it was at `q` (the spherical-joint entries of the columns
     /// are not set).
     pub(crate) fn poses_and_columns_at(&self, q: &[f64]) -> Option<(&[Pose<f64>], &[Motion])> {
-        (self.columns_at_q && self.columns_q == q).then_some((&self.posesf[..], &self.cols[..]))
+        (self.columns_at_q && same_bits(&self.columns_q, q))
+            .then_some((&self.posesf[..], &self.cols[..]))
     }
 
     /// The body spatial velocities and accelerations at q̈ = 0 of the last
     /// second-order pass ([`crate::model::columns::velocities_and_bias`]), if it was
     /// at (`q`, `a`) (never for a model with a spherical joint).
     pub(crate) fn bias_at(&self, q: &[f64], a: &[f64]) -> Option<(&[Motion], &[Motion])> {
-        (self.bias_valid && self.columns_at_q && self.columns_q == q && self.bias_a == a)
-            .then_some((&self.vel[..], &self.acc[..]))
+        (self.bias_valid
+            && self.columns_at_q
+            && same_bits(&self.columns_q, q)
+            && same_bits(&self.bias_a, a))
+        .then_some((&self.vel[..], &self.acc[..]))
     }
 
     /// Rows 3b..3b+3 of `jv` as a view.

@@ -231,7 +231,7 @@ fn time_chart(m: &Model, f: &Forces, q: &[f64], qd: &[f64], b: usize) -> Result<
         let s = states[i & 1];
         i += 1;
         tr.eval.solve(m, &tr.chart, black_box(&s[..nz]), &s[nz..])?;
-        tr.eval.compute_h(m, &tr.chart);
+        tr.eval.compute_h(m, &tr.chart)?;
         tr.eval.compute_e(m, wd);
         Ok(())
     })

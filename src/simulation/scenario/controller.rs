@@ -123,7 +123,7 @@ impl ControllerConfig {
             let z: Vec<f64> = chart.z_bar.iter().copied().collect();
             let vb: Vec<f64> = chart.v_bar.iter().copied().collect();
             ev.solve(model, &chart, &z, &vb)?;
-            ev.compute_h(model, &chart);
+            ev.compute_h(model, &chart)?;
             let wd = nalgebra::DVector::from_iterator(m + nv, v.iter().chain(&vv).copied());
             return Ok((&ev.h * wd).iter().copied().collect());
         }
