@@ -841,18 +841,24 @@ impl ChartTracker {
 mod tests {
     use super::*;
 
-    /// The evaluator with the fixed-size kernels (the loader, k = 7) and with the
-    /// run-time-sized ones of larger machines gives the same numbers along a path
-    /// that takes chord iterations and Newton–Schulz steps: q, B, q̇ and the
-    /// condition estimate compare equal (the two sum in the same order).
-    #[test]
-    fn fixed_and_general_kernels_give_the_same_evaluations() {
+    /// The shipped loader and a chart at its assembled initial configuration.
+    fn loader_chart() -> (Model, Chart) {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/material_loader.yaml");
         let model = crate::load_model(path).unwrap();
         let q0 = crate::kinematics::assembly::assemble_initial(&model)
             .unwrap()
             .0;
         let chart = Chart::new(&model, &q0).unwrap();
+        (model, chart)
+    }
+
+    /// The evaluator with the fixed-size kernels (the loader, k = 7) and with the
+    /// run-time-sized ones of larger machines gives the same numbers along a path
+    /// that takes chord iterations and Newton–Schulz steps: q, B, q̇ and the
+    /// condition estimate compare equal (the two sum in the same order).
+    #[test]
+    fn fixed_and_general_kernels_give_the_same_evaluations() {
+        let (model, chart) = loader_chart();
         let mut fixed = ChartEvaluator::new(&model, &chart);
         let mut general = ChartEvaluator::new(&model, &chart);
         general.kernels = ChartKernels::general(chart.u_mat.ncols(), model.nc());
@@ -896,12 +902,7 @@ mod tests {
     /// B to btol first) equals the default's; fewer Newton–Schulz updates run.
     #[test]
     fn qdot_checked_a_posteriori_equals_the_newton_schulz_path() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/material_loader.yaml");
-        let model = crate::load_model(path).unwrap();
-        let q0 = crate::kinematics::assembly::assemble_initial(&model)
-            .unwrap()
-            .0;
-        let chart = Chart::new(&model, &q0).unwrap();
+        let (model, chart) = loader_chart();
         let mut ns = ChartEvaluator::new(&model, &chart);
         let mut post = ChartEvaluator::new(&model, &chart);
         post.opts.b_at_solution = false;
