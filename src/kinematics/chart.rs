@@ -852,6 +852,17 @@ mod tests {
         (model, chart)
     }
 
+    /// (z, v) at time t of a smooth path from the chart's base point.
+    fn path_point(chart: &Chart, t: f64) -> (Vec<f64>, Vec<f64>) {
+        let z = (0..chart.z_bar.len())
+            .map(|i| chart.z_bar[i] + 0.3 * t * (1.0 + i as f64).sin())
+            .collect();
+        let v = (0..chart.v_bar.len())
+            .map(|i| chart.v_bar[i] - 0.2 * t * (2.0 + i as f64).cos())
+            .collect();
+        (z, v)
+    }
+
     /// The evaluator with the fixed-size kernels (the loader, k = 7) and with the
     /// run-time-sized ones of larger machines gives the same numbers along a path
     /// that takes chord iterations and Newton–Schulz steps: q, B, q̇ and the
@@ -867,12 +878,7 @@ mod tests {
         let (mut u_iters, mut b_iters) = (0, 0);
         for step in 1..=20 {
             let t = 0.02 * step as f64;
-            let z: Vec<f64> = (0..m)
-                .map(|i| chart.z_bar[i] + 0.3 * t * (1.0 + i as f64).sin())
-                .collect();
-            let v: Vec<f64> = (0..nv)
-                .map(|i| chart.v_bar[i] - 0.2 * t * (2.0 + i as f64).cos())
-                .collect();
+            let (z, v) = path_point(&chart, t);
             let wdot: Vec<f64> = (0..m + nv).map(|i| 0.1 * (i as f64 + t).cos()).collect();
             for ev in [&mut fixed, &mut general] {
                 ev.solve(&model, &chart, &z, &v).unwrap();
@@ -912,12 +918,7 @@ mod tests {
         for step in 1..=40 {
             // 20 steps of 2 ms, then 20 of 20 ms
             t += if step <= 20 { 0.002 } else { 0.02 };
-            let z: Vec<f64> = (0..m)
-                .map(|i| chart.z_bar[i] + 0.3 * t * (1.0 + i as f64).sin())
-                .collect();
-            let v: Vec<f64> = (0..nv)
-                .map(|i| chart.v_bar[i] - 0.2 * t * (2.0 + i as f64).cos())
-                .collect();
+            let (z, v) = path_point(&chart, t);
             let wdot: Vec<f64> = (0..m + nv).map(|i| 0.5 * (i as f64 + t).cos()).collect();
             for ev in [&mut ns, &mut post] {
                 ev.solve(&model, &chart, &z, &v).unwrap();
