@@ -56,16 +56,12 @@ pub(crate) fn body_of(
 ) -> (String, usize) {
     let nodes = &t.tape.nodes;
     let is_output = |f: &str| OUTPUT_FIELDS.contains(&f);
-    let mut main = needed_nodes(t, &|f: &str| wanted(f) && !is_output(f));
+    let main = needed_nodes(t, &|f: &str| wanted(f) && !is_output(f));
     if let Kept::Store(list) = kept {
-        for &i in list {
-            main[i as usize] = true;
-        }
+        // the kept nodes are Φ's and Φ_q's: the position body computes them first
+        debug_assert!(list.iter().all(|&i| main[i as usize]));
     }
-    let mut all = needed_nodes(t, &wanted);
-    for (a, &m) in all.iter_mut().zip(&main) {
-        *a |= m;
-    }
+    let all = needed_nodes(t, &wanted);
     let loaded: std::collections::HashMap<u32, usize> = match kept {
         Kept::Load(list) => list.iter().enumerate().map(|(j, &i)| (i, j)).collect(),
         _ => Default::default(),

@@ -134,7 +134,8 @@ impl Chart {
 }
 
 /// t = Λ_q V δv + [0; −δz] (Eq. 4.27: Λ_q U δu = t for the tangent step), from
-/// −δz by output and δv, with `lam_q_v` = Λ_q V (the predictor's step and q̇).
+/// −δz by output and δv, with `lam_q_v` = Λ_q V: the predictor's step (q̇'s t is
+/// formed inside the fused q̇ kernel).
 fn tangent_rhs(
     t: &mut [f64],
     (kernels, lam_q_v): (&ChartKernels, &DMatrix<f64>),
@@ -241,8 +242,6 @@ pub struct ChartEvaluator {
     /// direct inverse), with P = Λ_q U current: set by the Newton–Schulz pass at
     /// the solution ([`ChartOptions::b_at_solution`]) or [`ChartEvaluator::refresh_b`].
     b_current: bool,
-    /// `b_current` before the solve (restored with B when it fails).
-    b_current_saved: bool,
     /// Refinements of q̇ by [`ChartEvaluator::compute_qdot`] so far (for tests).
     qdot_refinements: usize,
     du: DVector<f64>,
@@ -289,7 +288,6 @@ impl ChartEvaluator {
             b_saved: DMatrix::zeros(p, p),
             b_saved_now: false,
             b_current: false,
-            b_current_saved: false,
             qdot_refinements: 0,
             du: DVector::zeros(p),
             tmp_p: DVector::zeros(p),
@@ -445,14 +443,12 @@ impl ChartEvaluator {
         // last good solution.
         self.u_saved.copy_from_slice(self.u.as_slice());
         self.b_saved_now = false;
-        self.b_current_saved = self.b_current;
         let r = self.solve_inner(model, chart, z, v);
         if r.is_err() {
             self.u.copy_from_slice(self.u_saved.as_slice());
             if self.b_saved_now {
                 self.b.copy_from_slice(self.b_saved.as_slice());
             }
-            self.b_current = self.b_current_saved;
             self.set_q_from_u_at(chart);
             // the Jacobians and P of the last good solution again (P is not saved)
             self.update_jacobians(model);
@@ -536,14 +532,16 @@ impl ChartEvaluator {
         }
         // Jacobians at the solution; B by Newton–Schulz (Eq. 4.38), or left for
         // the a-posteriori check of q̇ (ChartOptions::b_at_solution)
+        // (b_current changes only on success: a failed solve restores the B it
+        // describes)
         self.update_jacobians(model);
-        self.b_current = false;
         if self.opts.b_at_solution {
             self.last_b_iterations = self.update_b(model, chart)?;
             self.b_current = true;
         } else {
             self.stack_lam_q();
             self.last_b_iterations = 0;
+            self.b_current = false;
         }
         self.update_lam_q_v(chart);
         self.z.copy_from_slice(z);

@@ -16,8 +16,8 @@
 //! products of one right-hand side take about a third of the instructions of the
 //! same loops with run-time lengths). Larger machines get the run-time-sized
 //! products of `math/linalg.rs`. Both sum every entry in the same order (over the
-//! inner index, ascending), so they give the same numbers: the fixed kernels do
-//! not skip zero factors, which changes at most the sign of a zero.
+//! inner index, ascending) and leave out the same terms (those of the exact zeros
+//! of U and B, as `mat_mul_slices` does), so they give the same bits.
 
 use crate::math::linalg::{mat_mul_slices, mat_vec_add, stack_rows_into};
 
@@ -539,9 +539,9 @@ mod tests {
         crate::testing::Lcg(seed).vec(len, 1.0)
     }
 
-    /// Every fixed shape gives the same bits as the run-time-sized products (no
-    /// factor is zero here, so no zero is skipped), and every (k, p) up to the
-    /// limit has fixed kernels.
+    /// Every fixed shape gives the same bits as the run-time-sized products, with
+    /// zeros (±0) in U and B so that the skipping paths run, and every (k, p, nc)
+    /// up to the limit has fixed kernels.
     #[test]
     fn fixed_kernels_equal_the_general_products() {
         for k in 1..=MAX_FIXED_K {
@@ -615,15 +615,16 @@ mod tests {
                 let run = |c: &ChartKernels| {
                     let (mut t, mut d, mut qd) = (vec![9.0; p], vec![9.0; p], vec![9.0; k]);
                     let tn = c.qdot(&ops, (&mut t, &mut d), &mut qd);
+                    let qd0 = qd.clone();
                     let mut rho = vec![9.0; p];
                     let norms = c.qdot_residual(&lam, &qd, &zd, &mut rho);
                     let mut cc = vec![9.0; p];
                     c.qdot_refine(&b, &u, &rho, &mut cc, &mut qd);
-                    (tn, t, d, norms, rho, cc, qd)
+                    (tn, t, d, qd0, norms, rho, cc, qd)
                 };
                 let (f, g) = (run(&fixed), run(&general));
                 assert_eq!(f, g, "k = {k}, p = {p}");
-                // against the separate products: t, δ, q̇ and ρ
+                // against the separate products: t, δ, q̇, ρ and the refined q̇
                 let mut t = vec![0.0; p];
                 t[nc..].iter_mut().zip(&zd).for_each(|(ti, z)| *ti = -z);
                 general.lam_v_x(&lam[..p * nv], &xv, 1.0, &mut t);
@@ -631,6 +632,18 @@ mod tests {
                 let mut d = vec![0.0; p];
                 general.b_x(&b, &t, 1.0, &mut d);
                 assert_eq!(f.2, d, "δ, k = {k}, p = {p}");
+                let mut qd = vec![0.0; k];
+                general.v_x(&v, &xv, 1.0, &mut qd);
+                general.u_x(&u, &d, -1.0, &mut qd);
+                assert_eq!(f.3, qd, "q̇, k = {k}, p = {p}");
+                let mut rho = vec![0.0; p];
+                rho[nc..].iter_mut().zip(&zd).for_each(|(r, z)| *r = -z);
+                crate::math::linalg::mat_vec_add(&lam, &qd, 1.0, &mut rho);
+                assert_eq!(f.5, rho, "ρ, k = {k}, p = {p}");
+                let mut c = vec![0.0; p];
+                general.b_x(&b, &rho, 1.0, &mut c);
+                general.u_x(&u, &c, -1.0, &mut qd);
+                assert_eq!(f.7, qd, "refined q̇, k = {k}, p = {p}");
             }
         }
         assert!(!ChartKernels::new(MAX_FIXED_K + 1, 3, 1).is_fixed());

@@ -122,13 +122,12 @@ pub struct Data {
     compiled_qa: DVector<f64>,
     compiled_a: Vec<f64>,
     compiled_dynamics: bool,
-    /// Whether the last pass was a compiled [`Data::update_values`] at `q` (the
-    /// kinematic Jacobian pass that directly follows at this q reuses it).
-    compiled_values_at_q: bool,
     /// Whether Φ, Φ_q (and s, s_q with [`Data::set_output_rows`]) and
     /// `compiled_kept` hold the numbers of the compiled position pass at `q`: the
-    /// compiled second-order pass at this q then evaluates only the rest
-    /// ([`CompiledTerms::evaluate_velocity`]).
+    /// kinematic Jacobian pass at this q has nothing to do, and the compiled
+    /// second-order pass evaluates only the rest
+    /// ([`CompiledTerms::evaluate_velocity`]). Every pass that writes those
+    /// fields otherwise clears it.
     compiled_position_at_q: bool,
     /// The values the compiled position pass keeps for the second-order pass
     /// ([`CompiledTerms::kept_len`]).
@@ -467,7 +466,6 @@ impl Data {
             compiled_qa: DVector::zeros(k),
             compiled_a: vec![0.0; k],
             compiled_dynamics: false,
-            compiled_values_at_q: false,
             compiled_position_at_q: false,
             compiled_kept: Vec::new(),
             body_fields_current: true,
@@ -647,7 +645,6 @@ impl Data {
         if self.compiled_position(model, q) {
             // the position part gave Φ_q and s_q as well: the Jacobian pass that
             // follows at this q (the end of a Newton iteration) has nothing to do
-            self.compiled_values_at_q = true;
             return;
         }
         self.update_poses(model, q);
@@ -666,7 +663,6 @@ impl Data {
         self.q.as_mut_slice().copy_from_slice(q);
         self.write_inputs(model, q);
         self.values_at_q = false;
-        self.compiled_values_at_q = false;
         self.compiled_position_at_q = false;
         self.columns_at_q = false;
         self.bias_valid = false;
@@ -701,7 +697,6 @@ impl Data {
     /// more than q is marked stale either way.
     fn update_poses(&mut self, model: &Model, q: &[f64]) {
         self.body_fields_current = true;
-        self.compiled_values_at_q = false;
         self.compiled_position_at_q = false;
         self.compiled_dynamics = false;
         self.columns_at_q = false;
@@ -745,8 +740,7 @@ impl Data {
     /// name, or every body when the body Jacobians are wanted).
     fn jacobian_passes(&mut self, model: &Model, q: &[f64], bodies: bool) {
         if !bodies && self.compiled.is_some() {
-            let done =
-                std::mem::take(&mut self.compiled_values_at_q) && same_bits(self.q.as_slice(), q);
+            let done = self.compiled_position_at_q && same_bits(self.q.as_slice(), q);
             if done || self.compiled_position(model, q) {
                 return;
             }
@@ -934,7 +928,6 @@ impl Data {
     /// as the test oracle of the sparse passes of [`Data::update_jacobians`].
     #[doc(hidden)]
     pub fn update_jacobians_dense(&mut self, model: &Model, q: &[f64]) {
-        self.compiled_values_at_q = false;
         self.compiled_position_at_q = false;
         if std::mem::take(&mut self.body_jacobians_nan) {
             self.jv.fill(0.0);
