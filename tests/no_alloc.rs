@@ -94,8 +94,17 @@ fn one_rhs_of_each_formulation_allocates_nothing() {
 
         if model.nz() > 0 {
             let mut os = OperationalSpaceSystem::new(&model, &forces, &q0).unwrap();
-            let x = os.initial_state(&q0, &qd);
+            let mut x = os.initial_state(&q0, &qd);
             assert_eq!(rhs_allocations(&mut os, &x), 0, "{name}: operational space");
+            // the chart policy after an accepted step (no transition at the base)
+            os.after_step(0.0, &mut x).unwrap();
+            let n = allocations(|| {
+                assert!(
+                    !os.after_step(0.0, &mut x).unwrap(),
+                    "{name}: no transition"
+                );
+            });
+            assert_eq!(n, 0, "{name}: operational space after a step");
         }
     }
 }

@@ -808,12 +808,23 @@ impl ChartTracker {
                 Some(TransitionReason::Conditioning)
             } else if self.eval.last_u_iterations > self.policy.max_iterations {
                 Some(TransitionReason::Iterations)
-            } else if (&self.eval.q - &self.chart.q_bar).norm() > self.policy.max_distance {
+            } else if self.distance_from_base() > self.policy.max_distance {
                 Some(TransitionReason::Distance)
             } else {
                 None
             },
         )
+    }
+
+    /// |q − q̄| (Euclidean) of the evaluator's q, without a temporary vector (the
+    /// policy runs after every accepted step).
+    fn distance_from_base(&self) -> f64 {
+        let (q, q_bar) = (self.eval.q.as_slice(), self.chart.q_bar.as_slice());
+        q.iter()
+            .zip(q_bar)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt()
     }
 
     /// v and v̇ of configuration (q, q̇) on the current chart: v = v̄ + Vᵀ(q − q̄), v̇ = Vᵀq̇.
