@@ -52,23 +52,48 @@ const MAX_SIZE: usize = 12;
 /// The partition of one model's coordinates (module docs).
 #[derive(Debug, Clone)]
 pub(crate) struct Partitioned {
-    k: usize,
     /// The input coordinates I, in the order of y.
     inputs: Vec<usize>,
     /// The dependent coordinates D, increasing.
     dependent: Vec<usize>,
+    /// The offsets in M's column-major storage of the entries the kernel reads, in
+    /// its order ([`MassOffsets`]), computed once: each read is then one load, not
+    /// the product of two loaded indices.
+    m_offsets: Vec<usize>,
+}
+
+/// The offsets of the blocks of M the kernel reads, for n inputs and nc dependent
+/// coordinates: M_DI (n nc, by input j, then d: M[D_d, I_j]), M_DD (nc², by d, then
+/// e: M[D_d, D_e]) and the lower triangle of M_II (n (n + 1) / 2, by column j, then
+/// row i ≥ j: M[I_i, I_j]).
+struct MassOffsets;
+
+impl MassOffsets {
+    fn of(k: usize, inputs: &[usize], dependent: &[usize]) -> Vec<usize> {
+        let at = |a: usize, b: usize| b * k + a;
+        let di = inputs
+            .iter()
+            .flat_map(|&i| dependent.iter().map(move |&d| at(d, i)));
+        let dd = dependent
+            .iter()
+            .flat_map(|&d| dependent.iter().map(move |&e| at(d, e)));
+        let ii = (0..inputs.len())
+            .flat_map(|j| (j..inputs.len()).map(move |i| (i, j)))
+            .map(|(i, j)| at(inputs[i], inputs[j]));
+        di.chain(dd).chain(ii).collect()
+    }
 }
 
 /// The inputs of one solve: M (k × k, symmetric) and Φ_q (nc × k) column-major,
 /// f, g, and the partition.
 struct System<'a> {
-    k: usize,
     m: &'a [f64],
     phi_q: &'a [f64],
     f: &'a [f64],
     g: &'a [f64],
     inputs: &'a [usize],
     dependent: &'a [usize],
+    m_offsets: &'a [usize],
 }
 
 impl Partitioned {
@@ -79,8 +104,8 @@ impl Partitioned {
         let (k, nc) = (model.nq(), model.nc());
         let (inputs, dependent, partition) = model.input_partition();
         let sized = nc >= 1 && k + nc <= MAX_SIZE && k > nc;
-        (sized && partition).then_some(Partitioned {
-            k,
+        (sized && partition).then(|| Partitioned {
+            m_offsets: MassOffsets::of(k, &inputs, &dependent),
             inputs,
             dependent,
         })
@@ -97,13 +122,13 @@ impl Partitioned {
         lambda: Option<&mut [f64]>,
     ) -> bool {
         let sys = System {
-            k: self.k,
             m,
             phi_q,
             f,
             g,
             inputs: &self.inputs,
             dependent: &self.dependent,
+            m_offsets: &self.m_offsets,
         };
         macro_rules! kernels {
             ($($n:literal, $nc:literal);*) => {
@@ -202,12 +227,6 @@ impl<const C: usize> SmallLu<C> {
 }
 
 impl System<'_> {
-    /// M_ab for coordinates a, b.
-    #[inline(always)]
-    fn m(&self, a: usize, b: usize) -> f64 {
-        self.m[b * self.k + a]
-    }
-
     /// Column c of Φ_q (C rows).
     #[inline(always)]
     fn phi_column<const C: usize>(&self, c: usize) -> &[f64] {
@@ -239,16 +258,19 @@ impl System<'_> {
         gd.copy_from_slice(&self.g[..C]);
         let c = lu.solve(&gd);
         // V = M_DI (V[j][d] = M[D_d, I_j]), M_DD, and Y = M_DD X − V (Y[j][d])
+        let offsets = &self.m_offsets[..N * C + C * C + N * (N + 1) / 2];
+        let (o_di, rest) = offsets.split_at(N * C);
+        let (o_dd, o_ii) = rest.split_at(C * C);
         let mut v = [[0.0; C]; N];
-        for (vj, &i) in v.iter_mut().zip(inp) {
-            for (vjd, &d) in vj.iter_mut().zip(dep) {
-                *vjd = self.m(d, i);
+        for (vj, o) in v.iter_mut().zip(o_di.chunks_exact(C)) {
+            for (vjd, &o) in vj.iter_mut().zip(o) {
+                *vjd = self.m[o];
             }
         }
         let mut mdd = [[0.0; C]; C];
-        for (row, &d) in mdd.iter_mut().zip(dep) {
-            for (e_val, &e) in row.iter_mut().zip(dep) {
-                *e_val = self.m(d, e);
+        for (row, o) in mdd.iter_mut().zip(o_dd.chunks_exact(C)) {
+            for (e_val, &o) in row.iter_mut().zip(o) {
+                *e_val = self.m[o];
             }
         }
         let mut y = [[0.0; C]; N];
@@ -263,9 +285,10 @@ impl System<'_> {
         }
         // R_ij = M[I_i, I_j] − X_jᵀ V_i + X_iᵀ Y_j (lower triangle, i ≥ j)
         let mut r = [[0.0; N]; N];
+        let mut o_ii = o_ii.iter();
         for j in 0..N {
             for i in j..N {
-                let mut s = self.m(inp[i], inp[j]);
+                let mut s = o_ii.next().map_or(f64::NAN, |&o| self.m[o]);
                 for d in 0..C {
                     s += xm[i][d] * y[j][d] - xm[j][d] * v[i][d];
                 }

@@ -93,7 +93,7 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
         2 * self.model.ny()
     }
     fn rhs(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) -> Result<()> {
-        let (m, n) = (self.model.nz(), self.model.ny());
+        let n = self.model.ny();
         self.kinematics(x)?;
         let ev = &self.tracker.eval;
         self.reduced.accelerations(
@@ -104,10 +104,8 @@ impl OdeSystem for OperationalSpaceSystem<'_> {
             &mut self.p,
             ("operational-space ODE", "HᵀMH"),
         )?;
-        self.reduced.map_rows(0, &ev.data.s_q, &ev.data.s_dd);
-        self.reduced.map_columns(m, &self.tracker.chart.v_mat);
         dxdt[..n].copy_from_slice(&x[n..]);
-        dxdt[n..].copy_from_slice(self.reduced.rhs.as_slice());
+        ev.w_ddot(&self.tracker.chart, self.reduced.qdd(), &mut dxdt[n..]);
         Ok(())
     }
 

@@ -33,10 +33,9 @@ use crate::dynamics::constrained::ConstrainedSolve;
 use crate::dynamics::forces::Forces;
 use crate::dynamics::Dynamics;
 use crate::error::{Error, Result};
-use crate::math::linalg::mat_vec_add;
 use crate::model::data::Data;
 use crate::model::Model;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 /// Preallocated scratch of a reduced right-hand side: the constrained solve and
 /// the q̈ and ẍ of the last evaluation.
@@ -48,7 +47,8 @@ pub(crate) struct ReducedEquations {
     lambda: DVector<f64>,
     /// q̈ of the last evaluation.
     qdd: Vec<f64>,
-    /// ẍ of the last evaluation.
+    /// ẍ of the last evaluation, where the formulation maps q̈ here (the input-space
+    /// ODE; the operational-space ODE maps it through its chart, [`crate::kinematics::chart::ChartEvaluator`]).
     pub(crate) rhs: DVector<f64>,
     /// A force element reads M.
     needs_mass_matrix: bool,
@@ -135,42 +135,18 @@ impl ReducedEquations {
         })
     }
 
-    /// ẍ_{start + i} = Σ_j a_ij q̈_j + c_i for the rows of `a` (the rows of r_q or s_q
-    /// and r''[q̇, q̇] or s''[q̇, q̇]).
-    pub(crate) fn map_rows(&mut self, start: usize, a: &DMatrix<f64>, c: &DVector<f64>) {
-        let n = a.nrows();
-        if n == 0 {
-            return;
-        }
-        // column by column (contiguous), each row's sum in the order of j, from the
-        // start of an f64 sum: the numbers of Σ_j a_ij q̈_j written row by row
-        let out = &mut self.rhs.as_mut_slice()[start..start + n];
-        out.fill(std::iter::empty::<f64>().sum());
-        mat_vec_add(a.as_slice(), &self.qdd, 1.0, out);
-        for (o, &ci) in out.iter_mut().zip(c.as_slice()) {
-            *o += ci;
-        }
+    /// q̈ of the last evaluation.
+    pub(crate) fn qdd(&self) -> &[f64] {
+        &self.qdd
     }
 
     /// ÿ_i = q̈_{c_i} + r''_i for the inputs (y_i = q_{c_i}): the rows of r_q are
-    /// rows of the identity ([`Data::set_output_rows`]), so this is
-    /// [`ReducedEquations::map_rows`] for r_q without its products with zeros.
+    /// rows of the identity ([`Data::set_output_rows`]), so ÿ = r_q q̈ + r'' is read
+    /// off q̈ without products.
     pub(crate) fn map_inputs(&mut self, model: &Model, r_dd: &DVector<f64>) {
         let rhs = self.rhs.as_mut_slice();
         for ((x, c), &a) in rhs.iter_mut().zip(&model.inputs).zip(r_dd.as_slice()) {
             *x = self.qdd[c.0] + a;
-        }
-    }
-
-    /// ẍ_{start + i} = Σ_j v_ji q̈_j for the columns of `v` (Vᵀ q̈).
-    pub(crate) fn map_columns(&mut self, start: usize, v: &DMatrix<f64>) {
-        let k = v.nrows();
-        if k == 0 {
-            return;
-        }
-        let (qdd, rhs) = (self.qdd.as_slice(), &mut self.rhs.as_mut_slice()[start..]);
-        for (r, col) in rhs.iter_mut().zip(v.as_slice().chunks_exact(k)) {
-            *r = col.iter().zip(qdd).map(|(a, q)| a * q).sum();
         }
     }
 }

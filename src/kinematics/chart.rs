@@ -10,7 +10,7 @@
 //! The matrix products of the per-step evaluations have every dimension a
 //! compile-time constant for k ≤ 10 (`chart_kernels.rs`).
 
-use super::chart_kernels::{ChartKernels, QdotOperands};
+use super::chart_kernels::{ChartKernels, QdotOperands, StartOperands};
 use crate::error::{Error, Result};
 use crate::math::linalg::{mat_mul_into, null_space, LuWorkspace};
 use crate::model::data::Data;
@@ -131,23 +131,6 @@ impl Chart {
         out.rows_mut(m, nv).copy_from(&self.v_mat.transpose());
         out
     }
-}
-
-/// t = Λ_q V δv + [0; −δz] (Eq. 4.27: Λ_q U δu = t for the tangent step), from
-/// −δz by output and δv, with `lam_q_v` = Λ_q V: the predictor's step (q̇'s t is
-/// formed inside the fused q̇ kernel).
-fn tangent_rhs(
-    t: &mut [f64],
-    (kernels, lam_q_v): (&ChartKernels, &DMatrix<f64>),
-    nc: usize,
-    neg_dz: impl Iterator<Item = f64>,
-    dv: &[f64],
-) {
-    t.fill(0.0);
-    for (ti, v) in t[nc..].iter_mut().zip(neg_dz) {
-        *ti = v;
-    }
-    kernels.lam_v_x(lam_q_v.as_slice(), dv, 1.0, t);
 }
 
 /// The most refinements of q̇ in [`ChartEvaluator::compute_qdot`] before B is
@@ -328,17 +311,7 @@ impl ChartEvaluator {
     fn lambda_residual(&mut self, model: &Model, z: &[f64]) -> f64 {
         self.data.update_values(model, self.q.as_slice());
         let (phi, s) = (self.data.phi.as_slice(), self.data.s.as_slice());
-        let (lam_phi, lam_s) = self.lam.as_mut_slice().split_at_mut(phi.len());
-        lam_phi.copy_from_slice(phi);
-        for ((l, &si), &zi) in lam_s.iter_mut().zip(s).zip(z) {
-            *l = si - zi;
-        }
-        self.lam
-            .as_slice()
-            .iter()
-            .map(|v| v * v)
-            .sum::<f64>()
-            .sqrt()
+        self.kernels.lambda(phi, s, z, self.lam.as_mut_slice())
     }
 
     fn set_q_from_u(&mut self, chart: &Chart) {
@@ -468,31 +441,35 @@ impl ChartEvaluator {
     }
 
     fn solve_inner(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
-        let nc = model.nc();
-        // base = q̄ + V (v − v̄)
-        let dv = self.dv.as_mut_slice();
-        for ((d, &vj), &vbj) in dv.iter_mut().zip(v).zip(chart.v_bar.as_slice()) {
-            *d = vj - vbj;
-        }
-        self.set_base(chart);
-        if self.opts.predictor && self.valid {
-            // u += B (Λ_q V Δv − [0; Δz]) (from Eq. 4.27)
-            let dv = self.dv.as_mut_slice();
-            for ((d, &vj), &vl) in dv.iter_mut().zip(v).zip(self.v.as_slice()) {
-                *d = vj - vl;
-            }
-            let neg_dz = z.iter().zip(self.z.as_slice()).map(|(&zi, &zl)| -(zi - zl));
-            let t = self.tmp_p.as_mut_slice();
-            let lam_q_v = (&self.kernels, &self.lam_q_v);
-            tangent_rhs(t, lam_q_v, nc, neg_dz, self.dv.as_slice());
-            let (b, t) = (self.b.as_slice(), self.tmp_p.as_slice());
-            self.kernels.b_x(b, t, 1.0, self.u.as_mut_slice());
-        }
+        // base = q̄ + V (v − v̄); the predictor u += B (Λ_q V Δv − [0; Δz]) (from
+        // Eq. 4.27); q = base − U u
+        let predict = self.opts.predictor && self.valid;
+        let ops = StartOperands {
+            q_bar: chart.q_bar.as_slice(),
+            v_bar: chart.v_bar.as_slice(),
+            v_mat: chart.v_mat.as_slice(),
+            u_mat: chart.u_mat.as_slice(),
+            lam_q_v: self.lam_q_v.as_slice(),
+            b: self.b.as_slice(),
+            z,
+            v,
+            z_last: self.z.as_slice(),
+            v_last: self.v.as_slice(),
+        };
+        let out = [
+            self.tmp_p.as_mut_slice(),
+            self.base.as_mut_slice(),
+            self.u.as_mut_slice(),
+            self.q.as_mut_slice(),
+        ];
+        self.kernels.start(&ops, predict, out);
         let mut iters = 0;
         let mut refreshed = false;
         let mut prev = f64::INFINITY;
         loop {
-            self.set_q_from_u(chart);
+            if iters > 0 {
+                self.set_q_from_u(chart);
+            }
             let res = self.lambda_residual(model, z);
             if !res.is_finite() {
                 self.valid = false;
@@ -640,6 +617,17 @@ impl ChartEvaluator {
         self.data
             .update_second_order(model, self.q.as_slice(), self.qdot.as_slice());
         Ok(())
+    }
+
+    /// ẅ = [s_q q̈ + s''[q̇, q̇]; Vᵀ q̈] into `out` (n) for the accelerations `qdd` at
+    /// the last solve and [`ChartEvaluator::compute_qdot`] (z = s(q), and v = v̄ +
+    /// Vᵀ (q − q̄) on `chart`): the chart accelerations of the operational-space
+    /// ODE (4.35) from the q̈ of the constrained system, in one fused product.
+    pub(crate) fn w_ddot(&self, chart: &Chart, qdd: &[f64], out: &mut [f64]) {
+        let d = &self.data;
+        let (s_q, s_dd) = (d.s_q.as_slice(), d.s_dd.as_slice());
+        self.kernels
+            .w_ddot(s_q, chart.v_mat.as_slice(), qdd, s_dd, out);
     }
 
     /// q̇ = V v̇ − U B t with t = Λ_q V v̇ − [0; ż] (in `tmp_p`, δ = B t in `du`);

@@ -7,8 +7,13 @@
 //!   (the tangent step of Eq. 4.27);
 //! - U u, V δv, B Λ and (Λ_q V) δv (the base point, the chord step of Eq. 4.39,
 //!   the predictor and q̇ = H ẇ of Eq. 4.28), and Λ_q q̇ (the residual of q̇ where
-//!   it is checked a posteriori); the products of q̇ and of its check are fused
-//!   into one kernel each.
+//!   it is checked a posteriori);
+//! - the residual Λ = [Φ; s − z] of each Newton iteration, and ẅ = [s_q q̈ + s'';
+//!   Vᵀ q̈] of the operational-space ODE.
+//!
+//! The start of a solve (base point, predictor and first q), q̇ and its check are
+//! fused into one kernel each: at the loader's size the loops and slices between
+//! separate small products cost as much as the products.
 //!
 //! For k ≤ [`MAX_FIXED_K`] a [`ChartKernels`] holds these products compiled for
 //! the model's (k, p): every loop has a constant length, so each product is
@@ -66,6 +71,44 @@ type QdotResidual = fn(&[f64], &[f64], &[f64], usize, &mut [f64]) -> (f64, f64);
 /// c = B ρ and q̇ ← q̇ − U c for B, U, ρ (one refinement of q̇).
 type QdotRefine = fn(&[f64], &[f64], &[f64], &mut [f64], &mut [f64]);
 
+/// The operands of the start of a solve of q = g(z, v) (Eq. 4.27 and 4.39).
+pub(crate) struct StartOperands<'a> {
+    /// The chart's base point q̄ (k).
+    pub(crate) q_bar: &'a [f64],
+    /// v̄ (k − p).
+    pub(crate) v_bar: &'a [f64],
+    /// V (k × (k − p)).
+    pub(crate) v_mat: &'a [f64],
+    /// U (k × p).
+    pub(crate) u_mat: &'a [f64],
+    /// Λ_q V at the last solution (p × (k − p)).
+    pub(crate) lam_q_v: &'a [f64],
+    /// B (p × p).
+    pub(crate) b: &'a [f64],
+    /// The new (z, v) and those of the last solution.
+    pub(crate) z: &'a [f64],
+    /// v of the solve.
+    pub(crate) v: &'a [f64],
+    /// z of the last solution.
+    pub(crate) z_last: &'a [f64],
+    /// v of the last solution.
+    pub(crate) v_last: &'a [f64],
+}
+
+/// The start of a solve: base = q̄ + V (v − v̄); if the bool is set, the predictor
+/// u ← u + B t with t = Λ_q V (v − v_last) − [0; z − z_last] (Eq. 4.27, `t` into
+/// the first slice); then q = base − U u. The slices are (t, base, u, q); nc is
+/// the usize.
+type Start = fn(&StartOperands<'_>, usize, bool, [&mut [f64]; 4]);
+
+/// Λ = [Φ; s − z] (p) into the last argument for Φ (nc), s and z (p − nc);
+/// returns ‖Λ‖₂ (the squares summed in index order).
+type Lambda = fn(&[f64], &[f64], &[f64], &mut [f64]) -> f64;
+
+/// ẅ = [s_q q̈ + s''[q̇, q̇]; Vᵀ q̈] (p − nc + k − p) into the last argument, for s_q
+/// ((p − nc) × k), V (k × (k − p)), q̈ and s''[q̇, q̇].
+type WDdot = fn(&[f64], &[f64], &[f64], &[f64], &mut [f64]);
+
 /// The products of one chart's evaluations, for its (k, p).
 #[derive(Clone, Copy)]
 pub(crate) struct ChartKernels {
@@ -91,14 +134,18 @@ pub(crate) struct ChartKernels {
     v_x: MatVec,
     /// B t (p × p).
     b_x: MatVec,
-    /// (Λ_q V) δv (p × (k − p)).
-    lam_v_x: MatVec,
     /// q̇ = V v̇ − U B t.
     qdot: Qdot,
     /// Λ_q q̇ − [0; ż].
     qdot_residual: QdotResidual,
     /// q̇ ← q̇ − U B ρ.
     qdot_refine: QdotRefine,
+    /// ẅ from q̈.
+    w_ddot: WDdot,
+    /// The start of a solve (base point, predictor, first q).
+    start: Start,
+    /// The residual Λ of a Newton iteration.
+    lambda: Lambda,
     /// The products have constant dimensions.
     fixed: bool,
 }
@@ -157,10 +204,12 @@ impl ChartKernels {
             u_x: mat_vec_add,
             v_x: mat_vec_add,
             b_x: mat_vec_add,
-            lam_v_x: mat_vec_add,
             qdot: qdot_general,
             qdot_residual: qdot_residual_general,
             qdot_refine: qdot_refine_general,
+            w_ddot: w_ddot_general,
+            start: start_general,
+            lambda: lambda_general,
             fixed: false,
         }
     }
@@ -178,10 +227,12 @@ impl ChartKernels {
             u_x: mat_vec::<K, P>,
             v_x: mat_vec::<K, NV>,
             b_x: mat_vec::<P, P>,
-            lam_v_x: mat_vec::<P, NV>,
             qdot: qdot_fixed::<K, P, NV>,
             qdot_residual: qdot_residual_fixed::<K, P>,
             qdot_refine: qdot_refine_fixed::<K, P>,
+            w_ddot: w_ddot_for::<K, P, NV>(nc),
+            start: start_fixed::<K, P, NV>,
+            lambda: lambda_for::<P>(nc),
             fixed: true,
         }
     }
@@ -253,12 +304,6 @@ impl ChartKernels {
         (self.b_x)(b, x, scale, out);
     }
 
-    /// `out ← out + scale · (Λ_q V) x` (p).
-    #[inline]
-    pub(crate) fn lam_v_x(&self, lam_v: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
-        (self.lam_v_x)(lam_v, x, scale, out);
-    }
-
     /// q̇ = V v̇ − U δ with δ = B t, t = Λ_q V v̇ − [0; ż] (`scratch` = (t, δ), p
     /// each); returns ‖t‖₂.
     #[inline]
@@ -294,6 +339,33 @@ impl ChartKernels {
         qdot: &mut [f64],
     ) {
         (self.qdot_refine)(b, u, rho, c, qdot);
+    }
+
+    /// The start of a solve ([`Start`]): base = q̄ + V (v − v̄), the predictor
+    /// u ← u + B (Λ_q V (v − v_last) − [0; z − z_last]) if `predict`, and q = base −
+    /// U u; `t` receives the predictor's t.
+    #[inline]
+    pub(crate) fn start(
+        &self,
+        o: &StartOperands<'_>,
+        predict: bool,
+        [t, base, u, q]: [&mut [f64]; 4],
+    ) {
+        (self.start)(o, self.nc, predict, [t, base, u, q]);
+    }
+
+    /// Λ = [Φ; s − z] into `lam`; returns ‖Λ‖₂.
+    #[inline]
+    pub(crate) fn lambda(&self, phi: &[f64], s: &[f64], z: &[f64], lam: &mut [f64]) -> f64 {
+        (self.lambda)(phi, s, z, lam)
+    }
+
+    /// ẅ = [s_q q̈ + s''[q̇, q̇]; Vᵀ q̈] into `out` (n = k − nc): the accelerations of
+    /// the chart coordinates w = (z, v) from q̈ (z̈ = s_q q̈ + s'', v̈ = Vᵀ q̈, from
+    /// v = v̄ + Vᵀ (q − q̄)).
+    #[inline]
+    pub(crate) fn w_ddot(&self, s_q: &[f64], v: &[f64], qdd: &[f64], s_dd: &[f64], out: &mut [f64]) {
+        (self.w_ddot)(s_q, v, qdd, s_dd, out);
     }
 }
 
@@ -531,12 +603,320 @@ fn qdot_refine_fixed<const K: usize, const P: usize>(
     c[..P].copy_from_slice(&cc);
 }
 
+/// [`Start`] with run-time sizes: the products of `math/linalg.rs` in the order
+/// of [`start_fixed`].
+fn start_general(
+    o: &StartOperands<'_>,
+    nc: usize,
+    predict: bool,
+    [t, base, u, q]: [&mut [f64]; 4],
+) {
+    base.copy_from_slice(o.q_bar);
+    for (c, (&vj, &vbj)) in o.v.iter().zip(o.v_bar).enumerate() {
+        let d = vj - vbj;
+        let col = &o.v_mat[c * base.len()..(c + 1) * base.len()];
+        for (b, &a) in base.iter_mut().zip(col) {
+            *b += a * d;
+        }
+    }
+    if predict {
+        t[..nc].fill(0.0);
+        for ((ti, &zi), &zl) in t[nc..].iter_mut().zip(o.z).zip(o.z_last) {
+            *ti = -(zi - zl);
+        }
+        let p = t.len();
+        for (c, (&vj, &vl)) in o.v.iter().zip(o.v_last).enumerate() {
+            let d = vj - vl;
+            for (ti, &a) in t.iter_mut().zip(&o.lam_q_v[c * p..(c + 1) * p]) {
+                *ti += a * d;
+            }
+        }
+        for (c, &tc) in t.iter().enumerate() {
+            for (ui, &a) in u.iter_mut().zip(&o.b[c * p..(c + 1) * p]) {
+                *ui += a * tc;
+            }
+        }
+    }
+    q.copy_from_slice(base);
+    let k = q.len();
+    for (c, &uc) in u.iter().enumerate() {
+        let s = -uc;
+        for (qi, &a) in q.iter_mut().zip(&o.u_mat[c * k..(c + 1) * k]) {
+            *qi += a * s;
+        }
+    }
+}
+
+/// [`Start`] for K coordinates, P rows of Λ_q and NV = K − P, on arrays: every
+/// product column by column, each entry's sum in the order of the columns.
+fn start_fixed<const K: usize, const P: usize, const NV: usize>(
+    o: &StartOperands<'_>,
+    nc: usize,
+    predict: bool,
+    [t, base, u, q]: [&mut [f64]; 4],
+) {
+    let (v, v_bar, v_mat) = (&o.v[..NV], &o.v_bar[..NV], &o.v_mat[..K * NV]);
+    let mut bs: [f64; K] = std::array::from_fn(|i| o.q_bar[i]);
+    for c in 0..NV {
+        let d = v[c] - v_bar[c];
+        for i in 0..K {
+            bs[i] += v_mat[c * K + i] * d;
+        }
+    }
+    let mut uu: [f64; P] = std::array::from_fn(|i| u[i]);
+    if predict {
+        let (v_last, lam_q_v, b) = (&o.v_last[..NV], &o.lam_q_v[..P * NV], &o.b[..P * P]);
+        let (z, z_last) = (&o.z[..P - nc], &o.z_last[..P - nc]);
+        let mut tt = [0.0; P];
+        for i in nc..P {
+            tt[i] = -(z[i - nc] - z_last[i - nc]);
+        }
+        for c in 0..NV {
+            let d = v[c] - v_last[c];
+            for i in 0..P {
+                tt[i] += lam_q_v[c * P + i] * d;
+            }
+        }
+        for c in 0..P {
+            for i in 0..P {
+                uu[i] += b[c * P + i] * tt[c];
+            }
+        }
+        t[..P].copy_from_slice(&tt);
+        u[..P].copy_from_slice(&uu);
+    }
+    let u_mat = &o.u_mat[..K * P];
+    let mut qq = bs;
+    for c in 0..P {
+        let s = -uu[c];
+        for i in 0..K {
+            qq[i] += u_mat[c * K + i] * s;
+        }
+    }
+    base[..K].copy_from_slice(&bs);
+    q[..K].copy_from_slice(&qq);
+}
+
+/// [`Lambda`] with run-time sizes.
+fn lambda_general(phi: &[f64], s: &[f64], z: &[f64], lam: &mut [f64]) -> f64 {
+    let (lam_phi, lam_s) = lam.split_at_mut(phi.len());
+    lam_phi.copy_from_slice(phi);
+    for ((l, &si), &zi) in lam_s.iter_mut().zip(s).zip(z) {
+        *l = si - zi;
+    }
+    norm2(lam)
+}
+
+/// The Λ kernel for P rows: fixed-size for nc ≤ P, else the run-time-sized one.
+fn lambda_for<const P: usize>(nc: usize) -> Lambda {
+    macro_rules! arms {
+        ($($nc:literal)*) => {
+            match nc {
+                0 => lambda_fixed::<P, 0>,
+                $($nc if $nc <= P => lambda_fixed::<P, $nc>,)*
+                _ => lambda_general,
+            }
+        };
+    }
+    arms!(1 2 3 4 5 6 7 8 9 10)
+}
+
+/// [`Lambda`] for P rows, NC of them Φ's (the sums of [`lambda_general`]).
+fn lambda_fixed<const P: usize, const NC: usize>(
+    phi: &[f64],
+    s: &[f64],
+    z: &[f64],
+    lam: &mut [f64],
+) -> f64 {
+    let m = P.saturating_sub(NC);
+    let (phi, s, z) = (&phi[..NC.min(P)], &s[..m], &z[..m]);
+    let mut l = [0.0; P];
+    l[..NC.min(P)].copy_from_slice(phi);
+    for i in 0..m {
+        l[NC + i] = s[i] - z[i];
+    }
+    lam[..P].copy_from_slice(&l);
+    norm2(&l)
+}
+
+/// [`WDdot`] with run-time sizes: z̈_i = (Σ_j (s_q)_ij q̈_j) + s''_i, each sum over j
+/// in ascending order from +0, and v̈_c = Σ_j V_jc q̈_j (a column of V, contiguous).
+fn w_ddot_general(s_q: &[f64], v: &[f64], qdd: &[f64], s_dd: &[f64], out: &mut [f64]) {
+    let (k, m) = (qdd.len(), s_dd.len());
+    if k == 0 {
+        return;
+    }
+    let (zdd, vdd) = out.split_at_mut(m);
+    zdd.fill(0.0);
+    for (col, &a) in s_q[..m * k].chunks_exact(m.max(1)).zip(qdd) {
+        for (o, &sij) in zdd.iter_mut().zip(col) {
+            *o += sij * a;
+        }
+    }
+    for (o, &c) in zdd.iter_mut().zip(s_dd) {
+        *o += c;
+    }
+    for (o, col) in vdd.iter_mut().zip(v.chunks_exact(k)) {
+        let mut s = 0.0;
+        for (&vj, &a) in col.iter().zip(qdd) {
+            s += vj * a;
+        }
+        *o = s;
+    }
+}
+
+/// The ẅ kernel for K coordinates, P rows of Λ_q and NV = K − P: fixed-size
+/// for nc ≤ P (every model), else the run-time-sized one.
+fn w_ddot_for<const K: usize, const P: usize, const NV: usize>(nc: usize) -> WDdot {
+    macro_rules! arms {
+        ($($nc:literal)*) => {
+            match nc {
+                0 => w_ddot_fixed::<K, P, NV, 0>,
+                $($nc if $nc <= P => w_ddot_fixed::<K, P, NV, $nc>,)*
+                _ => w_ddot_general,
+            }
+        };
+    }
+    arms!(1 2 3 4 5 6 7 8 9 10)
+}
+
+/// [`WDdot`] for K coordinates, P = NC + m rows and NV = K − P: the sums of
+/// [`w_ddot_general`] in the same order, every loop of constant length.
+fn w_ddot_fixed<const K: usize, const P: usize, const NV: usize, const NC: usize>(
+    s_q: &[f64],
+    v: &[f64],
+    qdd: &[f64],
+    s_dd: &[f64],
+    out: &mut [f64],
+) {
+    let m = P.saturating_sub(NC);
+    let (s_q, v, qdd, s_dd) = (&s_q[..m * K], &v[..K * NV], &qdd[..K], &s_dd[..m]);
+    let out = &mut out[..m + NV];
+    let mut acc = [0.0; P];
+    for j in 0..K {
+        for i in 0..m {
+            acc[i] += s_q[j * m + i] * qdd[j];
+        }
+    }
+    for i in 0..m {
+        out[i] = acc[i] + s_dd[i];
+    }
+    for c in 0..NV {
+        let mut s = 0.0;
+        for j in 0..K {
+            s += v[c * K + j] * qdd[j];
+        }
+        out[m + c] = s;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn data(len: usize, seed: u64) -> Vec<f64> {
         crate::testing::Lcg(seed).vec(len, 1.0)
+    }
+
+    /// The start of a solve, Λ and ẅ for one shape: the fixed kernels give the bits
+    /// of the run-time-sized ones, and both those of the separate products (the
+    /// base point, the predictor's t and u, q = base − U u; [Φ; s − z] and its
+    /// norm; s_q q̈ + s'' and Vᵀ q̈ summed in the order of j).
+    fn check_start_lambda_and_w_ddot(
+        (fixed, general): (&ChartKernels, &ChartKernels),
+        (k, p, nc): (usize, usize, usize),
+        seed: u64,
+    ) {
+        let (nv, m) = (k - p, p - nc);
+        let (u, v, lam_q_v, b) = (
+            data(k * p, seed + 20),
+            data(k * nv, seed + 21),
+            data(p * nv, seed + 22),
+            data(p * p, seed + 23),
+        );
+        let (q_bar, v_bar, vv, v_last) = (
+            data(k, seed + 24),
+            data(nv, seed + 25),
+            data(nv, seed + 26),
+            data(nv, seed + 27),
+        );
+        let (z, z_last, u0) = (data(m, seed + 28), data(m, seed + 29), data(p, seed + 30));
+        let ops = StartOperands {
+            q_bar: &q_bar,
+            v_bar: &v_bar,
+            v_mat: &v,
+            u_mat: &u,
+            lam_q_v: &lam_q_v,
+            b: &b,
+            z: &z,
+            v: &vv,
+            z_last: &z_last,
+            v_last: &v_last,
+        };
+        for predict in [false, true] {
+            let run = |c: &ChartKernels| {
+                let (mut t, mut base, mut uu, mut q) =
+                    (vec![9.0; p], vec![9.0; k], u0.clone(), vec![9.0; k]);
+                c.start(&ops, predict, [&mut t, &mut base, &mut uu, &mut q]);
+                (t, base, uu, q)
+            };
+            let (f, g) = (run(fixed), run(general));
+            assert_eq!(f, g, "start, k = {k}, p = {p}, predict = {predict}");
+            let mut base = q_bar.clone();
+            let dv: Vec<f64> = vv.iter().zip(&v_bar).map(|(a, b)| a - b).collect();
+            general.v_x(&v, &dv, 1.0, &mut base);
+            assert_eq!(f.1, base, "base, k = {k}, p = {p}");
+            let mut uu = u0.clone();
+            if predict {
+                let mut t = vec![0.0; p];
+                for (ti, (zi, zl)) in t[nc..].iter_mut().zip(z.iter().zip(&z_last)) {
+                    *ti = -(zi - zl);
+                }
+                let step: Vec<f64> = vv.iter().zip(&v_last).map(|(a, b)| a - b).collect();
+                crate::math::linalg::mat_vec_add(&lam_q_v, &step, 1.0, &mut t);
+                assert_eq!(f.0, t, "t, k = {k}, p = {p}");
+                general.b_x(&b, &t, 1.0, &mut uu);
+            } else {
+                assert!(f.0.iter().all(|&x| x == 9.0), "t written without the predictor");
+            }
+            assert_eq!(f.2, uu, "u, k = {k}, p = {p}, predict = {predict}");
+            let mut q = base;
+            general.u_x(&u, &uu, -1.0, &mut q);
+            assert_eq!(f.3, q, "q, k = {k}, p = {p}, predict = {predict}");
+        }
+        // Λ = [Φ; s − z]
+        let (phi, s) = (data(nc, seed + 31), data(m, seed + 32));
+        let (mut lf, mut lg) = (vec![9.0; p], vec![9.0; p]);
+        let (nf, ng) = (
+            fixed.lambda(&phi, &s, &z, &mut lf),
+            general.lambda(&phi, &s, &z, &mut lg),
+        );
+        assert_eq!((nf, &lf), (ng, &lg), "Λ, k = {k}, p = {p}, nc = {nc}");
+        let expect: Vec<f64> = phi
+            .iter()
+            .copied()
+            .chain(s.iter().zip(&z).map(|(a, b)| a - b))
+            .collect();
+        assert_eq!(lf, expect, "Λ, k = {k}, p = {p}, nc = {nc}");
+        assert_eq!(nf, expect.iter().map(|x| x * x).sum::<f64>().sqrt());
+        // ẅ = [s_q q̈ + s''; Vᵀ q̈]
+        let (s_q, qdd, s_dd) = (data(m * k, seed + 33), data(k, seed + 34), data(m, seed + 35));
+        let (mut wf, mut wg) = (vec![9.0; m + nv], vec![9.0; m + nv]);
+        fixed.w_ddot(&s_q, &v, &qdd, &s_dd, &mut wf);
+        general.w_ddot(&s_q, &v, &qdd, &s_dd, &mut wg);
+        assert_eq!(wf, wg, "ẅ, k = {k}, p = {p}, nc = {nc}");
+        let mut expect = vec![0.0; m + nv];
+        for i in 0..m {
+            let mut acc = 0.0;
+            for j in 0..k {
+                acc += s_q[j * m + i] * qdd[j];
+            }
+            expect[i] = acc + s_dd[i];
+        }
+        for c in 0..nv {
+            expect[m + c] = (0..k).fold(0.0, |acc, j| acc + v[c * k + j] * qdd[j]);
+        }
+        assert_eq!(wf, expect, "ẅ, k = {k}, p = {p}, nc = {nc}");
     }
 
     /// Every fixed shape gives the same bits as the run-time-sized products, with
@@ -601,8 +981,7 @@ mod tests {
                 pair(&|c, o| c.u_x(&u, &xp, -0.5, o), k);
                 pair(&|c, o| c.v_x(&v, &xv, 1.5, o), k);
                 pair(&|c, o| c.b_x(&b, &xp, 1.0, o), p);
-                pair(&|c, o| c.lam_v_x(&lam[..p * nv], &xv, 2.0, o), p);
-                // the fused q̇ products, with nc = p / 2 rows of zeros in t and ρ
+                                // the fused q̇ products, with nc = p / 2 rows of zeros in t and ρ
                 let zd = data(p - nc, seed + 14);
                 let ops = QdotOperands {
                     lam_q_v: &lam[..p * nv],
@@ -627,7 +1006,7 @@ mod tests {
                 // against the separate products: t, δ, q̇, ρ and the refined q̇
                 let mut t = vec![0.0; p];
                 t[nc..].iter_mut().zip(&zd).for_each(|(ti, z)| *ti = -z);
-                general.lam_v_x(&lam[..p * nv], &xv, 1.0, &mut t);
+                crate::math::linalg::mat_vec_add(&lam[..p * nv], &xv, 1.0, &mut t);
                 assert_eq!(f.1, t, "t, k = {k}, p = {p}");
                 let mut d = vec![0.0; p];
                 general.b_x(&b, &t, 1.0, &mut d);
@@ -644,6 +1023,7 @@ mod tests {
                 general.b_x(&b, &rho, 1.0, &mut c);
                 general.u_x(&u, &c, -1.0, &mut qd);
                 assert_eq!(f.7, qd, "refined q̇, k = {k}, p = {p}");
+                check_start_lambda_and_w_ddot((&fixed, &general), (k, p, nc), seed);
             }
         }
         assert!(!ChartKernels::new(MAX_FIXED_K + 1, 3, 1).is_fixed());
