@@ -148,7 +148,8 @@ pub struct ChartOptions {
     pub max_u_iter: usize,
     /// Maximum Newton–Schulz iterations per evaluation.
     pub max_b_iter: usize,
-    /// Use the tangent predictor u ← u + B(Λ_q V Δv − [0; Δz]) (from Eq. 4.27) before iterating.
+    /// Use the tangent predictor u ← u + B(Λ_q V Δv − [0; Δz]) (from Eq. 4.27, with
+    /// V Δv the change of the base point) before iterating.
     pub predictor: bool,
     /// Bring B to `btol` at every solution by Newton–Schulz (Eq. 4.38; default
     /// true). Off, a solve leaves B as the chord iteration used it, and B is
@@ -292,9 +293,10 @@ impl ChartEvaluator {
         self.q.copy_from(&chart.q_bar);
         self.z.copy_from(&chart.z_bar);
         self.v.copy_from(&chart.v_bar);
+        // the base point of v = v̄ (the predictor's last base)
+        self.base.copy_from(&chart.q_bar);
         self.data.update_jacobians(model, chart.q_bar.as_slice());
         self.update_p(chart);
-        self.update_lam_q_v(chart);
         self.b_current = false;
         self.valid = true;
     }
@@ -441,20 +443,19 @@ impl ChartEvaluator {
     }
 
     fn solve_inner(&mut self, model: &Model, chart: &Chart, z: &[f64], v: &[f64]) -> Result<usize> {
-        // base = q̄ + V (v − v̄); the predictor u += B (Λ_q V Δv − [0; Δz]) (from
-        // Eq. 4.27); q = base − U u
+        // base = q̄ + V (v − v̄); the predictor u += B (Λ_q Δbase − [0; Δz]) (from
+        // Eq. 4.27, Δbase = V Δv); q = base − U u
         let predict = self.opts.predictor && self.valid;
         let ops = StartOperands {
             q_bar: chart.q_bar.as_slice(),
             v_bar: chart.v_bar.as_slice(),
             v_mat: chart.v_mat.as_slice(),
             u_mat: chart.u_mat.as_slice(),
-            lam_q_v: self.lam_q_v.as_slice(),
+            lam_q: self.lam_q.as_slice(),
             b: self.b.as_slice(),
             z,
             v,
             z_last: self.z.as_slice(),
-            v_last: self.v.as_slice(),
         };
         let out = [
             self.tmp_p.as_mut_slice(),
@@ -520,7 +521,6 @@ impl ChartEvaluator {
             self.last_b_iterations = 0;
             self.b_current = false;
         }
-        self.update_lam_q_v(chart);
         self.z.copy_from_slice(z);
         self.v.copy_from_slice(v);
         self.last_u_iterations = iters;
@@ -573,6 +573,7 @@ impl ChartEvaluator {
         mat_mul_into(&chart.u_mat, &self.b, &mut self.ub);
         self.h.columns_mut(0, m).copy_from(&self.ub.columns(nc, m));
         // D = V − U B (Λ_q V)
+        self.update_lam_q_v(chart);
         mat_mul_into(&self.ub, &self.lam_q_v, &mut self.ubv);
         for j in 0..nv {
             for i in 0..self.h.nrows() {
@@ -584,8 +585,8 @@ impl ChartEvaluator {
 
     /// q̇ = H ẇ (Eq. 4.28) at the last solve without forming H, and the
     /// second-order pass of [`ChartEvaluator::data`] along it: with ẇ = (ż, v̇),
-    /// H ẇ = U B [0; ż] + (I − U B Λ_q) V v̇ = V v̇ − U B (Λ_q V v̇ − [0; ż]), four
-    /// matrix–vector products (with Λ_q V of the solve, B, V and U) instead of the
+    /// H ẇ = U B [0; ż] + (I − U B Λ_q) V v̇ = V v̇ − U B (Λ_q (V v̇) − [0; ż]), four
+    /// matrix–vector products (with V, Λ_q of the solve, B and U) instead of the
     /// matrix products U B (k p²) and U B Λ_q V (k p (n − m)). This is what the
     /// operational-space ODE needs (its q̈ comes from the constrained system, not
     /// from E); [`ChartEvaluator::compute_h`] and [`ChartEvaluator::compute_e`] give
@@ -595,7 +596,7 @@ impl ChartEvaluator {
     /// Where the solve left B unchecked ([`ChartOptions::b_at_solution`] off), q̇ is
     /// checked instead: q̇ solves Λ_q q̇ = [0; ż] with Vᵀ q̇ = v̇, and it is accepted
     /// when the residual ρ = Λ_q q̇ − [0; ż] has ‖ρ‖ ≤ btol (‖t‖ + ‖U‖_F ‖q̇‖),
-    /// t = Λ_q V v̇ − [0; ż] (a normwise relative residual of 1e-12 by default:
+    /// t = Λ_q (V v̇) − [0; ż] (a normwise relative residual of 1e-12 by default:
     /// what ‖Λ_q U B − I‖_F ≤ btol gives, to rounding). Otherwise it is refined,
     /// q̇ ← q̇ − U B ρ (iterative refinement; each pass multiplies ρ by
     /// I − Λ_q U B), at most [`QDOT_REFINEMENTS`] times, and if ρ is still too large,
@@ -630,11 +631,11 @@ impl ChartEvaluator {
             .w_ddot(s_q, chart.v_mat.as_slice(), qdd, s_dd, out);
     }
 
-    /// q̇ = V v̇ − U B t with t = Λ_q V v̇ − [0; ż] (in `tmp_p`, δ = B t in `du`);
+    /// q̇ = V v̇ − U B t with t = Λ_q (V v̇) − [0; ż] (in `tmp_p`, δ = B t in `du`);
     /// returns ‖t‖.
     fn qdot_with_b(&mut self, chart: &Chart, zd: &[f64], vd: &[f64]) -> f64 {
         let ops = QdotOperands {
-            lam_q_v: self.lam_q_v.as_slice(),
+            lam_q: self.lam_q.as_slice(),
             b: self.b.as_slice(),
             u: chart.u_mat.as_slice(),
             v: chart.v_mat.as_slice(),

@@ -4,10 +4,10 @@
 //! One evaluation of q = g(z, v) multiplies the same few shapes every time: with
 //! Λ_q = [Φ_q; s_q] (p × k), U (k × p), V (k × (k − p)) and B (p × p),
 //! - P = Λ_q U and P B (the Newton–Schulz check and step, Eq. 4.38), and Λ_q V
-//!   (the tangent step of Eq. 4.27);
-//! - U u, V δv, B Λ and (Λ_q V) δv (the base point, the chord step of Eq. 4.39,
-//!   the predictor and q̇ = H ẇ of Eq. 4.28), and Λ_q q̇ (the residual of q̇ where
-//!   it is checked a posteriori);
+//!   (for H, Eq. 4.28);
+//! - U u, V δv, B Λ and Λ_q δq (the base point, the chord step of Eq. 4.39, the
+//!   predictor's tangent step of Eq. 4.27 and q̇ = H ẇ of Eq. 4.28), and Λ_q q̇
+//!   (the residual of q̇ where it is checked a posteriori);
 //! - the residual Λ = [Φ; s − z] of each Newton iteration, and ẅ = [s_q q̈ + s'';
 //!   Vᵀ q̈] of the operational-space ODE.
 //!
@@ -45,10 +45,10 @@ type Norm = fn(&[f64]) -> f64;
 /// `out ← [a; b]` (p × k) for a (nc × k) and b ((p − nc) × k); the last argument is (nc, p).
 type Stack = fn(&[f64], &[f64], &mut [f64], (usize, usize));
 
-/// The operands of q̇ = V v̇ − U B (Λ_q V v̇ − [0; ż]) (Eq. 4.28 without H).
+/// The operands of q̇ = V v̇ − U B (Λ_q (V v̇) − [0; ż]) (Eq. 4.28 without H).
 pub(crate) struct QdotOperands<'a> {
-    /// Λ_q V (p × (k − p)).
-    pub(crate) lam_q_v: &'a [f64],
+    /// Λ_q (p × k).
+    pub(crate) lam_q: &'a [f64],
     /// B (p × p).
     pub(crate) b: &'a [f64],
     /// U (k × p).
@@ -61,7 +61,7 @@ pub(crate) struct QdotOperands<'a> {
     pub(crate) vd: &'a [f64],
 }
 
-/// q̇ of [`QdotOperands`] into the last argument, with t = Λ_q V v̇ − [0; ż] and
+/// q̇ of [`QdotOperands`] into the last argument, with t = Λ_q (V v̇) − [0; ż] and
 /// δ = B t into the first two; returns ‖t‖₂.
 type Qdot = fn(&QdotOperands<'_>, usize, (&mut [f64], &mut [f64]), &mut [f64]) -> f64;
 
@@ -81,24 +81,23 @@ pub(crate) struct StartOperands<'a> {
     pub(crate) v_mat: &'a [f64],
     /// U (k × p).
     pub(crate) u_mat: &'a [f64],
-    /// Λ_q V at the last solution (p × (k − p)).
-    pub(crate) lam_q_v: &'a [f64],
+    /// Λ_q at the last solution (p × k).
+    pub(crate) lam_q: &'a [f64],
     /// B (p × p).
     pub(crate) b: &'a [f64],
-    /// The new (z, v) and those of the last solution.
+    /// z of the solve.
     pub(crate) z: &'a [f64],
     /// v of the solve.
     pub(crate) v: &'a [f64],
     /// z of the last solution.
     pub(crate) z_last: &'a [f64],
-    /// v of the last solution.
-    pub(crate) v_last: &'a [f64],
 }
 
 /// The start of a solve: base = q̄ + V (v − v̄); if the bool is set, the predictor
-/// u ← u + B t with t = Λ_q V (v − v_last) − [0; z − z_last] (Eq. 4.27, `t` into
-/// the first slice); then q = base − U u. The slices are (t, base, u, q); nc is
-/// the usize.
+/// u ← u + B t with t = Λ_q (base − base_last) − [0; z − z_last] (Eq. 4.27: base −
+/// base_last = V (v − v_last), to rounding; `t` into the first slice); then q =
+/// base − U u. The slices are (t, base, u, q), base holding base_last (the base
+/// point of the last solution) on entry; nc is the usize.
 type Start = fn(&StartOperands<'_>, usize, bool, [&mut [f64]; 4]);
 
 /// Λ = [Φ; s − z] (p) into the last argument for Φ (nc), s and z (p − nc);
@@ -304,7 +303,7 @@ impl ChartKernels {
         (self.b_x)(b, x, scale, out);
     }
 
-    /// q̇ = V v̇ − U δ with δ = B t, t = Λ_q V v̇ − [0; ż] (`scratch` = (t, δ), p
+    /// q̇ = V v̇ − U δ with δ = B t, t = Λ_q (V v̇) − [0; ż] (`scratch` = (t, δ), p
     /// each); returns ‖t‖₂.
     #[inline]
     pub(crate) fn qdot(
@@ -342,8 +341,8 @@ impl ChartKernels {
     }
 
     /// The start of a solve ([`Start`]): base = q̄ + V (v − v̄), the predictor
-    /// u ← u + B (Λ_q V (v − v_last) − [0; z − z_last]) if `predict`, and q = base −
-    /// U u; `t` receives the predictor's t.
+    /// u ← u + B (Λ_q (base − base_last) − [0; z − z_last]) if `predict`, and q =
+    /// base − U u; `base` holds base_last on entry, `t` receives the predictor's t.
     #[inline]
     pub(crate) fn start(
         &self,
@@ -364,7 +363,14 @@ impl ChartKernels {
     /// the chart coordinates w = (z, v) from q̈ (z̈ = s_q q̈ + s'', v̈ = Vᵀ q̈, from
     /// v = v̄ + Vᵀ (q − q̄)).
     #[inline]
-    pub(crate) fn w_ddot(&self, s_q: &[f64], v: &[f64], qdd: &[f64], s_dd: &[f64], out: &mut [f64]) {
+    pub(crate) fn w_ddot(
+        &self,
+        s_q: &[f64],
+        v: &[f64],
+        qdd: &[f64],
+        s_dd: &[f64],
+        out: &mut [f64],
+    ) {
         (self.w_ddot)(s_q, v, qdd, s_dd, out);
     }
 }
@@ -521,12 +527,12 @@ fn qdot_general(
     (t, delta): (&mut [f64], &mut [f64]),
     qdot: &mut [f64],
 ) -> f64 {
-    zero_then_neg(t, o.zd, nc);
-    mat_vec_add(o.lam_q_v, o.vd, 1.0, t);
-    delta.fill(0.0);
-    mat_vec_add(o.b, t, 1.0, delta);
     qdot.fill(0.0);
     mat_vec_add(o.v, o.vd, 1.0, qdot);
+    zero_then_neg(t, o.zd, nc);
+    mat_vec_add(o.lam_q, qdot, 1.0, t);
+    delta.fill(0.0);
+    mat_vec_add(o.b, t, 1.0, delta);
     mat_vec_add(o.u, delta, -1.0, qdot);
     norm2(t)
 }
@@ -540,13 +546,13 @@ fn qdot_fixed<const K: usize, const P: usize, const NV: usize>(
     (t, delta): (&mut [f64], &mut [f64]),
     qdot: &mut [f64],
 ) -> f64 {
-    let mut tt = [0.0; P];
-    zero_then_neg(&mut tt, o.zd, nc);
-    mat_vec::<P, NV>(o.lam_q_v, o.vd, 1.0, &mut tt);
-    let mut d = [0.0; P];
-    mat_vec::<P, P>(o.b, &tt, 1.0, &mut d);
     let mut qd = [0.0; K];
     mat_vec::<K, NV>(o.v, o.vd, 1.0, &mut qd);
+    let mut tt = [0.0; P];
+    zero_then_neg(&mut tt, o.zd, nc);
+    mat_vec::<P, K>(o.lam_q, &qd, 1.0, &mut tt);
+    let mut d = [0.0; P];
+    mat_vec::<P, P>(o.b, &tt, 1.0, &mut d);
     mat_vec::<K, P>(o.u, &d, -1.0, &mut qd);
     t[..P].copy_from_slice(&tt);
     delta[..P].copy_from_slice(&d);
@@ -611,26 +617,29 @@ fn start_general(
     predict: bool,
     [t, base, u, q]: [&mut [f64]; 4],
 ) {
-    base.copy_from_slice(o.q_bar);
-    for (c, (&vj, &vbj)) in o.v.iter().zip(o.v_bar).enumerate() {
-        let d = vj - vbj;
-        let col = &o.v_mat[c * base.len()..(c + 1) * base.len()];
-        for (b, &a) in base.iter_mut().zip(col) {
-            *b += a * d;
-        }
-    }
+    let (k, p) = (base.len(), t.len());
     if predict {
         t[..nc].fill(0.0);
         for ((ti, &zi), &zl) in t[nc..].iter_mut().zip(o.z).zip(o.z_last) {
             *ti = -(zi - zl);
         }
-        let p = t.len();
-        for (c, (&vj, &vl)) in o.v.iter().zip(o.v_last).enumerate() {
-            let d = vj - vl;
-            for (ti, &a) in t.iter_mut().zip(&o.lam_q_v[c * p..(c + 1) * p]) {
+    }
+    // entry by entry (the sums of the column-by-column product: each entry's in
+    // the order of the columns), so that base_last is read before it is replaced
+    for c in 0..k {
+        let mut b = o.q_bar[c];
+        for (j, (&vj, &vbj)) in o.v.iter().zip(o.v_bar).enumerate() {
+            b += o.v_mat[j * k + c] * (vj - vbj);
+        }
+        let d = b - base[c];
+        base[c] = b;
+        if predict {
+            for (ti, &a) in t.iter_mut().zip(&o.lam_q[c * p..(c + 1) * p]) {
                 *ti += a * d;
             }
         }
+    }
+    if predict {
         for (c, &tc) in t.iter().enumerate() {
             for (ui, &a) in u.iter_mut().zip(&o.b[c * p..(c + 1) * p]) {
                 *ui += a * tc;
@@ -638,7 +647,6 @@ fn start_general(
         }
     }
     q.copy_from_slice(base);
-    let k = q.len();
     for (c, &uc) in u.iter().enumerate() {
         let s = -uc;
         for (qi, &a) in q.iter_mut().zip(&o.u_mat[c * k..(c + 1) * k]) {
@@ -656,6 +664,7 @@ fn start_fixed<const K: usize, const P: usize, const NV: usize>(
     [t, base, u, q]: [&mut [f64]; 4],
 ) {
     let (v, v_bar, v_mat) = (&o.v[..NV], &o.v_bar[..NV], &o.v_mat[..K * NV]);
+    let base_last: [f64; K] = std::array::from_fn(|i| base[i]);
     let mut bs: [f64; K] = std::array::from_fn(|i| o.q_bar[i]);
     for c in 0..NV {
         let d = v[c] - v_bar[c];
@@ -665,16 +674,16 @@ fn start_fixed<const K: usize, const P: usize, const NV: usize>(
     }
     let mut uu: [f64; P] = std::array::from_fn(|i| u[i]);
     if predict {
-        let (v_last, lam_q_v, b) = (&o.v_last[..NV], &o.lam_q_v[..P * NV], &o.b[..P * P]);
+        let (lam_q, b) = (&o.lam_q[..P * K], &o.b[..P * P]);
         let (z, z_last) = (&o.z[..P - nc], &o.z_last[..P - nc]);
         let mut tt = [0.0; P];
         for i in nc..P {
             tt[i] = -(z[i - nc] - z_last[i - nc]);
         }
-        for c in 0..NV {
-            let d = v[c] - v_last[c];
+        for c in 0..K {
+            let d = bs[c] - base_last[c];
             for i in 0..P {
-                tt[i] += lam_q_v[c * P + i] * d;
+                tt[i] += lam_q[c * P + i] * d;
             }
         }
         for c in 0..P {
@@ -828,17 +837,17 @@ mod tests {
         seed: u64,
     ) {
         let (nv, m) = (k - p, p - nc);
-        let (u, v, lam_q_v, b) = (
+        let (u, v, lam_q, b) = (
             data(k * p, seed + 20),
             data(k * nv, seed + 21),
-            data(p * nv, seed + 22),
+            data(p * k, seed + 22),
             data(p * p, seed + 23),
         );
-        let (q_bar, v_bar, vv, v_last) = (
+        let (q_bar, v_bar, vv, base_last) = (
             data(k, seed + 24),
             data(nv, seed + 25),
             data(nv, seed + 26),
-            data(nv, seed + 27),
+            data(k, seed + 27),
         );
         let (z, z_last, u0) = (data(m, seed + 28), data(m, seed + 29), data(p, seed + 30));
         let ops = StartOperands {
@@ -846,17 +855,16 @@ mod tests {
             v_bar: &v_bar,
             v_mat: &v,
             u_mat: &u,
-            lam_q_v: &lam_q_v,
+            lam_q: &lam_q,
             b: &b,
             z: &z,
             v: &vv,
             z_last: &z_last,
-            v_last: &v_last,
         };
         for predict in [false, true] {
             let run = |c: &ChartKernels| {
                 let (mut t, mut base, mut uu, mut q) =
-                    (vec![9.0; p], vec![9.0; k], u0.clone(), vec![9.0; k]);
+                    (vec![9.0; p], base_last.clone(), u0.clone(), vec![9.0; k]);
                 c.start(&ops, predict, [&mut t, &mut base, &mut uu, &mut q]);
                 (t, base, uu, q)
             };
@@ -872,12 +880,15 @@ mod tests {
                 for (ti, (zi, zl)) in t[nc..].iter_mut().zip(z.iter().zip(&z_last)) {
                     *ti = -(zi - zl);
                 }
-                let step: Vec<f64> = vv.iter().zip(&v_last).map(|(a, b)| a - b).collect();
-                crate::math::linalg::mat_vec_add(&lam_q_v, &step, 1.0, &mut t);
+                let step: Vec<f64> = base.iter().zip(&base_last).map(|(a, b)| a - b).collect();
+                crate::math::linalg::mat_vec_add(&lam_q, &step, 1.0, &mut t);
                 assert_eq!(f.0, t, "t, k = {k}, p = {p}");
                 general.b_x(&b, &t, 1.0, &mut uu);
             } else {
-                assert!(f.0.iter().all(|&x| x == 9.0), "t written without the predictor");
+                assert!(
+                    f.0.iter().all(|&x| x == 9.0),
+                    "t written without the predictor"
+                );
             }
             assert_eq!(f.2, uu, "u, k = {k}, p = {p}, predict = {predict}");
             let mut q = base;
@@ -900,7 +911,11 @@ mod tests {
         assert_eq!(lf, expect, "Λ, k = {k}, p = {p}, nc = {nc}");
         assert_eq!(nf, expect.iter().map(|x| x * x).sum::<f64>().sqrt());
         // ẅ = [s_q q̈ + s''; Vᵀ q̈]
-        let (s_q, qdd, s_dd) = (data(m * k, seed + 33), data(k, seed + 34), data(m, seed + 35));
+        let (s_q, qdd, s_dd) = (
+            data(m * k, seed + 33),
+            data(k, seed + 34),
+            data(m, seed + 35),
+        );
         let (mut wf, mut wg) = (vec![9.0; m + nv], vec![9.0; m + nv]);
         fixed.w_ddot(&s_q, &v, &qdd, &s_dd, &mut wf);
         general.w_ddot(&s_q, &v, &qdd, &s_dd, &mut wg);
@@ -981,10 +996,10 @@ mod tests {
                 pair(&|c, o| c.u_x(&u, &xp, -0.5, o), k);
                 pair(&|c, o| c.v_x(&v, &xv, 1.5, o), k);
                 pair(&|c, o| c.b_x(&b, &xp, 1.0, o), p);
-                                // the fused q̇ products, with nc = p / 2 rows of zeros in t and ρ
+                // the fused q̇ products, with nc = p / 2 rows of zeros in t and ρ
                 let zd = data(p - nc, seed + 14);
                 let ops = QdotOperands {
-                    lam_q_v: &lam[..p * nv],
+                    lam_q: &lam,
                     b: &b,
                     u: &u,
                     v: &v,
@@ -1006,7 +1021,9 @@ mod tests {
                 // against the separate products: t, δ, q̇, ρ and the refined q̇
                 let mut t = vec![0.0; p];
                 t[nc..].iter_mut().zip(&zd).for_each(|(ti, z)| *ti = -z);
-                crate::math::linalg::mat_vec_add(&lam[..p * nv], &xv, 1.0, &mut t);
+                let mut v_vd = vec![0.0; k];
+                general.v_x(&v, &xv, 1.0, &mut v_vd);
+                crate::math::linalg::mat_vec_add(&lam, &v_vd, 1.0, &mut t);
                 assert_eq!(f.1, t, "t, k = {k}, p = {p}");
                 let mut d = vec![0.0; p];
                 general.b_x(&b, &t, 1.0, &mut d);
