@@ -185,15 +185,20 @@ impl<const C: usize> SmallLu<C> {
         for (k, &p) in self.piv.iter().enumerate() {
             x.swap(k, p);
         }
+        // (triangles as conditions on constant-length loops, see `ldlt_solve`)
         for k in 0..C {
-            for i in k + 1..C {
-                x[i] -= lu[k][i] * x[k];
+            for i in 0..C {
+                if i > k {
+                    x[i] -= lu[k][i] * x[k];
+                }
             }
         }
         for k in (0..C).rev() {
             x[k] *= self.inv_diag[k];
-            for i in 0..k {
-                x[i] -= lu[k][i] * x[k];
+            for i in 0..C {
+                if i < k {
+                    x[i] -= lu[k][i] * x[k];
+                }
             }
         }
         x
@@ -284,15 +289,18 @@ impl System<'_> {
             }
         }
         // R_ij = M[I_i, I_j] − X_jᵀ V_i + X_iᵀ Y_j (lower triangle, i ≥ j)
+        // (the triangle as a condition on constant-length loops, as in
+        // `ldlt_solve`; o_ii holds column j's rows i ≥ j from j (2N − j + 1) / 2)
         let mut r = [[0.0; N]; N];
-        let mut o_ii = o_ii.iter();
         for j in 0..N {
-            for i in j..N {
-                let mut s = o_ii.next().map_or(f64::NAN, |&o| self.m[o]);
-                for d in 0..C {
-                    s += xm[i][d] * y[j][d] - xm[j][d] * v[i][d];
+            for i in 0..N {
+                if i >= j {
+                    let mut s = self.m[o_ii[j * (2 * N - j + 1) / 2 + (i - j)]];
+                    for d in 0..C {
+                        s += xm[i][d] * y[j][d] - xm[j][d] * v[i][d];
+                    }
+                    r[i][j] = s;
                 }
-                r[i][j] = s;
             }
         }
         // h = f − M c on I and D, b = h_I − Xᵀ h_D
@@ -363,39 +371,53 @@ fn ldlt_solve<const N: usize>(r: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
     let max_d = (0..N).fold(0.0_f64, |s, i| s.max(r[i][i]));
     let threshold = DEFAULT_PIVOT_TOLERANCE * max_d;
     let mut inv = [0.0; N];
+    // Every loop runs over 0..N with the triangle as a condition: constant trip
+    // counts, so the compiler unrolls the factorisation completely (triangular
+    // loops `0..j` it leaves as loops, whose counters cost as much as their sums).
     for j in 0..N {
         // w_p = l_jp d_p; d_j = r_jj − Σ l_jp w_p
         let mut w = [0.0; N];
         let mut d = r[j][j];
-        for p in 0..j {
-            w[p] = r[j][p] * r[p][p];
-            d -= r[j][p] * w[p];
+        for p in 0..N {
+            if p < j {
+                w[p] = r[j][p] * r[p][p];
+                d -= r[j][p] * w[p];
+            }
         }
-        if !d.is_finite() || d <= threshold {
+        // d_j > threshold and finite (NaN fails the first comparison)
+        if !(d > threshold && d < f64::INFINITY) {
             return false;
         }
         r[j][j] = d;
         inv[j] = 1.0 / d;
-        for i in j + 1..N {
-            let mut s = r[i][j];
-            for p in 0..j {
-                s -= r[i][p] * w[p];
+        for i in 0..N {
+            if i > j {
+                let mut s = r[i][j];
+                for p in 0..N {
+                    if p < j {
+                        s -= r[i][p] * w[p];
+                    }
+                }
+                r[i][j] = s * inv[j];
             }
-            r[i][j] = s * inv[j];
         }
     }
     // L z = b, D y = z, Lᵀ b' = y
     for i in 0..N {
         let mut s = b[i];
-        for p in 0..i {
-            s -= r[i][p] * b[p];
+        for p in 0..N {
+            if p < i {
+                s -= r[i][p] * b[p];
+            }
         }
         b[i] = s;
     }
     for i in (0..N).rev() {
         let mut s = b[i] * inv[i];
-        for p in i + 1..N {
-            s -= r[p][i] * b[p];
+        for p in 0..N {
+            if p > i {
+                s -= r[p][i] * b[p];
+            }
         }
         b[i] = s;
     }

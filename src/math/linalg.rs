@@ -331,6 +331,9 @@ pub struct LuWorkspace {
     factored: bool,
 }
 
+/// The largest size [`small_size!`] makes a compile-time constant.
+const SMALL: usize = 12;
+
 /// Calls `$f` with the dimension `$n` as a constant for n ≤ 12 (so that the
 /// `#[inline(always)]` kernels below are compiled once per small size, with their
 /// loops unrolled and bounds checks folded away: the 5 × 5 to 12 × 12 systems of the
@@ -427,10 +430,12 @@ pub(crate) fn mat_vec_add(a: &[f64], x: &[f64], scale: f64, out: &mut [f64]) {
     small_size!(m, |rows| mat_vec_add_kernel(a, x, scale, out, rows));
 }
 
-/// `out_i ← out_i − c · (Σ_j a_ji x_j)` for a column-major k × k `a` (`k =
-/// out.len()`): with `a` symmetric, `out ← out − c A x` with each row's dot
-/// product read contiguously (column i is row i) and summed in the order of j
-/// from +0. The size is a compile-time constant up to 12 ([`small_size!`]).
+/// `out ← out − c A x` for a symmetric column-major k × k `A` (`a`, `k =
+/// out.len()`, symmetric bit for bit, as the CRBA and generated code write M),
+/// each entry's sum in the order of j from +0: up to k = 12 as a sum of columns
+/// (vectorised across rows, the size a compile-time constant, [`small_size!`]),
+/// above as the dot products of the columns (column i is row i), the same
+/// numbers.
 #[inline]
 pub(crate) fn sub_scaled_symmetric_product(a: &[f64], x: &[f64], c: f64, out: &mut [f64]) {
     let k = out.len();
@@ -440,6 +445,22 @@ pub(crate) fn sub_scaled_symmetric_product(a: &[f64], x: &[f64], c: f64, out: &m
 #[inline(always)]
 fn sub_scaled_symmetric_kernel(a: &[f64], x: &[f64], c: f64, out: &mut [f64], k: usize) {
     if k == 0 {
+        return;
+    }
+    if k <= SMALL {
+        // Σ_j a_ij x_j as a sum of columns (the same additions in the same order:
+        // column i is row i), which vectorises across i where the dot products of
+        // the rows cannot (each is one chain of dependent additions)
+        let (a, x) = (&a[..k * k], &x[..k]);
+        let mut acc = [0.0; SMALL];
+        for (j, &xj) in x.iter().enumerate() {
+            for i in 0..k {
+                acc[i] += a[j * k + i] * xj;
+            }
+        }
+        for (o, &v) in out[..k].iter_mut().zip(&acc) {
+            *o -= c * v;
+        }
         return;
     }
     let x = &x[..k];
@@ -1054,6 +1075,29 @@ mod tests {
     use approx::assert_relative_eq;
 
     use crate::testing::Lcg;
+
+    /// out − c A x for symmetric A, k = 1 … 14 (the column sums up to 12 and the
+    /// row dot products above): the bits of Σ_j A_ij x_j summed in the order of j.
+    #[test]
+    fn sub_scaled_symmetric_product_is_out_minus_c_a_x() {
+        let mut rng = Lcg(0x5CA1);
+        for k in 1..=14 {
+            let g = rng.vec(k * k, 1.0);
+            let mut a = vec![0.0; k * k];
+            for i in 0..k {
+                for j in 0..k {
+                    a[j * k + i] = g[j * k + i] + g[i * k + j];
+                }
+            }
+            let (x, out0) = (rng.vec(k, 1.0), rng.vec(k, 1.0));
+            let mut out = out0.clone();
+            sub_scaled_symmetric_product(&a, &x, 2.5, &mut out);
+            for i in 0..k {
+                let ax = (0..k).fold(0.0, |s, j| s + a[j * k + i] * x[j]);
+                assert_eq!(out[i], out0[i] - 2.5 * ax, "k = {k}, entry {i}");
+            }
+        }
+    }
 
     /// Random test matrices from the shared test RNG.
     trait RandomMatrices {
