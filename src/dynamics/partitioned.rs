@@ -232,12 +232,6 @@ impl<const C: usize> SmallLu<C> {
 }
 
 impl System<'_> {
-    /// Column c of Φ_q (C rows).
-    #[inline(always)]
-    fn phi_column<const C: usize>(&self, c: usize) -> &[f64] {
-        &self.phi_q[c * C..(c + 1) * C]
-    }
-
     /// The kernel for n = N independent and nc = C dependent coordinates.
     #[inline(always)]
     fn solve_fixed<const N: usize, const C: usize>(
@@ -246,18 +240,19 @@ impl System<'_> {
         lambda: Option<&mut [f64]>,
     ) -> bool {
         let (inp, dep) = (&self.inputs[..N], &self.dependent[..C]);
-        // A = Φ_q[:, D], its LU; X = A⁻¹ Φ_q[:, I] by columns; c = A⁻¹ g
+        // A = Φ_q[:, D], its LU; X = A⁻¹ Φ_q[:, I] by columns; c = A⁻¹ g (the
+        // columns of Φ_q as arrays: one check of an index each)
+        let (phi_columns, _) = self.phi_q.as_chunks::<C>();
         let mut a = [[0.0; C]; C];
         for (col, &d) in a.iter_mut().zip(dep) {
-            col.copy_from_slice(self.phi_column::<C>(d));
+            *col = phi_columns[d];
         }
         let Some(lu) = SmallLu::factor(a) else {
             return false;
         };
         let mut xm = [[0.0; C]; N];
         for (xj, &i) in xm.iter_mut().zip(inp) {
-            xj.copy_from_slice(self.phi_column::<C>(i));
-            *xj = lu.solve(xj);
+            *xj = lu.solve(&phi_columns[i]);
         }
         let mut gd = [0.0; C];
         gd.copy_from_slice(&self.g[..C]);
