@@ -206,9 +206,13 @@ pub struct ChartEvaluator {
     pub last_u_iterations: usize,
     /// Newton–Schulz iterations of the last solve.
     pub last_b_iterations: usize,
+    /// The base point q̄ + V (v − v̄) of the last solution (the predictor's
+    /// Δbase = V Δv is measured from it).
     base: DVector<f64>,
     lam: DVector<f64>,
+    /// Λ_q = [Φ_q; s_q] at the last solution (the predictor's, q̇'s and its check's).
     lam_q: DMatrix<f64>,
+    /// Λ_q V, formed for H only ([`ChartEvaluator::compute_h`]).
     lam_q_v: DMatrix<f64>,
     p: DMatrix<f64>,
     /// Scratch: P B − I of the Newton–Schulz step.
@@ -230,8 +234,8 @@ pub struct ChartEvaluator {
     qdot_refinements: usize,
     du: DVector<f64>,
     tmp_p: DVector<f64>,
-    /// Scratch: differences of v (v − v̄ for the base point, the step in v for the
-    /// predictor).
+    /// Scratch: v − v̄ for the base point where a failed solve restores the last
+    /// good one (a solve's own start is the fused kernel, `ChartKernels::start`).
     dv: DVector<f64>,
     lu: LuWorkspace,
     /// The products of the evaluations, fixed-size for the chart's (k, p).
