@@ -57,7 +57,7 @@ pub(crate) struct Partitioned {
     /// The dependent coordinates D, increasing.
     dependent: Vec<usize>,
     /// The offsets in M's column-major storage of the entries the kernel reads, in
-    /// its order ([`MassOffsets`]), computed once: each read is then one load, not
+    /// its order ([`mass_offsets`]), computed once: each read is then one load, not
     /// the product of two loaded indices.
     m_offsets: Vec<usize>,
 }
@@ -65,23 +65,19 @@ pub(crate) struct Partitioned {
 /// The offsets of the blocks of M the kernel reads, for n inputs and nc dependent
 /// coordinates: M_DI (n nc, by input j, then d: M[D_d, I_j]), M_DD (nc², by d, then
 /// e: M[D_d, D_e]) and the lower triangle of M_II (n (n + 1) / 2, by column j, then
-/// row i ≥ j: M[I_i, I_j]).
-struct MassOffsets;
-
-impl MassOffsets {
-    fn of(k: usize, inputs: &[usize], dependent: &[usize]) -> Vec<usize> {
-        let at = |a: usize, b: usize| b * k + a;
-        let di = inputs
-            .iter()
-            .flat_map(|&i| dependent.iter().map(move |&d| at(d, i)));
-        let dd = dependent
-            .iter()
-            .flat_map(|&d| dependent.iter().map(move |&e| at(d, e)));
-        let ii = (0..inputs.len())
-            .flat_map(|j| (j..inputs.len()).map(move |i| (i, j)))
-            .map(|(i, j)| at(inputs[i], inputs[j]));
-        di.chain(dd).chain(ii).collect()
-    }
+/// row i ≥ j: M[I_i, I_j]), for k coordinates.
+fn mass_offsets(k: usize, inputs: &[usize], dependent: &[usize]) -> Vec<usize> {
+    let at = |a: usize, b: usize| b * k + a;
+    let di = inputs
+        .iter()
+        .flat_map(|&i| dependent.iter().map(move |&d| at(d, i)));
+    let dd = dependent
+        .iter()
+        .flat_map(|&d| dependent.iter().map(move |&e| at(d, e)));
+    let ii = (0..inputs.len())
+        .flat_map(|j| (j..inputs.len()).map(move |i| (i, j)))
+        .map(|(i, j)| at(inputs[i], inputs[j]));
+    di.chain(dd).chain(ii).collect()
 }
 
 /// The inputs of one solve: M (k × k, symmetric) and Φ_q (nc × k) column-major,
@@ -105,7 +101,7 @@ impl Partitioned {
         let (inputs, dependent, partition) = model.input_partition();
         let sized = nc >= 1 && k + nc <= MAX_SIZE && k > nc;
         (sized && partition).then(|| Partitioned {
-            m_offsets: MassOffsets::of(k, &inputs, &dependent),
+            m_offsets: mass_offsets(k, &inputs, &dependent),
             inputs,
             dependent,
         })
@@ -490,6 +486,7 @@ mod tests {
             }
             let mut x = [0.0; N];
             x.copy_from_slice(b.as_slice());
+            let r_given = rr;
             assert!(ldlt_solve::<N>(&mut rr, &mut x), "N = {N}");
             let xv = DMatrix::from_column_slice(N, 1, &x);
             let res = &r * &xv - &b;
@@ -503,6 +500,12 @@ mod tests {
                 }
             }
             assert!(!ldlt_solve::<N>(&mut neg, &mut x.clone()), "N = {N}");
+            // a NaN or infinite diagonal entry is declined too
+            for bad in [f64::NAN, f64::INFINITY] {
+                let mut rb = r_given;
+                rb[N - 1][N - 1] = bad;
+                assert!(!ldlt_solve::<N>(&mut rb, &mut x.clone()), "N = {N}, {bad}");
+            }
         }
         let mut rng = Lcg(0x1D1);
         for _ in 0..4 {

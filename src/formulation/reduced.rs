@@ -47,8 +47,9 @@ pub(crate) struct ReducedEquations {
     lambda: DVector<f64>,
     /// q̈ of the last evaluation.
     qdd: Vec<f64>,
-    /// ẍ of the last evaluation, where the formulation maps q̈ here (the input-space
-    /// ODE; the operational-space ODE maps it through its chart, [`crate::kinematics::chart::ChartEvaluator`]).
+    /// ÿ of the last input-space evaluation ([`ReducedEquations::map_inputs`]; the
+    /// operational-space ODE writes ẅ from [`ReducedEquations::qdd`] through its
+    /// chart instead).
     pub(crate) rhs: DVector<f64>,
     /// A force element reads M.
     needs_mass_matrix: bool,

@@ -26,6 +26,25 @@
 
 use crate::math::linalg::{mat_mul_slices, mat_vec_add, stack_rows_into};
 
+/// The kernel `$fixed::<$pre…, NC>` for the run-time nc (NC ≤ p, up to 10), else
+/// `$general`: the fixed-size kernels that split Λ_q's rows into Φ_q's nc and the
+/// outputs' p − nc (the other kernels have only k and p fixed).
+macro_rules! by_nc {
+    ($nc:expr, $p:expr, $fixed:ident::<$($pre:ident),*>, $general:expr) => {
+        by_nc!(@arms ($nc, $p, $general) $fixed [$($pre),*] 1 2 3 4 5 6 7 8 9 10)
+    };
+    (@arms ($nc:expr, $p:expr, $general:expr) $fixed:ident $pre:tt $($lit:literal)*) => {
+        match $nc {
+            0 => by_nc!(@one $fixed $pre 0),
+            $($lit if $lit <= $p => by_nc!(@one $fixed $pre $lit),)*
+            _ => $general,
+        }
+    };
+    (@one $fixed:ident [$($pre:ident),*] $lit:literal) => {
+        $fixed::<$($pre,)* $lit>
+    };
+}
+
 /// The largest coordinate count k with fixed-size chart kernels (p ≤ k).
 pub(crate) const MAX_FIXED_K: usize = 10;
 
@@ -438,16 +457,7 @@ fn stack_general(a: &[f64], b: &[f64], out: &mut [f64], (nc, p): (usize, usize))
 /// The stacking for K columns and P rows, `nc` of them a's: fixed-size for
 /// nc ≤ P (every model), else the run-time-sized one.
 fn stack_for<const K: usize, const P: usize>(nc: usize) -> Stack {
-    macro_rules! arms {
-        ($($nc:literal)*) => {
-            match nc {
-                0 => stack_fixed::<K, P, 0>,
-                $($nc if $nc <= P => stack_fixed::<K, P, $nc>,)*
-                _ => stack_general,
-            }
-        };
-    }
-    arms!(1 2 3 4 5 6 7 8 9 10)
+    by_nc!(nc, P, stack_fixed::<K, P>, stack_general)
 }
 
 /// [a; b] for K columns and P rows, NC ≤ P of them a's: every loop of constant
@@ -609,8 +619,9 @@ fn qdot_refine_fixed<const K: usize, const P: usize>(
     c[..P].copy_from_slice(&cc);
 }
 
-/// [`Start`] with run-time sizes: the products of `math/linalg.rs` in the order
-/// of [`start_fixed`].
+/// [`Start`] with run-time sizes: the sums of [`start_fixed`] in the same order
+/// (the base point entry by entry, so that base_last is read before it is
+/// replaced).
 fn start_general(
     o: &StartOperands<'_>,
     nc: usize,
@@ -718,16 +729,7 @@ fn lambda_general(phi: &[f64], s: &[f64], z: &[f64], lam: &mut [f64]) -> f64 {
 
 /// The Λ kernel for P rows: fixed-size for nc ≤ P, else the run-time-sized one.
 fn lambda_for<const P: usize>(nc: usize) -> Lambda {
-    macro_rules! arms {
-        ($($nc:literal)*) => {
-            match nc {
-                0 => lambda_fixed::<P, 0>,
-                $($nc if $nc <= P => lambda_fixed::<P, $nc>,)*
-                _ => lambda_general,
-            }
-        };
-    }
-    arms!(1 2 3 4 5 6 7 8 9 10)
+    by_nc!(nc, P, lambda_fixed::<P>, lambda_general)
 }
 
 /// [`Lambda`] for P rows, NC of them Φ's (the sums of [`lambda_general`]).
@@ -777,16 +779,7 @@ fn w_ddot_general(s_q: &[f64], v: &[f64], qdd: &[f64], s_dd: &[f64], out: &mut [
 /// The ẅ kernel for K coordinates, P rows of Λ_q and NV = K − P: fixed-size
 /// for nc ≤ P (every model), else the run-time-sized one.
 fn w_ddot_for<const K: usize, const P: usize, const NV: usize>(nc: usize) -> WDdot {
-    macro_rules! arms {
-        ($($nc:literal)*) => {
-            match nc {
-                0 => w_ddot_fixed::<K, P, NV, 0>,
-                $($nc if $nc <= P => w_ddot_fixed::<K, P, NV, $nc>,)*
-                _ => w_ddot_general,
-            }
-        };
-    }
-    arms!(1 2 3 4 5 6 7 8 9 10)
+    by_nc!(nc, P, w_ddot_fixed::<K, P, NV>, w_ddot_general)
 }
 
 /// [`WDdot`] for K coordinates, P = NC + m rows and NV = K − P: the sums of
